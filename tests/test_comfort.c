@@ -233,6 +233,39 @@ static void check_sperling(void)
 	mg_comfort_destroy(c);
 }
 
+/*
+ * Below 1 ms the record keeps 1 ms block means (comfort.c): a tone of
+ * amplitude A at f is recorded as A sin(pi f m dt)/(m sin(pi f dt)) for
+ * blocks of m samples (about sinc(pi f T_b)), so W_z ~ A^0.3 falls by that
+ * factor to the 0.3 and nothing else changes (T_b = 1 ms divides the
+ * tone's period count exactly).  25 Hz at dt = 0.1 ms: predicted -3.1e-4,
+ * asserted to 1e-9 like the undecimated tone above.
+ */
+static void check_sperling_blocks(void)
+{
+	const double dt = 1e-4, T = 4.0, f = 25.0, A = 1.0, pi = MG_PI;
+	const int n = (int)lround(T / dt);
+	struct mg_comfort *c = mg_comfort_create(dt, n);
+	for (int i = 0; i < n; i++) {
+		double a = A * sin(2.0 * pi * f * i * dt);
+		const double at[MG_COMFORT_POINTS] = {a, a, a};
+		mg_comfort_add(c, at);
+	}
+	struct mg_comfort_result r;
+	mg_comfort_result(c, &r);
+	/* the mean of 10 samples dt apart: the discrete sinc (Dirichlet kernel) */
+	const int m = 10;
+	double sinc = sin(pi * f * m * dt) / (m * sin(pi * f * dt));
+	/* the block mean of samples at t_i also shifts the phase: only |.| matters */
+	char what[128];
+	snprintf(what, sizeof what,
+	         "W_z of a 25 Hz tone at dt = 0.1 ms from 1 ms block means (sinc^0.3 = 1 - %.2g)",
+	         1.0 - pow(sinc, 0.3));
+	mg_check_rel(r.sperling[MG_COMFORT_MID], sperling_tone(A * sinc, f), 1e-9, what);
+	mg_check(r.samples == n, "every step counts for a_w (%d of %d)", r.samples, n);
+	mg_comfort_destroy(c);
+}
+
 static void check_bookkeeping(void)
 {
 	struct mg_comfort *c = mg_comfort_create(1e-3, 10);
@@ -292,6 +325,7 @@ int main(void)
 	check_table();
 	check_filter();
 	check_sperling();
+	check_sperling_blocks();
 	check_sperling_length();
 	check_bookkeeping();
 	return mg_check_done();

@@ -102,5 +102,28 @@ int main(void)
 	mg_check(worst <= 1e-3 * scale, "dr/dx matches the profile's central difference (%.2e)",
 	         worst / scale);
 	mg_rail_destroy(rail);
+
+	/* the rail reaches the car's front at any t_end: at the auto t_end the
+	 * front is at N L + l; an explicit t_end = 6 s takes it to v t_end */
+	struct mg_scene far = mg_scene_default();
+	far.run.t_end = 6.0;
+	struct mg_rail *long_rail = mg_rail_for_scene(&far);
+	double front = far.run.speed * far.run.t_end, lo = 0.0, hi = 0.0;
+	for (double x = front - 5.0; x <= front; x += 0.01) {
+		double r, rx;
+		mg_rail_eval(long_rail, x, &r, &rx);
+		lo = fmin(lo, r);
+		hi = fmax(hi, r);
+	}
+	mg_check(hi - lo > 1e-4,
+	         "t_end = 6 s: the profile runs on to the front at %.0f m (range %.2f mm over "
+	         "its last 5 m)",
+	         front, 1e3 * (hi - lo));
+	struct mg_scene auto_end = mg_scene_default();
+	struct mg_rail *short_rail = mg_rail_for_scene(&auto_end);
+	mg_check(mg_rail_fits(long_rail, &auto_end) && !mg_rail_fits(short_rail, &far),
+	         "the longer table serves the auto t_end too, the auto one not t_end = 6 s");
+	mg_rail_destroy(short_rail);
+	mg_rail_destroy(long_rail);
 	return mg_check_done();
 }

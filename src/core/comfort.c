@@ -152,12 +152,27 @@ double mg_wk_filter_gain(const struct mg_wk_filter *w, double f)
 
 /* ---- one run ---- */
 
+/*
+ * W_z needs 0.5..30 Hz only, so the record keeps one sample per block of
+ * `every` steps, the block's mean, at about MG_COMFORT_RECORD_DT (docs/model.md
+ * M-9.3).  The block mean is a low-pass of gain sinc(pi f T_b): 0.9985 at
+ * 30 Hz for 1 ms blocks, which moves W_z (~ a^0.3) by < 0.05 %.  A run at
+ * dt = 1 us thus keeps 1/1000 of its steps, not 24 bytes per step.
+ */
+#define MG_COMFORT_RECORD_DT 1e-3 /* s */
+
 struct mg_comfort {
-	double dt;
-	int max_samples, n;
+	double dt;       /* step of add() (s) */
+	int every;       /* steps per record sample */
+	int max_records; /* capacity of record[] */
+	int max_samples; /* samples add() takes */
+	int n;           /* samples added */
+	int n_rec;       /* record samples kept */
+	int in_block;    /* samples summed into block[] */
+	double block[MG_COMFORT_POINTS];
 	struct mg_wk_filter wk[MG_COMFORT_POINTS];
 	double wk_sumsq[MG_COMFORT_POINTS]; /* sum of a_Wk^2 (m^2/s^4) */
-	double *record;                     /* n x MG_COMFORT_POINTS, sample-major (m/s^2) */
+	double *record; /* n_rec x MG_COMFORT_POINTS, sample-major, block means (m/s^2) */
 };
 
 struct mg_comfort *mg_comfort_create(double dt, int max_samples)
@@ -166,7 +181,10 @@ struct mg_comfort *mg_comfort_create(double dt, int max_samples)
 	struct mg_comfort *c = calloc(1, sizeof *c);
 	if (!c)
 		return NULL;
-	c->record = malloc((size_t)max_samples * MG_COMFORT_POINTS * sizeof *c->record);
+	double every = floor(MG_COMFORT_RECORD_DT / dt * (1.0 + 1e-9));
+	c->every = every < 1.0 ? 1 : every > max_samples ? max_samples : (int)every;
+	c->max_records = max_samples / c->every + 1;
+	c->record = malloc((size_t)c->max_records * MG_COMFORT_POINTS * sizeof *c->record);
 	if (!c->record) {
 		free(c);
 		return NULL;
@@ -191,13 +209,21 @@ void mg_comfort_add(struct mg_comfort *c, const double a[MG_COMFORT_POINTS])
 	assert(c->n < c->max_samples);
 	if (c->n >= c->max_samples)
 		return;
-	double *row = c->record + (size_t)c->n * MG_COMFORT_POINTS;
 	for (int p = 0; p < MG_COMFORT_POINTS; p++) {
 		double aw = mg_wk_filter_step(&c->wk[p], a[p]);
 		c->wk_sumsq[p] += aw * aw;
-		row[p] = a[p];
+		c->block[p] += a[p];
 	}
 	c->n++;
+	if (++c->in_block < c->every)
+		return;
+	assert(c->n_rec < c->max_records);
+	double *row = c->record + (size_t)c->n_rec++ * MG_COMFORT_POINTS;
+	for (int p = 0; p < MG_COMFORT_POINTS; p++)
+		row[p] = c->block[p] / c->every;
+	c->in_block = 0;
+	for (int p = 0; p < MG_COMFORT_POINTS; p++)
+		c->block[p] = 0.0;
 }
 
 /*
@@ -223,8 +249,8 @@ void mg_comfort_add(struct mg_comfort *c, const double a[MG_COMFORT_POINTS])
 
 static void sperling(const struct mg_comfort *c, double out[MG_COMFORT_POINTS])
 {
-	int n = c->n;
-	double T = n * c->dt;
+	int n = c->n_rec; /* a last, partial block is left out */
+	double T = n * c->every * c->dt;
 	double energy[MG_COMFORT_POINTS][SPERLING_BANDS] = {{0.0}};
 	double moment[MG_COMFORT_POINTS][SPERLING_BANDS] = {{0.0}};
 	/* k/T in [f_min, f_max] and below Nyquist; the nudge keeps an exact k at the ends */

@@ -53,8 +53,10 @@ struct mg_comfort; /* opaque */
 
 /**
  * dt: sample interval (s, > 0); max_samples: how many samples add() may
- * take (> 0).  Allocates 3 x max_samples doubles for the record.  Returns
- * NULL on allocation failure.  Free with mg_comfort_destroy().
+ * take (> 0).  The record for W_z keeps block means at about 1 ms (every
+ * sample when dt >= 1 ms): 3 doubles per record sample, about
+ * 24 max_samples max(dt, 1 ms)/1 ms bytes.  Returns NULL on allocation
+ * failure.  Free with mg_comfort_destroy().
  */
 struct mg_comfort *mg_comfort_create(double dt, int max_samples);
 /** Frees c; NULL does nothing. */
@@ -78,11 +80,9 @@ struct mg_comfort_result {
 /**
  * The measures over every sample added so far (0 for all when there is
  * none).  W_z costs one DFT bin per 1/T Hz in 0.5..30 Hz over the whole
- * record T: 0.6 s for 100 000 samples of 3 points (x86-64, -O3); c is not changed.
- * W_z sums the spectral lines of the record, so for broadband (random)
- * response it depends weakly on the record length T: line amplitudes fall
- * as 1/sqrt(T) while their number grows as T, so W_z ~ T^-0.05 (-3.4 %
- * per doubling).  Compare runs of equal length.
+ * record T (about 30 T^2/T_b operations for record step T_b); c is not
+ * changed.  W_z groups the spectral lines into 0.5 Hz bands, so for a
+ * broadband response it does not drift with the record length.
  */
 void mg_comfort_result(const struct mg_comfort *c, struct mg_comfort_result *out);
 

@@ -141,6 +141,30 @@ struct mg_problem {
  */
 int mg_scene_check(const struct mg_scene *scene, struct mg_problem *problems, int max);
 
+/*
+ * What one run of a scene costs, estimated before anything is allocated
+ * (docs/model.md sec. 12).  mg_scene_check() refuses a scene over either
+ * limit, naming the key that dominates, so a hostile scene never exhausts
+ * memory or runs for hours without a word.
+ */
+struct mg_cost {
+	double steps;          /* time steps to t_end */
+	double bytes;          /* memory of the solver's tables, B */
+	double seconds;        /* run time on the reference machine (sec. 12), s */
+	double rail_bytes;     /* of bytes: the tabulated rail (16 B per node) */
+	double record_bytes;   /* of bytes: the ride-comfort record */
+	double rail_seconds;   /* of seconds: synthesising the rail table */
+	double step_seconds;   /* of seconds: the time loop */
+	double comfort_seconds; /* of seconds: Sperling's DFT lines */
+};
+
+#define MG_LIMIT_BYTES (1024.0 * 1024.0 * 1024.0) /* 1 GiB per run */
+#define MG_LIMIT_SECONDS 600.0                     /* 10 minutes per run */
+#define MG_LIMIT_STEPS 5e7                         /* time steps per run */
+
+/** The estimated cost of running scene (a scene whose fields are each in range). */
+struct mg_cost mg_scene_cost(const struct mg_scene *scene);
+
 /* ---- derived quantities (M-2, M-3, M-5) ---- */
 
 /* Everything the solver derives from a scene, in SI units. */
@@ -234,10 +258,14 @@ struct mg_frame {
 struct mg_event {
 	enum mg_status status; /* MG_OK if the run reached t_end */
 	double t;              /* s */
-	int magnet;            /* 1-based, contact or lost only */
+	int magnet;            /* 1-based: the magnet that touched or lost its gap; diverged:
+	                          the one whose coil equation is furthest from balance */
 	double x;              /* position of that magnet, m */
 	int span;              /* 1-based span under it, 0 = approach, N+1 = beyond */
-	double residual;       /* last unbalance norm, diverged only */
+	double residual;       /* last unbalance norm (scaled, Eq. 26), diverged only */
+	int iterations;        /* iterations spent on the failed step, diverged only */
+	bool nonfinite;        /* diverged: the state became NaN or infinite (else: the
+	                          iteration ran out of iterations with a finite unbalance) */
 };
 
 struct mg_sim;

@@ -131,12 +131,16 @@ out:
 /* The stretch of rail a scene's run reads: from behind the car at rest to the
  * car's front when its last magnet leaves the last span, plus more than a
  * step's travel (v dt < L/2 is enforced); independent of the speed, so that
- * the runs of a speed sweep share one table. */
+ * the runs of a speed sweep share one table, unless t_end is set and takes
+ * the car further. */
 static void scene_range(const struct mg_scene *s, double *from, double *to)
 {
 	double L = s->guideway.span_length;
 	*from = -s->vehicle.length - 1.0;
 	*to = s->guideway.n_spans * L + s->vehicle.length + 0.5 * L + 1.0;
+	/* an explicit t_end may run the car further (its front is at v t) */
+	if (!isnan(s->run.t_end))
+		*to = fmax(*to, s->run.speed * (s->run.t_end + s->run.dt) + 1.0);
 }
 
 struct mg_rail *mg_rail_for_scene(const struct mg_scene *s)

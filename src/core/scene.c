@@ -83,10 +83,34 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 	                   ? (s->guideway.n_spans * s->guideway.span_length + s->vehicle.length) / r->speed
 	                   : r->t_end;
 	double steps = ceil(t_end / r->dt - 1e-9);
-	if (steps > 5e7)
+	struct mg_cost cost = mg_scene_cost(s);
+	if (steps > MG_LIMIT_STEPS) {
 		n = add_problem(out, n, max, "run.dt",
 		                "gives %.3g steps for t_end = %g s: more than 5e7, choose a larger step",
 		                steps, t_end);
+	} else if (cost.bytes > MG_LIMIT_BYTES) {
+		bool rail = cost.rail_bytes >= cost.record_bytes;
+		n = add_problem(out, n, max, rail ? "irregularity.wavelength_min" : "run.dt",
+		                "the run would need %.3g GiB (%s), more than the 1 GiB limit: %s",
+		                cost.bytes / MG_LIMIT_BYTES,
+		                rail ? "the rail table, 16 B per wavelength_min/16 of route"
+		                     : "the ride-comfort record",
+		                rail ? "choose a longer wavelength_min or a shorter route"
+		                     : "choose a shorter t_end");
+	} else if (cost.seconds > MG_LIMIT_SECONDS) {
+		const char *key = "run.dt", *why = "choose a larger dt or a shorter route";
+		if (cost.rail_seconds > cost.step_seconds && cost.rail_seconds > cost.comfort_seconds) {
+			key = "irregularity.waves";
+			why = "choose fewer waves or a longer wavelength_min";
+		} else if (cost.comfort_seconds > cost.step_seconds) {
+			key = "run.t_end";
+			why = "choose a shorter t_end";
+		}
+		n = add_problem(out, n, max, key,
+		                "the run would take about %.0f min (%.3g steps), more than the %g min "
+		                "limit: %s",
+		                cost.seconds / 60.0, steps, MG_LIMIT_SECONDS / 60.0, why);
+	}
 	double rest_voltage = s->vehicle.resistance * s->vehicle.current;
 	if (s->controller.voltage_limit > 0.0 && s->controller.voltage_limit <= rest_voltage)
 		n = add_problem(out, n, max, "controller.voltage_limit",
@@ -104,6 +128,45 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 		                "must be > 0 for the auto gap-rate gain (got %g)",
 		                s->controller.heave_damping);
 	return n;
+}
+
+/*
+ * M-12: the cost model.  Memory counts the tables that grow with the input;
+ * everything else is a few kB.  Time per step was fitted to runs on the
+ * reference machine (sec. 12) over K = 8..64, n = 0..200, N = 12..200:
+ * t_step = 1 us + 1.5 ns N n + 57 ns K^2 + 0.3 ns K^2 n, within 15 %.
+ */
+struct mg_cost mg_scene_cost(const struct mg_scene *s)
+{
+	struct mg_cost c = {0};
+	const struct mg_guideway *g = &s->guideway;
+	const struct mg_irregularity *ir = &s->irregularity;
+	double K = s->vehicle.n_magnets, N = g->n_spans, nm = g->n_modes, l = s->vehicle.length;
+	double t_end = isnan(s->run.t_end) ? (N * g->span_length + l) / s->run.speed : s->run.t_end;
+	c.steps = ceil(t_end / s->run.dt - 1e-9);
+
+	/* the rail: -l - 1 to N L + l + L/2 + 1 (rail.c), one node per lambda_min/16 */
+	double route = N * g->span_length + 2.0 * l + 0.5 * g->span_length + 2.0;
+	if (!isnan(s->run.t_end))
+		route = fmax(route, s->run.speed * (s->run.t_end + s->run.dt) + l + 2.0);
+	double nodes = route / (ir->wavelength_min / 16.0) + 2.0;
+	c.rail_bytes = 16.0 * nodes;
+	c.rail_seconds = ir->enabled ? 1e-9 * nodes * ir->n_waves : 0.0;
+
+	/* ride comfort: 24 B per record sample, one per 1 ms block (comfort.c) */
+	double every = fmax(1.0, floor(1e-3 / s->run.dt * (1.0 + 1e-9)));
+	double records = c.steps / every + 2.0, record_dt = every * s->run.dt;
+	c.record_bytes = 24.0 * records;
+	/* Sperling: 30 T lines (0.5..30 Hz), 3 points each, over every record sample */
+	c.comfort_seconds = 1e-9 * 30.0 * t_end * 3.0 * records * fmin(1.0, 2.0 * 30.0 * record_dt);
+
+	/* beam: 8 arrays of N n modal values and 26 of n; sim: 5 K n shapes, K^2 flexibilities */
+	double tables = 8.0 * (8.0 * N * fmax(nm, 1.0) + 26.0 * nm + 5.0 * K * nm + 2.0 * K * K);
+	c.bytes = c.rail_bytes + c.record_bytes + tables;
+
+	c.step_seconds = c.steps * (1e-6 + 1.5e-9 * N * nm + 57e-9 * K * K + 0.3e-9 * K * K * nm);
+	c.seconds = c.rail_seconds + c.step_seconds + c.comfort_seconds;
+	return c;
 }
 
 double mg_support_settlement(const struct mg_scene *s, int j)

@@ -688,9 +688,25 @@ enum mg_status mg_sim_step(struct mg_sim *s)
 			X[i] -= dX[i];
 	}
 	if (!(norm < tol)) {
+		/* M-7.4: where it failed: the coil furthest from balance (or the
+		 * first non-finite one), its position and span */
+		int worst = 0;
+		double worst_r = -1.0;
+		for (int k = 0; k < K; k++) {
+			double r = isfinite(R[NV + k]) ? fabs(R[NV + k]) : INFINITY;
+			if (r > worst_r) {
+				worst_r = r;
+				worst = k;
+			}
+		}
 		s->event.status = MG_ERR_DIVERGED;
 		s->event.t = s->t + T;
 		s->event.residual = norm;
+		s->event.iterations = it;
+		s->event.nonfinite = !isfinite(norm);
+		s->event.magnet = worst + 1;
+		s->event.x = s->x1[worst];
+		s->event.span = span_of(s, s->x1[worst]);
 		return s->event.status;
 	}
 

@@ -42,6 +42,10 @@ static const struct unit_symbol unit_symbols[] = {
     {"rad", 1, 1, D_NONE, MG_UNIT_RAD},
     {"m", 1, 1, D_LENGTH, 0},
     {"mm", 1, 1000, D_LENGTH, 0},
+    {"um", 1, 1000000, D_LENGTH, 0},
+    {"\xc2\xb5" "m", 1, 1000000, D_LENGTH, 0},
+    {"\xce\xbc" "m", 1, 1000000, D_LENGTH, 0}, /* Greek mu, U+03BC */
+    {"nm", 1, 1000000000, D_LENGTH, 0},
     {"cm", 1, 100, D_LENGTH, 0},
     {"km", 1000, 1, D_LENGTH, 0},
     {"kg", 1, 1, D_MASS, 0},
@@ -49,6 +53,10 @@ static const struct unit_symbol unit_symbols[] = {
     {"t", 1000, 1, D_MASS, 0},
     {"s", 1, 1, D_TIME, 0},
     {"ms", 1, 1000, D_TIME, 0},
+    {"us", 1, 1000000, D_TIME, 0},
+    {"\xc2\xb5" "s", 1, 1000000, D_TIME, 0},
+    {"\xce\xbc" "s", 1, 1000000, D_TIME, 0},
+    {"ns", 1, 1000000000, D_TIME, 0},
     {"min", 60, 1, D_TIME, 0},
     {"h", 3600, 1, D_TIME, 0},
     {"Hz", 1, 1, D_FREQ, MG_UNIT_HZ},
@@ -186,7 +194,8 @@ static int parse_factor(struct unit_lexer *lx, struct mg_unit *u)
 		if (*p == '%' || *p == '1')
 			n = 1;
 		else
-			while (isalpha((unsigned char)p[n]))
+			/* a byte above 0x7f belongs to a UTF-8 name such as "µm" (U+00B5) */
+			while (isalpha((unsigned char)p[n]) || (unsigned char)p[n] >= 0x80)
 				n++;
 		if (n == 0)
 			return lex_fail(lx, "malformed unit");

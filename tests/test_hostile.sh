@@ -1,0 +1,112 @@
+#!/usr/bin/env bash
+# Hostile values that parse (issue 6; docs/model.md sec. 12): each either runs
+# to a reported outcome or is refused up front with the key and the reason;
+# never a hang (every command runs under a hard time limit), a NaN in the
+# output, or memory beyond the 1 GiB limit (checked against the process's
+# peak resident set where /proc gives it).
+# usage: tests/test_hostile.sh path/to/maglev
+set -u
+maglev=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib.sh"
+on_fail() { echo "--- stdout:"; head -c 2000 "$tmp/out"; echo "--- stderr:"; head -c 2000 "$tmp/err"; }
+
+scene=scenes/default.scene
+# Under the sanitizers the solver is several times slower; the limit is for hangs, not speed.
+limit=120
+
+# run WANT_EXIT PATTERN SETS...: maglev run with the --set overrides; the exit
+# code is WANT_EXIT, stdout+stderr match PATTERN (grep -E), no "nan" or "inf"
+# appears, and the peak memory stays below the limit.
+run() {
+	local want=$1 pattern=$2
+	shift 2
+	local sets=()
+	for s in "$@"; do sets+=(--set "$s"); done
+	timeout -s KILL "$limit" "$maglev" run "$scene" "${sets[@]}" --json "$tmp/run.json" \
+		>"$tmp/out" 2>"$tmp/err"
+	local rc=$?
+	if [ "$rc" -ne "$want" ]; then
+		echo "  exit $rc, wanted $want"
+		return 1
+	fi
+	cat "$tmp/out" "$tmp/err" | grep -Eq -- "$pattern" || { echo "  no '$pattern'"; return 1; }
+	if cat "$tmp/out" "$tmp/err" | grep -Eiqw 'nan|-?inf'; then
+		echo "  a NaN or inf was printed"
+		return 1
+	fi
+	return 0
+}
+
+# refused WANT_KEY PATTERN SETS...: refused with exit 2 before running, naming the key
+refused() {
+	local key=$1 pattern=$2
+	shift 2
+	run 2 "$key: .*$pattern" "$@"
+}
+
+check "10,000 spans: refused, the range is [1, 200]" \
+	refused guideway.spans "must be <= 200" guideway.spans=10000
+check "200 modes on 12 spans: runs to the end" \
+	run 0 "completed" guideway.modes=200
+check "1 ns step: refused, 2.9e9 steps" \
+	refused run.dt "2.92e\\+09 steps" "run.dt=1 ns"
+check "10 s step: refused, the range ends at 100 ms" \
+	refused run.dt "must be <= 100 ms" "run.dt=10 s"
+check "3,000 km/h: refused, the range ends at 1080 km/h" \
+	refused run.speed "must be <= 1080 km/h" "run.speed=3000 km/h"
+check "a 1 um gap: runs and reports where it diverged (pole 4.4e3 1/s beyond the flux loop)" \
+	run 4 "DIVERGED at t = .* s, x = .* m, span [0-9]+: .*magnet [0-9]+" "vehicle.gap=1 um"
+check "settlement 10x the gap (150 mm under 15 mm): the gap loop follows, completes" \
+	run 0 "completed" "settlement.max=150 mm"
+check "zero damping everywhere (girder, suspension): completes" \
+	run 0 "completed" guideway.damping=0 vehicle.susp_damping=0
+check "zero damping ratio for the auto gap-rate gain: refused with the reason" \
+	refused controller.heave_damping "must be > 0" controller.heave_damping=0
+check "a 200 m car on one 25 m span: completes" \
+	run 0 "completed" guideway.spans=1 "vehicle.length=200 m" settlement.profile=none
+check "a 200 m car over a 100 mm bowl: the rigid frame cannot follow, contact reported" \
+	run 3 "CONTACT: magnet [0-9]+ touched the rail at t = .* s, x = .* m, span [0-9]+" "vehicle.length=200 m"
+check "1 GiB: a 1.25 mm rail table over 100 km is refused (1.22 GiB)" \
+	refused irregularity.wavelength_min "1.22 GiB" guideway.spans=200 "guideway.span_length=500 m" \
+	"irregularity.wavelength_min=0.02 m"
+check "10 min: 100,000 waves on a 3 mm rail table is refused (synthesis time)" \
+	refused irregularity.waves "would take about" guideway.spans=200 "guideway.span_length=500 m" \
+	irregularity.waves=100000 "irregularity.wavelength_min=0.05 m"
+check "10 min: 64 magnets x 200 modes x 200 spans at 10 km/h is refused" \
+	refused run.dt "would take about" vehicle.magnets=64 guideway.modes=200 guideway.spans=200 \
+	"run.speed=10 km/h"
+check "t_end = 1e5 s: refused, the steps or the record would not fit" \
+	run 2 "run\\.(dt|t_end): " run.t_end=1e5
+check "t_end past the route (6 s, the route takes 2.9 s): completes" \
+	run 0 "completed" run.t_end=6
+check "one iteration allowed: diverged, with time, place, magnet and iterations" \
+	run 4 "DIVERGED at t = 0.0010 s, x = 0.111 m, span 1: .* in 1 iterations" run.max_iter=1
+check "the JSON of a diverged run is valid and says so" \
+	python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["result"]; sys.exit(r["outcome"] != "diverged")' "$tmp/run.json"
+
+# memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it
+if [ -r /proc/self/status ]; then
+	peak_kb() { # runs the command, prints its peak resident set (VmHWM) in kB
+		"$@" >/dev/null 2>&1 &
+		local pid=$! hwm=0 now
+		(sleep "$limit"; kill -9 "$pid" 2>/dev/null) &
+		local watchdog=$!
+		while kill -0 "$pid" 2>/dev/null; do
+			now=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null)
+			[ -n "$now" ] && hwm=$now
+			sleep 0.05
+		done
+		wait "$pid"
+		kill "$watchdog" 2>/dev/null
+		echo "$hwm"
+	}
+	kb=$(peak_kb "$maglev" run "$scene" --set guideway.spans=200 \
+		--set "guideway.span_length=250 m" --set "irregularity.wavelength_min=0.05 m" \
+		--set run.speed=1000km/h --set guideway.modes=0 --quiet)
+	# 50 km at 3.1 mm: 1.6e7 nodes, 256 MB of table
+	check "a 256 MB rail table: peak resident set ${kb} kB, above 256 MB, below 1 GiB" \
+		test "${kb:-0}" -gt 250000 -a "${kb:-0}" -lt 1048576
+fi
+finish
