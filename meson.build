@@ -9,6 +9,14 @@ cc = meson.get_compiler('c')
 # sanitizer build compute the golden run identically (tests/test_golden.c).
 add_project_arguments('-ffp-contract=off', '-D_POSIX_C_SOURCE=200809L', language : 'c')
 
+# -Dfuzz=true: every library carries libFuzzer's coverage hooks (tests/fuzz)
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang (CC=clang meson setup ...)')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
+
 m_dep = cc.find_library('m')
 inih_dep = dependency('inih')
 lapacke_dep = dependency('lapacke')
@@ -35,6 +43,7 @@ core_dep = declare_dependency(link_with : core_lib, include_directories : core_i
 scene_lib = static_library('mgscene',
   'src/scene/units.c',
   'src/scene/scene_io.c',
+  'src/scene/atomic_file.c',
   include_directories : include_directories('src/scene'),
   dependencies : [core_dep, inih_dep])
 scene_dep = declare_dependency(link_with : scene_lib,
@@ -75,10 +84,10 @@ if have_render
     'src/render/movie.c',
     render_shaders,
     include_directories : include_directories('src/render'),
-    dependencies : [core_dep, m_dep] + render_deps)
+    dependencies : [scene_dep, m_dep] + render_deps)
   render_dep = declare_dependency(link_with : render_lib,
     include_directories : include_directories('src/render'),
-    dependencies : [core_dep] + render_deps)
+    dependencies : [scene_dep] + render_deps)
   render_cli_src = files('src/cli/cmd_render.c', 'src/cli/cmd_plot.c')
   render_cli_deps = [render_dep]
 endif
@@ -94,6 +103,7 @@ tui_c_args = ['-DMG_HAVE_TUI=@0@'.format(tui_dep.found() ? 1 : 0)]
 
 maglev = executable('maglev',
   'src/cli/main.c',
+  'src/cli/help.c',
   'src/cli/cmd_run.c',
   'src/cli/cmd_sweep.c',
   'src/cli/cmd_tune.c',
@@ -103,11 +113,29 @@ maglev = executable('maglev',
   render_cli_src,
   tui_sources,
   include_directories : include_directories('src/cli', 'src/tui'),
-  c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version())] + render_c_args + tui_c_args,
+  c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version()),
+    '-DMG_DATADIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'maglev'),
+    '-DMG_SOURCE_ROOT="@0@"'.format(meson.project_source_root())]
+    + render_c_args + tui_c_args,
   dependencies : [scene_dep, dependency('threads')] + render_cli_deps + [tui_dep],
   install : true)
 
 subdir('tests')
+
+# ---- installed like a Unix tool (meson install): the binary (above), the
+# shipped scenes where `maglev run NAME` finds them (MG_DATADIR), the man
+# page and the bash completion ----
+install_data(files(
+    'scenes/default.scene',
+    'scenes/tr06.scene',
+    'scenes/yau2009-mg1.scene',
+    'scenes/yau2009-mg2.scene',
+  ),
+  install_dir : get_option('datadir') / 'maglev' / 'scenes')
+install_man('docs/maglev.1')
+install_data('assets/maglev.bash',
+  install_dir : get_option('datadir') / 'bash-completion' / 'completions',
+  rename : 'maglev')
 
 # The explorer (tui) and the renderer (render) are feature options so that
 # the core and the command line build anywhere.

@@ -24,8 +24,13 @@ foreach name, how : c_tests
 endforeach
 
 bash = find_program('bash')
+subdir('fuzz')
 test('cli', bash, args : [files('test_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+test('hostile', bash, args : [files('test_hostile.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 600)
+test('faults', bash, args : [files('test_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+test('install', bash, args : [files('test_install.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('study', bash, args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the terminal explorer, read from its dumped screen (only when it is built)
@@ -59,4 +64,29 @@ if have_render
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300, env : gl_env)
   benchmark('render_1280x720', bash, args : [files('bench_render.sh'), maglev],
     workdir : meson.project_source_root(), timeout : 300)
+endif
+
+# ---- test setups: `meson test --setup NAME` ----
+# asan: for a build with -Db_sanitize=address,undefined; every UBSan report
+# fails the test, LeakSanitizer ignores Mesa's own allocations (lsan.supp).
+add_test_setup('asan', env : [
+  'ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1',
+  'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1',
+  'LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp',
+])
+# valgrind: memcheck over every test; shell tests are followed into each
+# maglev they start (system tools, python and tmux are not traced).  Mesa's
+# own allocations are suppressed (valgrind.supp, each explained there).
+valgrind = find_program('valgrind', required : false)
+if valgrind.found()
+  add_test_setup('valgrind',
+    exe_wrapper : [valgrind, '--quiet', '--error-exitcode=1', '--leak-check=full',
+      '--show-leak-kinds=definite', '--errors-for-leak-kinds=definite',
+      '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
+      # the EGL driver is unloaded by eglTerminate: keep its symbols so that
+      # the suppressions still recognise its allocations at exit
+      '--keep-debuginfo=yes',
+      '--trace-children=yes', '--trace-children-skip=*/bin/*,*python*,*tmux*'],
+    timeout_multiplier : 40,
+    env : ['MAGLEV_VALGRIND=1'])
 endif

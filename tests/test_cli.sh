@@ -100,14 +100,16 @@ check "absurd range: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --
 check "unknown sweep key: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --over vehicle.gpa=1:2:1
 check "shard out of range: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --speed 300:500:50 --shard 3/2
 check "a point outside a key's range: exit 2 before any run" exit_code 2 "$maglev" sweep scenes/default.scene --over vehicle.gap=-10:10:10
-"$maglev" sweep scenes/default.scene --speed 100:700:1 --jobs 2 --csv "$tmp/int.csv" >"$tmp/out" 2>"$tmp/err" &
+# one-span runs, so that a slow (sanitizer) build also finishes rows within 2 s,
+# and 6001 of them, so that a fast build is still running after 2 s
+"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/int.csv" >"$tmp/out" 2>"$tmp/err" &
 sweep_pid=$!
 sleep 2
 kill -INT $sweep_pid
 wait $sweep_pid
 rc=$?
 check "Ctrl-C: exit 130" test $rc -eq 130
-check "Ctrl-C: says how far it got" grep -Eq "interrupted: [0-9]+ of 601 runs finished and written" "$tmp/err"
+check "Ctrl-C: says how far it got" grep -Eq "interrupted: [0-9]+ of 6001 runs finished and written" "$tmp/err"
 check "Ctrl-C: finished rows kept, whole" bash -c "test \$(grep -vc '^#' '$tmp/int.csv') -gt 2 && tail -c 1 '$tmp/int.csv' | od -c | grep -q '\\n'"
 
 check "sweep of an integer key" exit_code 0 "$maglev" sweep scenes/default.scene --over guideway.spans=1:3:1 --csv "$tmp/int.csv" -q
@@ -115,7 +117,7 @@ check "sweep of an integer key: 3 rows" test "$(grep -vc '^#' "$tmp/int.csv")" -
 check "the same key swept twice: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --speed 300:500:100 --over run.speed=1:2:1
 "$maglev" sweep scenes/default.scene --speed 300:500:50 --shard 2/2 --set vehicle.gap=20mm --csv "$tmp/other2.csv" --quiet >/dev/null 2>&1
 check "merge refuses shards run with other settings" exit_code 2 "$maglev" merge "$tmp/mixed.csv" "$tmp/shard1.csv" "$tmp/other2.csv"
-"$maglev" sweep scenes/default.scene --speed 100:700:1 --jobs 2 --csv "$tmp/term_sweep.csv" >/dev/null 2>&1 &
+"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/term_sweep.csv" >/dev/null 2>&1 &
 sweep_pid=$!
 sleep 2
 kill -TERM $sweep_pid

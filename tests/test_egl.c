@@ -22,8 +22,13 @@ int main(void)
 	unsigned char *px = malloc(64 * 32 * 3);
 	const float green[3] = {0, 1, 0};
 	mg_gfx_begin(g, green);
-	mg_check(mg_gfx_read(g, px, err, sizeof err) && px[0] == 0 && px[1] == 255 && px[2] == 0,
-	         "EGL: a green clear reads back green (%d,%d,%d)", px[0], px[1], px[2]);
+	/* read first: the arguments of mg_check are evaluated in no set order */
+	bool read = mg_gfx_read(g, px, err, sizeof err);
+	if (!read)
+		memset(px, 0, 3);
+	mg_check(read && px[0] == 0 && px[1] == 255 && px[2] == 0,
+	         "EGL: a green clear reads back green (%d,%d,%d)%s%s", px[0], px[1], px[2],
+	         read ? "" : ": ", read ? "" : err);
 	free(px);
 	mg_gfx_destroy(g);
 	return mg_check_done();

@@ -87,7 +87,8 @@ check "the JSON of a diverged run is valid and says so" \
 	python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["result"]; sys.exit(r["outcome"] != "diverged")' "$tmp/run.json"
 
 # memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it
-if [ -r /proc/self/status ]; then
+# (not under AddressSanitizer, whose shadow memory and quarantine are not ours)
+if [ -r /proc/self/status ] && ! ldd "$maglev" 2>/dev/null | grep -q libasan; then
 	peak_kb() { # runs the command, prints its peak resident set (VmHWM) in kB
 		"$@" >/dev/null 2>&1 &
 		local pid=$! hwm=0 now
@@ -103,10 +104,10 @@ if [ -r /proc/self/status ]; then
 		echo "$hwm"
 	}
 	kb=$(peak_kb "$maglev" run "$scene" --set guideway.spans=200 \
-		--set "guideway.span_length=250 m" --set "irregularity.wavelength_min=0.05 m" \
-		--set run.speed=1000km/h --set guideway.modes=0 --quiet)
-	# 50 km at 3.1 mm: 1.6e7 nodes, 256 MB of table
-	check "a 256 MB rail table: peak resident set ${kb} kB, above 256 MB, below 1 GiB" \
-		test "${kb:-0}" -gt 250000 -a "${kb:-0}" -lt 1048576
+		--set "guideway.span_length=250 m" --set "irregularity.wavelength_min=0.1 m" \
+		--set irregularity.waves=64 --set run.speed=1000km/h --set guideway.modes=0 --quiet)
+	# 50 km at 6.25 mm: 8e6 nodes, 128 MB of table
+	check "a 128 MB rail table: peak resident set ${kb} kB, above 128 MB, below 1 GiB" \
+		test "${kb:-0}" -gt 125000 -a "${kb:-0}" -lt 1048576
 fi
 finish

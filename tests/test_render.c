@@ -86,7 +86,8 @@ static void draw(struct mg_gfx *g, struct mg_world *w, enum mg_view view,
 	static const float sky[3] = {0.8f, 0.87f, 0.93f};
 	mg_gfx_begin(g, sky);
 	mg_world_draw(w, view, vs);
-	mg_check(mg_gfx_read(g, im->px, err, sizeof err), "frame reads back (%s)", err);
+	bool read = mg_gfx_read(g, im->px, err, sizeof err); /* before err is printed */
+	mg_check(read, "frame reads back%s%s", read ? "" : ": ", read ? "" : err);
 	const char *dump = getenv("MG_TEST_DUMP"); /* a folder: look at what the checks see */
 	if (dump) {
 		static int n;

@@ -2,6 +2,7 @@
  * Scene module: units, strict numbers, error messages with line numbers,
  * and write -> read round trips that give back every double bit for bit.
  */
+#define _XOPEN_SOURCE 700 /* mknod, S_IFCHR: a private /dev/full for root */
 #include "harness.h"
 #include "params.h"
 #include "scene_io.h"
@@ -15,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 static bool same_bits(double a, double b)
@@ -701,16 +703,46 @@ static void test_round_trip(void)
 	snprintf(sub, sizeof sub, "%s/no/such/dir/x.scene", dir);
 	err[0] = '\0';
 	w = mg_scene_write(sub, &def, err, sizeof err);
-	mg_check(w == -1 &&
-	             strstr(err, "cannot create a temporary file: No such file or directory"),
+	mg_check(w == -1 && strstr(err, "x.scene: cannot write: No such file or directory"),
 	         "a missing directory: \"%s\"", err);
 	snprintf(sub, sizeof sub, "%s/isdir.scene", dir);
 	mkdir(sub, 0755);
 	err[0] = '\0';
 	w = mg_scene_write(sub, &def, err, sizeof err);
-	mg_check(w == -1 && strstr(err, "cannot replace: Is a directory") != NULL,
+	mg_check(w == -1 && strstr(err, "isdir.scene: cannot write: Is a directory") != NULL,
 	         "a directory in the way: \"%s\"", err);
 	mg_check(count_temp_files(dir) == 0, "no temporary file left after a failed write");
+	struct stat st;
+	/* root could rename over the system's /dev/full: it writes a node of its own (1:7) */
+	char full[300] = "/dev/full";
+	if (geteuid() == 0) {
+		snprintf(full, sizeof full, "%s/full", dir);
+		if (mknod(full, S_IFCHR | 0666, makedev(1, 7)) != 0)
+			full[0] = '\0';
+	}
+	err[0] = '\0';
+	w = full[0] ? mg_scene_write(full, &def, err, sizeof err) : -1;
+	mg_check(!full[0] || (w == -1 && strstr(err, "full: write failed: No space left on device") &&
+	                      stat(full, &st) == 0 && S_ISCHR(st.st_mode)),
+	         "a full device: \"%s\" (written in place, not renamed over)", err);
+	if (geteuid() == 0 && full[0])
+		unlink(full);
+
+	/* A symlink is written through and kept; the file replaced keeps its mode. */
+	char link[300];
+	snprintf(link, sizeof link, "%s/link.scene", dir);
+	chmod(path, 0640);
+	w = symlink("default.scene", link) == 0 ? mg_scene_write(link, &def, err, sizeof err) : -1;
+	got = mod;
+	mg_diags_init(&d);
+	errors = w == 0 ? mg_scene_read(path, &got, &d) : -1;
+	mg_check(w == 0 && errors == 0 && lstat(link, &st) == 0 && S_ISLNK(st.st_mode) &&
+	             memcmp(&got, &def, sizeof got) == 0,
+	         "written through a symlink: the link kept, its target replaced (%s)", w ? err : "ok");
+	int stat_rc = stat(path, &st);
+	mg_check(stat_rc == 0 && (st.st_mode & 0777) == 0640, "the replaced file keeps its mode (%o)",
+	         (unsigned)(st.st_mode & 0777));
+	unlink(link);
 
 	/* The stream writer and the table listing. */
 	FILE *t = fopen("/dev/full", "w");

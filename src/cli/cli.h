@@ -4,6 +4,7 @@
 
 #include "mg.h"
 
+#include <stdbool.h>
 #include <stdio.h>
 
 /* Options shared by commands that read a scene: SCENE [--set k=v ...]. */
@@ -11,6 +12,8 @@ struct mg_scene_args {
 	const char *path;
 	const char *sets[128];
 	int n_sets;
+	bool installed;   /* mg_load_scene found path in a scene folder (then path is found) */
+	char found[4096]; /* that file */
 };
 
 /**
@@ -18,8 +21,15 @@ struct mg_scene_args {
  * took the argument, 0 if not, -1 on a usage error (message printed).
  */
 int mg_take_set(struct mg_scene_args *args, int argc, char **argv, int *i);
-/** Reads the scene and applies the overrides; prints every error; returns an exit code. */
-int mg_load_scene(const struct mg_scene_args *args, struct mg_scene *scene);
+/**
+ * Reads the scene and applies the overrides; prints every error; returns an
+ * exit code.  A path that names no file and has no '/' is looked for in the
+ * scene folders, as given and with ".scene" added: $MAGLEV_DATA/scenes, then
+ * MG_DATADIR/scenes (where meson installs them).  If found there, args->path
+ * is set to args->found and args->installed to true; if not, the message
+ * names every file tried.
+ */
+int mg_load_scene(struct mg_scene_args *args, struct mg_scene *scene);
 
 int mg_cmd_run(int argc, char **argv);
 int mg_cmd_params(int argc, char **argv);
@@ -29,6 +39,7 @@ int mg_cmd_sweep(int argc, char **argv);
 int mg_cmd_merge(int argc, char **argv);
 int mg_cmd_tune(int argc, char **argv);
 int mg_cmd_study(int argc, char **argv);
+int mg_cmd_scenes(int argc, char **argv);
 
 void mg_usage(FILE *f);
 

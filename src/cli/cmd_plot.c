@@ -197,6 +197,11 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 			n = (size_t)(dot - rq->csv);
 		snprintf(out_path, sizeof out_path, "%.*s.png", (int)n, rq->csv);
 	}
+	if (mg_file_same(out_path, rq->csv)) { /* the figure would replace its own data */
+		fprintf(stderr, "maglev plot: --out %s: that is the CSV being read; choose another file\n",
+		        out_path);
+		goto done;
+	}
 	int xc = rq->x ? column(&t, rq->x) : t.sweep ? (t.n_swept ? 1 : -1) : column(&t, "t");
 	if (xc < 0) {
 		fprintf(stderr, "maglev plot: %s: no column '%s' for x\n", rq->csv, rq->x ? rq->x : "t");

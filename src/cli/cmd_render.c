@@ -219,14 +219,8 @@ int mg_cmd_render(int argc, char **argv)
 	printf("video: ffmpeg -framerate %g -start_number %d -i '%s/frame_%%05d.png'%s -c:v libx264 "
 	       "-pix_fmt yuv420p -crf 18 '%s/maglev.mp4'\n",
 	       cfg.fps, res.first, cfg.out_dir, pad, cfg.out_dir);
-	if (res.event.status == MG_ERR_CONTACT) {
-		printf("contact: magnet %d touched the rail at t = %.4f s, x = %.3f m, span %d\n",
-		       res.event.magnet, res.event.t, res.event.x, res.event.span);
-		return MG_EXIT_CONTACT;
-	}
-	if (res.event.status == MG_ERR_DIVERGED) {
-		printf("the solver diverged at t = %.4f s\n", res.event.t);
-		return MG_EXIT_DIVERGED;
-	}
-	return MG_EXIT_OK;
+	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
+	if (res.event.status != MG_OK)
+		mg_print_outcome(stdout, &res.event);
+	return mg_outcome_exit(res.event.status);
 }

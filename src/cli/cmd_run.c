@@ -72,6 +72,7 @@ static void csv_row(FILE *f, const struct mg_sim *sim, int K, int N)
 struct csv_writer {
 	FILE *f;
 	int K, N, every, step;
+	bool failed; /* a write failed (a full disk): the run stops, the file is dropped */
 };
 
 static bool write_row(const struct mg_sim *sim, void *user)
@@ -84,9 +85,23 @@ static bool write_row(const struct mg_sim *sim, void *user)
 		bool last = mg_sim_done(sim) || mg_sim_event(sim)->status != MG_OK;
 		if (w->step % w->every == 0 || last)
 			csv_row(w->f, sim, w->K, w->N);
+		if (ferror(w->f)) {
+			w->failed = true;
+			return false;
+		}
 	}
 	w->step++;
 	return !mg_interrupted;
+}
+
+/* An output that is the scene being read would destroy it: refused before the run. */
+static bool is_input(const char *option, const char *out, const char *scene)
+{
+	if (!out || !mg_file_same(out, scene))
+		return false;
+	fprintf(stderr, "maglev run: %s %s: that is the scene being read; choose another file\n",
+	        option, out);
+	return true;
 }
 
 static void json_snapshot(FILE *f, const char *name, const struct mg_peak *p, const char *unit,
@@ -118,10 +133,15 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	        d->rate_gain, d->t_end, d->n_steps);
 	fprintf(f,
 	        "  \"result\": {\"outcome\": \"%s\", \"steps\": %d, \"t\": %.9g, \"magnet\": %d, "
-	        "\"x\": %.9g, \"span\": %d, \"speed\": %.9g, \"unbalance\": %.6g},\n",
+	        "\"x\": %.9g, \"span\": %d, \"speed\": %.9g, \"unbalance\": ",
 	        mg_outcome_name(ev->status), steps, ev->status == MG_OK ? steps * sc->run.dt : ev->t,
-	        ev->magnet, ev->x, ev->span, sc->run.speed,
-	        ev->status == MG_ERR_DIVERGED ? ev->residual : 0.0);
+	        ev->magnet, ev->x, ev->span, sc->run.speed);
+	/* JSON has no NaN: a state that became non-finite has no unbalance to give */
+	double unbalance = ev->status == MG_ERR_DIVERGED ? ev->residual : 0.0;
+	if (isfinite(unbalance))
+		fprintf(f, "%.6g, \"iterations\": %d},\n", unbalance, ev->iterations);
+	else
+		fprintf(f, "null, \"iterations\": %d},\n", ev->iterations);
 	fputs("  \"peaks\": {\n", f);
 	json_snapshot(f, "body_acc", &pk->body_acc, "m/s^2", false);
 	json_snapshot(f, "frame_acc", &pk->frame_acc, "m/s^2", false);
@@ -300,28 +320,52 @@ int mg_cmd_run(int argc, char **argv)
 	if (rc)
 		return rc;
 
+	if (is_input("--csv", o.csv, o.scene.path) || is_input("--json", o.json, o.scene.path))
+		return MG_EXIT_USAGE;
+	if (o.csv && o.json && (strcmp(o.csv, o.json) == 0 || mg_file_same(o.csv, o.json))) {
+		fprintf(stderr, "maglev run: --csv and --json both name %s; give each its own file\n",
+		        o.csv);
+		return MG_EXIT_USAGE;
+	}
+
+	/* both outputs are opened before the run, so that an unwritable path
+	 * fails at once, and after the handler, so that Ctrl-C removes them */
 	char err[512];
-	struct mg_out csv = {0};
+	struct mg_out csv = {0}, js = {0};
+	mg_catch_interrupts();
 	if (o.csv && !mg_out_open(&csv, o.csv, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		return MG_EXIT_IO;
 	}
-	struct csv_writer w = {csv.f, sc.vehicle.n_magnets, sc.guideway.n_spans, o.every, 0};
+	if (o.json && !mg_out_open(&js, o.json, err, sizeof err)) {
+		fprintf(stderr, "maglev run: %s\n", err);
+		mg_out_close(&csv, false, err, sizeof err);
+		return MG_EXIT_IO;
+	}
+	struct csv_writer w = {csv.f, sc.vehicle.n_magnets, sc.guideway.n_spans, o.every, 0, false};
 	struct mg_summary sum;
-	mg_catch_interrupts();
 	double t0 = now_s();
 	enum mg_status st = mg_run(&sc, write_row, &w, &sum);
 	double wall = now_s() - t0;
+	if (w.failed) { /* the commit fails, removes the file and says why */
+		mg_out_close(&csv, true, err, sizeof err);
+		mg_out_close(&js, false, NULL, 0);
+		fprintf(stderr, "maglev run: %s; the run stopped at t = %.4f s\n", err, sum.event.t);
+		return MG_EXIT_IO;
+	}
 	if (st == MG_CANCELLED) {
-		if (o.csv)
-			mg_out_close(&csv, false, err, sizeof err);
-		fprintf(stderr, "maglev run: interrupted at t = %.4f s; nothing written\n", sum.event.t);
+		mg_out_close(&csv, false, err, sizeof err);
+		mg_out_close(&js, false, err, sizeof err);
+		fprintf(stderr, "maglev run: interrupted at t = %.4f s%s%s%s%s%s\n", sum.event.t,
+		        o.csv || o.json ? "; not written: " : "", o.csv ? o.csv : "",
+		        o.csv && o.json ? ", " : "", o.json ? o.json : "",
+		        o.csv || o.json ? " (left as they were)" : "");
 		return MG_EXIT_INTERRUPTED;
 	}
 	if (st != MG_OK) {
 		fprintf(stderr, "maglev run: %s\n", mg_status_str(st));
-		if (o.csv)
-			mg_out_close(&csv, false, err, sizeof err);
+		mg_out_close(&csv, false, err, sizeof err);
+		mg_out_close(&js, false, err, sizeof err);
 		return MG_EXIT_IO;
 	}
 	const struct mg_event *ev = &sum.event;
@@ -331,22 +375,16 @@ int mg_cmd_run(int argc, char **argv)
 	if (!o.quiet)
 		print_summary(&o, &sc, &d, &sum, wall);
 	else if (ev->status != MG_OK)
-		mg_print_outcome(stdout, ev);
+		mg_print_outcome(stderr, ev); /* --quiet: stdout stays empty (or the files) */
 	if (o.csv && !mg_out_close(&csv, true, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		exit_code = MG_EXIT_IO;
 	}
 	if (o.json) {
-		struct mg_out js;
-		if (!mg_out_open(&js, o.json, err, sizeof err)) {
+		write_json(js.f, o.scene.path, &sc, &d, &sum);
+		if (!mg_out_close(&js, true, err, sizeof err)) {
 			fprintf(stderr, "maglev run: %s\n", err);
 			exit_code = MG_EXIT_IO;
-		} else {
-			write_json(js.f, o.scene.path, &sc, &d, &sum);
-			if (!mg_out_close(&js, true, err, sizeof err)) {
-				fprintf(stderr, "maglev run: %s\n", err);
-				exit_code = MG_EXIT_IO;
-			}
 		}
 	}
 	return exit_code;

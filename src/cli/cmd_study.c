@@ -13,6 +13,7 @@
 #include "render_cli.h"
 #endif
 
+#include <assert.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -31,12 +32,16 @@ static const char *const veh_scene[N_VEH] = {"scenes/yau2009-mg1.scene",
                                              "scenes/yau2009-mg2.scene"};
 static const char *const law_name[N_LAW] = {"flux-pi (Table 3)", "flux-gap"};
 
+enum { MAX_FILES = 8 };
+
 struct study {
 	const char *dir;
 	struct mg_scene veh[N_VEH];
 	struct mg_job *jobs; /* [veh][law][set][speed] */
 	double wall;
 	int threads;
+	struct mg_out files[MAX_FILES]; /* the CSV files, committed together (commit_files) */
+	int n_files;
 };
 
 static struct mg_job *job(struct study *st, int v, int l, int s, int i)
@@ -54,29 +59,56 @@ static double now_s(void)
 /* A shipped scene, or false with its errors printed. */
 static bool load(const char *path, struct mg_scene *s)
 {
-	struct mg_scene_args args = {.path = path};
+	/* outside the source tree, its bare name: mg_load_scene finds the installed one */
+	const char *base = strrchr(path, '/');
+	struct mg_scene_args args = {.path = base && access(path, F_OK) != 0 ? base + 1 : path};
 	return mg_load_scene(&args, s) == MG_EXIT_OK;
 }
 
-static bool open_out(struct mg_out *o, const struct study *st, const char *name)
+/*
+ * The CSV files stay temporary until every section has run, then are
+ * committed together: an interrupted or failed study leaves none of them,
+ * rather than some new ones among a previous study's.
+ */
+static FILE *open_csv(struct study *st, const char *name)
 {
 	char path[4096], err[512];
+	assert(st->n_files < MAX_FILES);
 	snprintf(path, sizeof path, "%s/%s", st->dir, name);
-	if (!mg_out_open(o, path, err, sizeof err)) {
+	if (!mg_out_open(&st->files[st->n_files], path, err, sizeof err)) {
 		fprintf(stderr, "maglev study: %s\n", err);
-		return false;
+		return NULL;
 	}
-	return true;
+	return st->files[st->n_files++].f;
 }
 
-static bool close_out(struct mg_out *o)
+/* False, with the reason printed, if a write to f failed: a full disk shows before the long runs. */
+static bool written(struct study *st, FILE *f)
+{
+	if (fflush(f) == 0 && !ferror(f))
+		return true;
+	for (int i = 0; i < st->n_files; i++)
+		if (st->files[i].f == f) {
+			char err[512];
+			mg_out_close(&st->files[i], true, err, sizeof err); /* fails, says why */
+			fprintf(stderr, "maglev study: %s\n", err);
+		}
+	return false;
+}
+
+/* Commits every CSV (commit) or removes them; false with the reason printed if one failed. */
+static bool close_files(struct study *st, bool commit)
 {
 	char err[512];
-	if (!mg_out_close(o, true, err, sizeof err)) {
-		fprintf(stderr, "maglev study: %s\n", err);
-		return false;
-	}
-	return true;
+	for (int i = 0; i < st->n_files; i++)
+		if (commit && !mg_out_close(&st->files[i], true, err, sizeof err)) {
+			fprintf(stderr, "maglev study: %s\n", err);
+			commit = false; /* and the rest are removed */
+		} else if (!commit) {
+			mg_out_close(&st->files[i], false, NULL, 0);
+		}
+	st->n_files = 0;
+	return commit;
 }
 
 /* ---- 6.1: TR06 histories ---- */
@@ -92,10 +124,10 @@ static bool history_row(const struct mg_sim *sim, void *user)
 	mg_sim_midspan(sim, 1, &u, &a);
 	const struct mg_frame *fr = mg_sim_frame(sim);
 	fprintf(h->f, "%.4f,%.9g,%.9g,%.9g\n", fr->t, u, a, fr->body[2]);
-	return true;
+	return !mg_interrupted && !ferror(h->f);
 }
 
-static bool sec61(const struct study *st, FILE *rep)
+static bool sec61(struct study *st, FILE *rep)
 {
 	struct mg_scene tr06;
 	if (!load("scenes/tr06.scene", &tr06))
@@ -107,14 +139,14 @@ static bool sec61(const struct study *st, FILE *rep)
 			s.controller.law = MG_LAW_FLUX_GAP, s.controller.kp = s.controller.ki = NAN;
 		char name[64];
 		snprintf(name, sizeof name, "sec61_tr06_%s.csv", l == PAPER ? "flux-pi" : "flux-gap");
-		struct mg_out o;
-		if (!open_out(&o, st, name))
+		FILE *f = open_csv(st, name);
+		if (!f)
 			return false;
-		fputs("t [s],mid_deflection [m],mid_acceleration [m/s^2],body_acc [m/s^2]\n", o.f);
-		struct history h = {o.f};
+		fputs("t [s],mid_deflection [m],mid_acceleration [m/s^2],body_acc [m/s^2]\n", f);
+		struct history h = {f};
 		struct mg_summary sum;
 		mg_run(&s, history_row, &h, &sum);
-		if (!close_out(&o))
+		if (mg_interrupted || !written(st, f))
 			return false;
 		const struct mg_peaks *p = &sum.peaks;
 		if (sum.event.status == MG_ERR_CONTACT)
@@ -144,15 +176,15 @@ static bool sec61(const struct study *st, FILE *rep)
 
 /* ---- 6.2: tuning ---- */
 
-static bool sec62(const struct study *st, FILE *rep)
+static bool sec62(struct study *st, FILE *rep)
 {
 	static const double t3[N_VEH][4] = {{0.055, 0.12, 0.025, 0.25}, {0.095, 0.15, 0.043, 0.34}};
-	struct mg_out o;
-	if (!open_out(&o, st, "sec62_tuning.csv"))
+	FILE *f = open_csv(st, "sec62_tuning.csv");
+	if (!f)
 		return false;
 	fputs("vehicle,law,method,found,k_cr,t_cr [s],kp [V*m/A],ki [V*m/(A*s)],gap_gain [1/m],"
 	      "rate_gain [s/m],paper_k_cr,paper_t_cr [s],paper_kp,paper_ki\n",
-	      o.f);
+	      f);
 	fprintf(rep, "## 6.2 Ziegler-Nichols tuning (one span, 600 km/h)\n\n");
 	fprintf(rep, "| vehicle | law | method | K_cr | T_cr [s] | gains | paper (Table 3) |\n");
 	fprintf(rep, "|---|---|---|---|---|---|---|\n");
@@ -172,7 +204,7 @@ static bool sec62(const struct study *st, FILE *rep)
 					snprintf(c[l == PAPER ? 2 : 4], 32, "%.6g", l == PAPER ? t.kp : t.gap_gain);
 					snprintf(c[l == PAPER ? 3 : 5], 32, "%.6g", l == PAPER ? t.ki : t.rate_gain);
 				}
-				fprintf(o.f, "%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%g,%g,%g,%g\n", veh_name[v],
+				fprintf(f, "%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%g,%g,%g,%g\n", veh_name[v],
 				        l == PAPER ? "flux-pi" : "flux-gap", m == 0 ? "poles" : "simulation",
 				        t.found, c[0], c[1], c[2], c[3], c[4], c[5], t3[v][0], t3[v][1], t3[v][2],
 				        t3[v][3]);
@@ -201,7 +233,7 @@ static bool sec62(const struct study *st, FILE *rep)
 	             "unstable for every Kp (a real positive pole, docs/model.md sec. 5.2), so Table "
 	             "3 is shown beside, not reproduced. For flux-gap the gain raised is the outer "
 	             "loop's a_p with a_d = 0; the scenes keep their auto gains (sec. 5.3).\n\n");
-	return close_out(&o);
+	return !mg_interrupted && written(st, f);
 }
 
 /* ---- 6.3 and 6.4: peaks against speed ---- */
@@ -213,34 +245,34 @@ static double departure(const struct mg_summary *s)
 
 static bool speed_csv(struct study *st, int set, const char *name)
 {
-	struct mg_out o;
-	if (!open_out(&o, st, name))
+	FILE *f = open_csv(st, name);
+	if (!f)
 		return false;
-	fputs("speed [km/h]", o.f);
+	fputs("speed [km/h]", f);
 	for (int v = 0; v < N_VEH; v++)
 		for (int l = 0; l < N_LAW; l++) {
 			const char *ln = l == PAPER ? "pi" : "gap";
-			fprintf(o.f,
+			fprintf(f,
 			        ",%s_%s_outcome,%s_%s_contact_t [s],%s_%s_av_max [m/s^2],%s_%s_amax_departure "
 			        "[m/s^2],%s_%s_gap_min [m],%s_%s_wk_mid [m/s^2]",
 			        veh_name[v], ln, veh_name[v], ln, veh_name[v], ln, veh_name[v], ln,
 			        veh_name[v], ln, veh_name[v], ln);
 		}
-	fputc('\n', o.f);
+	fputc('\n', f);
 	for (int i = 0; i < N_SPEEDS; i++) {
-		fprintf(o.f, "%d", V_MIN + i * V_STEP);
+		fprintf(f, "%d", V_MIN + i * V_STEP);
 		for (int v = 0; v < N_VEH; v++)
 			for (int l = 0; l < N_LAW; l++) {
 				const struct mg_summary *s = &job(st, v, l, set, i)->sum;
 				bool c = s->event.status == MG_ERR_CONTACT;
-				fprintf(o.f, ",%s,%.4f,%.6g,%.6g,%.6g,%.6g",
+				fprintf(f, ",%s,%.4f,%.6g,%.6g,%.6g,%.6g",
 				        c ? "contact" : s->event.status == MG_OK ? "completed" : "diverged",
 				        c ? s->event.t : 0.0, fabs(s->peaks.body_acc.value), departure(s),
 				        s->peaks.gap_min.value, s->comfort.wk_rms[0]);
 			}
-		fputc('\n', o.f);
+		fputc('\n', f);
 	}
-	return close_out(&o);
+	return written(st, f);
 }
 
 /* Mean over speeds of a measure, for one configuration; NAN if any run did not complete. */
@@ -382,8 +414,8 @@ static void conclusions(struct study *st, FILE *rep)
 	             "peak mid-span acceleration (docs/model.md sec. 9).\n\n");
 }
 
-/* The paper's figures as PNG (when the renderer is built): returns how many were drawn. */
-static int figures(const struct study *st, FILE *rep)
+/* The paper's figures as PNG (when the renderer is built): false if one could not be drawn. */
+static bool figures(const struct study *st, FILE *rep)
 {
 #if MG_HAVE_RENDER
 	static const struct {
@@ -405,24 +437,22 @@ static int figures(const struct study *st, FILE *rep)
 		 "MG-1_gap_av_max,MG-2_gap_av_max",
 		 "Fig. 16: a_v,max with the 0.1 m settlement bowl (flux-gap)"},
 	};
-	int drawn = 0;
 	fprintf(rep, "## Figures\n\n");
-	for (size_t i = 0; i < sizeof fig / sizeof fig[0]; i++) {
+	for (size_t i = 0; i < sizeof fig / sizeof fig[0] && !mg_interrupted; i++) {
 		char csv[4096], png[4096];
 		snprintf(csv, sizeof csv, "%s/%s", st->dir, fig[i].csv);
 		snprintf(png, sizeof png, "%s/%s", st->dir, fig[i].png);
 		struct mg_plot_request req = {.csv = csv, .out = png, .title = fig[i].title,
 		                              .x = fig[i].x, .y = fig[i].y, .width = 1200, .height = 750};
-		if (mg_plot_csv(&req) == 0) {
-			fprintf(rep, "![%s](%s)\n\n", fig[i].title, fig[i].png);
-			drawn++;
-		}
+		if (mg_plot_csv(&req) != 0) /* it said why */
+			return false;
+		fprintf(rep, "![%s](%s)\n\n", fig[i].title, fig[i].png);
 	}
-	return drawn;
+	return !mg_interrupted;
 #else
 	(void)st;
 	fprintf(rep, "(Figures: this maglev was built without the renderer; plot the CSV files.)\n\n");
-	return 0;
+	return true;
 #endif
 }
 
@@ -452,27 +482,45 @@ int mg_cmd_study(int argc, char **argv)
 		fprintf(stderr, "maglev study: unknown study '%s' (there is: yau2009)\n", name);
 		return MG_EXIT_USAGE;
 	}
-	if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+	mg_catch_interrupts(); /* before any file exists: Ctrl-C stops the runs, leaves no file */
+	bool created = mkdir(dir, 0777) == 0;
+	if (!created && errno != EEXIST) {
 		fprintf(stderr, "maglev study: %s: cannot create: %s\n", dir, strerror(errno));
 		return MG_EXIT_IO;
 	}
-	struct mg_out probe; /* fail before 488 runs, not after */
-	char probe_path[4096], err[512];
-	snprintf(probe_path, sizeof probe_path, "%s/report.md", dir);
-	if (!mg_out_open(&probe, probe_path, err, sizeof err)) {
-		fprintf(stderr, "maglev study: %s\n", err);
-		return MG_EXIT_IO;
-	}
-	mg_out_close(&probe, false, err, sizeof err);
+	int code = MG_EXIT_IO;
 	struct study st = {.dir = dir};
+	struct mg_out rep = {0};
 	for (int v = 0; v < N_VEH; v++)
-		if (!load(veh_scene[v], &st.veh[v]))
-			return MG_EXIT_USAGE;
-	st.jobs = calloc((size_t)N_VEH * N_LAW * N_SET * N_SPEEDS, sizeof *st.jobs);
-	if (!st.jobs)
-		return MG_EXIT_IO;
+		if (!load(veh_scene[v], &st.veh[v])) {
+			code = MG_EXIT_USAGE;
+			goto out;
+		}
+	char path[4096], err[512];
+	snprintf(path, sizeof path, "%s/report.md", dir);
+	if (!mg_out_open(&rep, path, err, sizeof err)) { /* an unwritable folder fails here */
+		fprintf(stderr, "maglev study: %s\n", err);
+		goto out;
+	}
+	FILE *r = rep.f;
+	fprintf(r, "# Yau (2009) rerun\n\n");
+	fprintf(r, "J.D. Yau, *Response of a maglev vehicle moving on a series of guideways with "
+	           "differential settlement*, J. Sound Vib. 324 (2009) 816-831, Sec. 6, rerun by "
+	           "`maglev study yau2009` with the model of docs/model.md. \"Published controller\" "
+	           "is the paper's flux-only PI law with Table 3's gains and the physical gap sign; "
+	           "\"flux-gap\" adds the gap loop of docs/model.md sec. 5.3 with its auto gains. "
+	           "Vehicles: `%s`, `%s`; rail irregularity as in those scenes.\n\n",
+	        veh_scene[0], veh_scene[1]);
 	double t0 = now_s();
-	for (int v = 0; v < N_VEH; v++)
+	/* 6.1 and 6.2 first: a full disk shows before the 488 runs, not after */
+	bool ok = sec61(&st, r) && sec62(&st, r);
+	int n = N_VEH * N_LAW * N_SET * N_SPEEDS;
+	st.jobs = ok ? calloc((size_t)n, sizeof *st.jobs) : NULL;
+	if (ok && !st.jobs) {
+		fprintf(stderr, "maglev study: out of memory\n");
+		ok = false;
+	}
+	for (int v = 0; v < N_VEH && ok; v++)
 		for (int l = 0; l < N_LAW; l++)
 			for (int s = 0; s < N_SET; s++)
 				for (int i = 0; i < N_SPEEDS; i++) {
@@ -488,46 +536,49 @@ int mg_cmd_study(int argc, char **argv)
 					}
 					sc->run.speed = (V_MIN + i * V_STEP) / 3.6;
 				}
-	int n = N_VEH * N_LAW * N_SET * N_SPEEDS;
-	st.threads = mg_pool_run(st.jobs, NULL, n, jobs, isatty(STDERR_FILENO), NULL);
-
-	int code = MG_EXIT_OK;
-	struct mg_out rep;
-	if (!open_out(&rep, &st, "report.md")) {
-		free(st.jobs);
-		return MG_EXIT_IO;
-	}
-	FILE *r = rep.f;
-	fprintf(r, "# Yau (2009) rerun\n\n");
-	fprintf(r, "J.D. Yau, *Response of a maglev vehicle moving on a series of guideways with "
-	           "differential settlement*, J. Sound Vib. 324 (2009) 816-831, Sec. 6, rerun by "
-	           "`maglev study yau2009` with the model of docs/model.md. \"Published controller\" "
-	           "is the paper's flux-only PI law with Table 3's gains and the physical gap sign; "
-	           "\"flux-gap\" adds the gap loop of docs/model.md sec. 5.3 with its auto gains. "
-	           "Vehicles: `%s`, `%s`; rail irregularity as in those scenes.\n\n",
-	        veh_scene[0], veh_scene[1]);
-	bool ok = sec61(&st, r) && sec62(&st, r) && speed_csv(&st, FLAT, "sec63_speed.csv") &&
-	          speed_csv(&st, SETTLED, "sec64_settlement.csv");
+	if (ok)
+		st.threads = mg_pool_run(st.jobs, NULL, n, jobs, isatty(STDERR_FILENO), &mg_interrupted);
+	ok = ok && !mg_interrupted && speed_csv(&st, FLAT, "sec63_speed.csv") &&
+	     speed_csv(&st, SETTLED, "sec64_settlement.csv");
 	if (ok) {
 		speed_section(&st, r, FLAT);
 		speed_section(&st, r, SETTLED);
 		conclusions(&st, r);
 	}
-	double t_figs = now_s();
 	double wall = now_s() - t0;
-	if (ok) {
-		fflush(r);
-		figures(&st, r);
+	if (mg_interrupted || !ok) { /* nothing written: whatever failed said why */
+		fprintf(stderr, "maglev study: %s: nothing written to %s\n",
+		        mg_interrupted ? "interrupted" : "failed", dir);
+		code = mg_interrupted ? MG_EXIT_INTERRUPTED : MG_EXIT_IO;
+		goto out;
+	}
+	/* the figures are drawn from the CSV files, under their names */
+	double t_figs = now_s();
+	if (!close_files(&st, true) || !figures(&st, r)) {
+		fprintf(stderr, "maglev study: %s: %s/report.md not written (the files written before "
+		                "are whole)\n",
+		        mg_interrupted ? "interrupted" : "failed", dir);
+		code = mg_interrupted ? MG_EXIT_INTERRUPTED : MG_EXIT_IO;
+		created = false; /* not empty */
+		goto out;
 	}
 	double figs = now_s() - t_figs;
 	fprintf(r, "---\n%d runs of 12 spans plus the tuning and TR06 runs in %.2f s on %d threads; "
 	           "figures in %.2f s.\n",
 	        n, wall, st.threads, figs);
-	if (!close_out(&rep) || !ok)
-		code = MG_EXIT_IO;
-	else
-		printf("maglev study: wrote %s/report.md and its CSV files (%d runs, %.2f s)\n", dir, n,
-		       wall);
+	if (!mg_out_close(&rep, true, err, sizeof err)) {
+		fprintf(stderr, "maglev study: %s\n", err);
+		created = false;
+		goto out;
+	}
+	printf("maglev study: wrote %s/report.md and its CSV files (%d runs, %.2f s)\n", dir, n,
+	       wall);
+	code = MG_EXIT_OK;
+out:
+	close_files(&st, false);
+	mg_out_close(&rep, false, NULL, 0);
+	if (created && code != MG_EXIT_OK)
+		rmdir(dir); /* ours, and empty */
 	free(st.jobs);
 	return code;
 }

@@ -327,6 +327,14 @@ int mg_cmd_sweep(int argc, char **argv)
 		code = MG_EXIT_USAGE;
 		goto out;
 	}
+	if (csv_path && mg_file_same(csv_path, args.path)) {
+		fprintf(stderr, "maglev sweep: --csv %s: that is the scene being read; choose another "
+		                "file\n",
+		        csv_path);
+		code = MG_EXIT_USAGE;
+		goto out;
+	}
+	mg_catch_interrupts(); /* before the file exists, so that Ctrl-C never leaves it behind */
 	if (csv_path) {
 		if (!mg_out_open(&out, csv_path, err, sizeof err)) {
 			fprintf(stderr, "maglev sweep: %s\n", err);
@@ -336,7 +344,6 @@ int mg_cmd_sweep(int argc, char **argv)
 		f = out.f;
 	}
 
-	mg_catch_interrupts();
 	double t0 = now_s();
 	int threads = mg_pool_run(runs, todo, n_todo, jobs, !quiet && isatty(STDERR_FILENO),
 	                          &mg_interrupted);
@@ -373,9 +380,8 @@ int mg_cmd_sweep(int argc, char **argv)
 	}
 	if (csv_path && !mg_out_close(&out, true, err, sizeof err)) {
 		fprintf(stderr, "maglev sweep: %s\n", err);
-		code = MG_EXIT_IO;
-	}
-	if (mg_interrupted) {
+		code = MG_EXIT_IO; /* over an interruption too: nothing was kept */
+	} else if (mg_interrupted) {
 		fflush(f);
 		fprintf(stderr, "maglev sweep: interrupted: %d of %d runs finished and written%s%s\n",
 		        written, n_todo, csv_path ? " to " : "", csv_path ? csv_path : "");

@@ -48,6 +48,7 @@ static bool write_gains(const char *path, const char *const keys[], const char *
 	}
 	char err[512];
 	struct mg_out out;
+	mg_catch_interrupts(); /* a Ctrl-C now lets the file be finished, never half replaced */
 	if (!mg_out_open(&out, path, err, sizeof err)) {
 		fprintf(stderr, "maglev tune: %s\n", err);
 		fclose(in);
@@ -131,6 +132,21 @@ int mg_cmd_tune(int argc, char **argv)
 	int rc = mg_load_scene(&args, &s);
 	if (rc)
 		return rc;
+	if (write && args.installed) { /* before the runs, not after */
+		fprintf(stderr, "maglev tune: %s is an installed scene: tune a copy of it (cp %s "
+		                "my.scene)\n",
+		        args.path, args.path);
+		return MG_EXIT_USAGE;
+	}
+	if (write) { /* an unwritable scene fails before the tuning runs, not after */
+		char err[512];
+		struct mg_out probe;
+		if (!mg_out_open(&probe, args.path, err, sizeof err)) {
+			fprintf(stderr, "maglev tune: %s\n", err);
+			return MG_EXIT_IO;
+		}
+		mg_out_close(&probe, false, NULL, 0);
+	}
 	bool pi = s.controller.law == MG_LAW_FLUX_PI;
 	printf("Ziegler-Nichols ultimate gain for %s: raise %s until the loop first oscillates "
 	       "steadily\n",

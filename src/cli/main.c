@@ -1,5 +1,6 @@
 /* maglev: the command line face over the solver core. */
 #include "cli.h"
+#include "help.h"
 #include "output.h"
 #include "scene_io.h"
 #if MG_HAVE_RENDER
@@ -9,55 +10,24 @@
 #include "tui.h"
 #endif
 
+#include <dirent.h>
+#include <errno.h>
 #include <locale.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #ifndef MG_VERSION
 #define MG_VERSION "unknown"
 #endif
-
-void mg_usage(FILE *f)
-{
-	fputs("usage: maglev COMMAND [ARGS]\n"
-	      "\n"
-	      "  run SCENE [--set section.key=value ...] [--csv FILE] [--json FILE] [--every N] [--quiet]\n"
-	      "        run a scene: print the peak responses, write time histories (CSV)\n"
-	      "        and the summary (JSON)\n"
-	      "  check SCENE [--set ...] [--write FILE]\n"
-	      "        read and validate a scene; --write saves it complete, with every key\n"
-	      "  sweep SCENE [--set ...] --speed 100:700:10 | --over section.key=FROM:TO:STEP[UNIT]\n"
-	      "        [--over ...] [--jobs N] [--shard K/N] [--csv FILE]\n"
-	      "        peak responses and ride comfort over a range, one CSV row per run\n"
-	      "  merge OUT.csv SHARD.csv ...\n"
-	      "        join the shards of a sweep into the file one machine writes\n"
-	      "  poles SCENE [--set ...]\n"
-	      "        closed-loop poles about hovering rest on a rigid guideway\n"
-	      "  tune SCENE [--set ...] [--method poles|sim|both] [--write]\n"
-	      "        Ziegler-Nichols ultimate gain from the poles and by simulation\n"
-	      "  study yau2009 --out DIR [--jobs N]\n"
-	      "        rerun the paper's Sec. 6: CSV of every curve and report.md\n"
-#if MG_HAVE_RENDER
-	      "  render SCENE --out DIR [--set ...] [--fps 30] [--size 1280x720] [--view side|follow|span]\n"
-	      "        [--exaggerate 50] [--slowmo 1] [--frames A:B] [--backend osmesa|egl]\n"
-	      "        the run as PNG frames at fixed steps of simulated time, for a video\n"
-	      "  plot CSV [--out FILE.png] [--y COL,COL...] [--x COL] [--title T] [--size WxH | --dpi N]\n"
-	      "        [--signed] [--backend osmesa|egl]\n"
-	      "        a figure from the CSV of run (time histories) or sweep (peaks against speed)\n"
+#ifndef MG_DATADIR
+#define MG_DATADIR "" /* no installed scenes: only $MAGLEV_DATA */
 #endif
-	      "  tui [SCENE] [--set ...] [--script FILE --dump FILE]\n"
-	      "        the terminal explorer (also `maglev` alone, in a terminal)\n"
-	      "  params\n"
-	      "        every scene key with its unit, default, range and meaning\n"
-	      "  version\n"
-	      "\n"
-	      "Values take units: '15 mm', '400 km/h', '2.5e7 kN*m^2'; a bare number is SI.\n"
-	      "Exit status: 0 run completed, 1 output or internal failure, 2 usage or input\n"
-	      "error, 3 a magnet touched the rail, 4 the solver diverged, 130 a sweep\n"
-	      "interrupted (its finished rows are written).\n",
-	      f);
-}
+#ifndef MG_SOURCE_ROOT
+#define MG_SOURCE_ROOT "" /* the source tree, for a binary run from its build folder */
+#endif
 
 int mg_take_set(struct mg_scene_args *args, int argc, char **argv, int *i)
 {
@@ -81,8 +51,72 @@ int mg_take_set(struct mg_scene_args *args, int argc, char **argv, int *i)
 	return 1;
 }
 
-int mg_load_scene(const struct mg_scene_args *args, struct mg_scene *scene)
+/* The folders a bare scene name is looked for in, in order; returns how many. */
+static int scene_dirs(char dirs[3][4096])
 {
+	int n = 0;
+	const char *data = getenv("MAGLEV_DATA");
+	if (data && *data)
+		snprintf(dirs[n++], sizeof dirs[0], "%s/scenes", data);
+	if (*MG_DATADIR)
+		snprintf(dirs[n++], sizeof dirs[0], "%s/scenes", MG_DATADIR);
+	/* uninstalled, run from its build folder: the source tree's scenes */
+	char exe[4096];
+	ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	if (*MG_SOURCE_ROOT && len > 0) {
+		exe[len] = '\0';
+		char *slash = strrchr(exe, '/');
+		if (slash && (size_t)(slash - exe) + sizeof "/build.ninja" <= sizeof exe) {
+			strcpy(slash, "/build.ninja");
+			if (access(exe, F_OK) == 0)
+				snprintf(dirs[n++], sizeof dirs[0], "%s/scenes", MG_SOURCE_ROOT);
+		}
+	}
+	return n;
+}
+
+static bool is_file(const char *path)
+{
+	struct stat st;
+	return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/*
+ * NAME (no '/', no file here) in the scene folders, as given, then with
+ * ".scene" added: the first that is a file goes to found.  Else false, with
+ * every file tried listed in tried.
+ */
+static bool find_scene(const char *name, char *found, size_t found_len, char *tried,
+                       size_t tried_len)
+{
+	char dirs[3][4096];
+	int n = scene_dirs(dirs);
+	bool has_ext = strlen(name) > 6 && strcmp(name + strlen(name) - 6, ".scene") == 0;
+	size_t used = 0;
+	tried[0] = '\0';
+	for (int d = 0; d < n; d++)
+		for (int ext = 0; ext < (has_ext ? 1 : 2); ext++) {
+			int w = snprintf(found, found_len, "%s/%s%s", dirs[d], name,
+			                 ext ? ".scene" : "");
+			if (w > 0 && (size_t)w < found_len && is_file(found))
+				return true;
+			if (used < tried_len)
+				used += (size_t)snprintf(tried + used, tried_len - used, "%s%s",
+				                         used ? ", " : "", found);
+		}
+	found[0] = '\0';
+	return false;
+}
+
+int mg_load_scene(struct mg_scene_args *args, struct mg_scene *scene)
+{
+	char tried[2048] = "";
+	const char *asked = args->path;
+	if (asked && !strchr(asked, '/') && access(asked, F_OK) != 0 && errno == ENOENT &&
+	    find_scene(asked, args->found, sizeof args->found, tried, sizeof tried)) {
+		args->path = args->found;
+		args->installed = true;
+	}
 	struct mg_diags diags;
 	mg_diags_init(&diags);
 	*scene = mg_scene_default();
@@ -91,7 +125,81 @@ int mg_load_scene(const struct mg_scene_args *args, struct mg_scene *scene)
 		fprintf(stderr, "%s\n", diags.text[i]);
 	if (diags.dropped)
 		fprintf(stderr, "... and %d more errors\n", diags.dropped);
+	if (errors && !args->installed && tried[0])
+		fprintf(stderr,
+		        "maglev: no scene '%s' in the current folder, nor %s (maglev scenes lists "
+		        "the installed ones)\n",
+		        asked, tried);
 	return errors ? MG_EXIT_USAGE : MG_EXIT_OK;
+}
+
+static int by_name(const struct dirent **a, const struct dirent **b)
+{
+	return strcmp((*a)->d_name, (*b)->d_name);
+}
+
+static int is_scene_entry(const struct dirent *e)
+{
+	size_t n = strlen(e->d_name);
+	return n > 6 && strcmp(e->d_name + n - 6, ".scene") == 0;
+}
+
+/* The first line of the scene's leading comment, without its ';' or '#'; "" if none. */
+static void scene_title(const char *path, char *title, size_t len)
+{
+	title[0] = '\0';
+	FILE *f = fopen(path, "r");
+	if (!f)
+		return;
+	char line[256];
+	while (fgets(line, sizeof line, f)) {
+		const char *p = line + strspn(line, " \t");
+		if (*p == '\n' || *p == '\r')
+			continue; /* blank lines before the comment */
+		if (*p == ';' || *p == '#') {
+			p += strspn(p, ";# \t");
+			snprintf(title, len, "%.*s", (int)strcspn(p, "\r\n"), p);
+		}
+		break;
+	}
+	fclose(f);
+}
+
+int mg_cmd_scenes(int argc, char **argv)
+{
+	(void)argv;
+	if (argc > 1) {
+		fprintf(stderr, "usage: maglev scenes\n");
+		return MG_EXIT_USAGE;
+	}
+	char dirs[3][4096];
+	int n_dirs = scene_dirs(dirs), listed = 0;
+	for (int d = 0; d < n_dirs; d++) {
+		struct dirent **names;
+		int n = scandir(dirs[d], &names, is_scene_entry, by_name);
+		if (n < 0)
+			continue;
+		printf("%s%s:\n", listed ? "\n" : "", dirs[d]);
+		for (int i = 0; i < n; i++) {
+			char path[8192], title[256] = "";
+			int w = snprintf(path, sizeof path, "%s/%s", dirs[d], names[i]->d_name);
+			if (w > 0 && (size_t)w < sizeof path)
+				scene_title(path, title, sizeof title);
+			int len = (int)strlen(names[i]->d_name) - 6;
+			printf("  %-*.*s %s\n", len > 16 ? len : 16, len, names[i]->d_name, title);
+			free(names[i]);
+		}
+		free(names);
+		listed++;
+	}
+	if (!listed) {
+		fprintf(stderr, "maglev scenes: no installed scenes (looked in");
+		for (int d = 0; d < n_dirs; d++)
+			fprintf(stderr, " %s", dirs[d]);
+		fprintf(stderr, "%s; MAGLEV_DATA=DIR looks in DIR/scenes first)\n",
+		        n_dirs ? "" : " nothing");
+	}
+	return MG_EXIT_OK;
 }
 
 int mg_cmd_params(int argc, char **argv)
@@ -157,9 +265,17 @@ int main(int argc, char **argv)
 		return MG_EXIT_USAGE;
 	}
 	const char *cmd = argv[1];
+	if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0)
+		cmd = "help";
+	if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0)
+		cmd = "version";
+	/* COMMAND --help anywhere: that command's help, not a run */
 	for (int i = 2; i < argc; i++)
 		if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-			mg_usage(stdout);
+			const struct mg_help *h = mg_help_find(cmd);
+			if (!h)
+				break; /* unknown command: said below */
+			mg_help_print(stdout, h);
 			return MG_EXIT_OK;
 		}
 	if (strcmp(cmd, "run") == 0)
@@ -199,14 +315,18 @@ int main(int argc, char **argv)
 	}
 	if (strcmp(cmd, "params") == 0)
 		return mg_cmd_params(argc - 1, argv + 1);
-	if (strcmp(cmd, "version") == 0 || strcmp(cmd, "--version") == 0) {
+	if (strcmp(cmd, "scenes") == 0)
+		return mg_cmd_scenes(argc - 1, argv + 1);
+	if (strcmp(cmd, "version") == 0) {
+		if (argc > 2) {
+			fprintf(stderr, "usage: maglev version\n");
+			return MG_EXIT_USAGE;
+		}
 		printf("maglev %s\n", MG_VERSION);
 		return MG_EXIT_OK;
 	}
-	if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
-		mg_usage(stdout);
-		return MG_EXIT_OK;
-	}
+	if (strcmp(cmd, "help") == 0)
+		return mg_cmd_help(argc - 1, argv + 1);
 	fprintf(stderr, "maglev: unknown command '%s'\n\n", cmd);
 	mg_usage(stderr);
 	return MG_EXIT_USAGE;

@@ -1,30 +1,32 @@
-/* Files written whole or not at all: a temporary name in the target's folder, then rename(). */
+/* The command line's outputs (mg_out, over atomic_file.h), interrupts and exit codes. */
 #ifndef MG_OUTPUT_H
 #define MG_OUTPUT_H
 
 #include <stdbool.h>
 #include <stdio.h>
 
+#include "atomic_file.h"
 #include "mg.h"
 
 #include <signal.h>
 
+/* An output file written whole or not at all: struct mg_file under the name the commands use. */
 struct mg_out {
-	FILE *f;
-	char path[4096]; /* the final name (a symlink's target) */
-	char tmp[4096];
-	bool direct;     /* a device or pipe, written in place */
+	FILE *f; /* write here (file.f) */
+	struct mg_file file;
 };
 
 /**
- * Opens a temporary file beside path (beside its target if path is a
- * symlink); a device or pipe (/dev/stdout) is written in place instead.
- * On failure returns false with a message in err.
+ * mg_file_open(): a temporary file beside path (beside its target if path
+ * is a symlink); a device, pipe or /dev/stdout is written in place
+ * instead.  On failure returns false with "PATH: cannot write: REASON" in err.
  */
 bool mg_out_open(struct mg_out *o, const char *path, char *err, size_t errlen);
 /**
- * Flushes and renames the temporary file to its final name (commit) or
- * removes it (!commit).  Returns false with a message if any write failed.
+ * Commits (mg_file_commit: renames the file to its final name) or, if
+ * !commit, aborts (removes it; err untouched, returns true).  Returns false
+ * with "PATH: write failed: REASON ..." if any write failed: nothing is
+ * then left behind.
  */
 bool mg_out_close(struct mg_out *o, bool commit, char *err, size_t errlen);
 

@@ -133,8 +133,9 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 /*
  * M-12: the cost model.  Memory counts the tables that grow with the input;
  * everything else is a few kB.  Time per step was fitted to runs on the
- * reference machine (sec. 12) over K = 8..64, n = 0..200, N = 12..200:
- * t_step = 1 us + 1.5 ns N n + 57 ns K^2 + 0.3 ns K^2 n, within 15 %.
+ * reference machine (sec. 12) over K = 2..64, n = 0..200, N = 12..200:
+ * t_step = 0.8 us + 0.8 ns N n + 10 ns K n + 0.17 ns K^2 n + 0.3 ns (K+4)^3,
+ * within 22 % (10 % for 7 of the 9 fitted cases).
  */
 struct mg_cost mg_scene_cost(const struct mg_scene *s)
 {
@@ -164,7 +165,9 @@ struct mg_cost mg_scene_cost(const struct mg_scene *s)
 	double tables = 8.0 * (8.0 * N * fmax(nm, 1.0) + 26.0 * nm + 5.0 * K * nm + 2.0 * K * K);
 	c.bytes = c.rail_bytes + c.record_bytes + tables;
 
-	c.step_seconds = c.steps * (1e-6 + 1.5e-9 * N * nm + 57e-9 * K * K + 0.3e-9 * K * K * nm);
+	double unknowns = K + 4.0; /* the Jacobian inverted every few steps */
+	c.step_seconds = c.steps * (0.8e-6 + 0.8e-9 * N * nm + 10e-9 * K * nm + 0.17e-9 * K * K * nm +
+	                            0.3e-9 * unknowns * unknowns * unknowns);
 	c.seconds = c.rail_seconds + c.step_seconds + c.comfort_seconds;
 	return c;
 }

@@ -1,15 +1,14 @@
 /* PNG encoding in worker threads over a ring of frame slots (png_ring.h). */
 #include "png_ring.h"
+/* the one way files are written (src/scene, linked by every program with the renderer) */
+#include "atomic_file.h"
 
-#include <errno.h>
 #include <png.h>
 #include <pthread.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <zlib.h>
 
 #define PATH_LEN 4096
@@ -39,14 +38,14 @@ struct mg_png_ring {
 
 struct png_out {
 	FILE *f;
-	int saved_errno;
+	volatile bool write_failed; /* set before png_error longjmps back */
 };
 
 static void on_write(png_structp png, png_bytep data, size_t n)
 {
 	struct png_out *o = png_get_io_ptr(png);
 	if (fwrite(data, 1, n, o->f) != n) {
-		o->saved_errno = errno;
+		o->write_failed = true; /* the file keeps the errno: mg_file_commit reports it */
 		png_error(png, "write failed");
 	}
 }
@@ -71,36 +70,19 @@ static void on_warning(png_structp png, png_const_charp msg)
 bool mg_png_write(const char *path, const unsigned char *rgb, int width, int height, bool flip,
                   char *err, size_t errlen)
 {
-	char tmp[PATH_LEN + 16];
-	if (snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", path) >= (int)sizeof tmp) {
-		snprintf(err, errlen, "%s: path too long", path);
+	struct mg_file file;
+	if (!mg_file_open(&file, path, err, errlen))
 		return false;
-	}
-	int fd = mkstemp(tmp);
-	if (fd < 0) {
-		snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-		return false;
-	}
-	mode_t mask = umask(0); /* mkstemp makes 0600; give the file the usual mode */
-	umask(mask);
-	(void)fchmod(fd, 0666 & ~mask);
-	struct png_out out = {fdopen(fd, "wb"), 0};
+	struct png_out out = {file.f, false};
 	png_structp png = NULL;
 	png_infop info = NULL;
 	png_bytep *volatile rows = NULL;
 	volatile bool ok = false;
-	if (!out.f) {
-		out.saved_errno = errno;
-		close(fd);
-		goto done;
-	}
 	png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, on_error, on_warning);
 	info = png ? png_create_info_struct(png) : NULL;
 	rows = malloc((size_t)height * sizeof *rows);
-	if (!png || !info || !rows) {
-		out.saved_errno = ENOMEM;
+	if (!png || !info || !rows)
 		goto done;
-	}
 	if (setjmp(png_jmpbuf(png)))
 		goto done;
 	png_set_write_fn(png, &out, on_write, on_flush);
@@ -121,22 +103,11 @@ done:
 	if (png)
 		png_destroy_write_struct(&png, info ? &info : NULL);
 	free(rows);
-	if (out.f) {
-		if (fclose(out.f) != 0 && ok) {
-			ok = false;
-			out.saved_errno = errno;
-		}
-		if (ok && rename(tmp, path) != 0) {
-			ok = false;
-			out.saved_errno = errno;
-		}
-	}
-	if (!ok) {
-		unlink(tmp);
-		snprintf(err, errlen, "%s: write failed: %s (nothing written)", path,
-		         strerror(out.saved_errno ? out.saved_errno : EIO));
-	}
-	return ok;
+	if (ok || out.write_failed) /* a failed write fails the commit, which says why */
+		return mg_file_commit(&file, err, errlen);
+	mg_file_abort(&file);
+	snprintf(err, errlen, "%s: cannot encode the PNG: out of memory (nothing written)", path);
+	return false;
 }
 
 static void *worker(void *arg)

@@ -37,8 +37,10 @@ void mg_png_ring_release(struct mg_png_ring *r);
 int mg_png_ring_finish(struct mg_png_ring *r, bool *ok, char *err, size_t errlen);
 
 /**
- * Writes one PNG (RGB, rows bottom-up when flip) through a temporary file
- * and rename.  Returns false with a message (nothing is left behind).
+ * Writes one PNG (RGB, rows bottom-up when flip) through mg_file_open()
+ * (src/scene/atomic_file.h: a temporary file and rename; a symlink written
+ * through, a device in place).  Thread-safe.  Returns false with
+ * "PATH: REASON" in err, nothing left behind.
  */
 bool mg_png_write(const char *path, const unsigned char *rgb, int width, int height, bool flip,
                   char *err, size_t errlen);

@@ -11,12 +11,12 @@
  */
 #include "scene_io.h"
 
+#include "atomic_file.h"
 #include "units.h"
 
 #include <assert.h>
 #include <ctype.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <ini.h>
 #include <inttypes.h>
 #include <limits.h>
@@ -25,7 +25,6 @@
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* The number of parameters, at compile time, from the same table. */
 enum {
@@ -49,6 +48,30 @@ void mg_diags_init(struct mg_diags *d)
 	d->dropped = 0;
 }
 
+/* Bytes of a UTF-8 sequence that starts with lead byte c (0: not a lead byte). */
+static int utf8_length(unsigned char c)
+{
+	return c < 0x80 ? 1 : c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3
+	                                               : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+}
+
+/* A message quotes what was read: control bytes and broken UTF-8 (binary
+ * input, a latin-1 file) become '?', so the terminal shows text only. */
+static void printable(char *text)
+{
+	unsigned char *p = (unsigned char *)text;
+	while (*p) {
+		int n = utf8_length(*p), ok = n > 0;
+		for (int i = 1; ok && i < n; i++)
+			ok = (p[i] & 0xc0) == 0x80;
+		if (!ok || (n == 1 && (*p < 0x20 || *p == 0x7f))) {
+			*p++ = '?';
+			continue;
+		}
+		p += n;
+	}
+}
+
 static void diag(struct mg_diags *d, const char *fmt, ...)
 {
 	if (!d)
@@ -59,8 +82,9 @@ static void diag(struct mg_diags *d, const char *fmt, ...)
 	}
 	va_list ap;
 	va_start(ap, fmt);
-	vsnprintf(d->text[d->n++], MG_DIAG_LEN, fmt, ap);
+	vsnprintf(d->text[d->n], MG_DIAG_LEN, fmt, ap);
 	va_end(ap);
+	printable(d->text[d->n++]);
 }
 
 static void *field_of(struct mg_scene *s, const struct mg_param *p)
@@ -494,6 +518,7 @@ struct reader {
 	FILE *file;       /* the source: a file... */
 	const char *text; /* ...or a string */
 	int read_errno;
+	long bytes;       /* read so far; past MG_SCENE_MAX_BYTES reading stops */
 
 	int lineno;          /* of the line read_line returned last */
 	enum line_kind kind; /* of that line */
@@ -528,6 +553,11 @@ static void line_error(struct reader *r, const char *fmt, ...)
 
 static int next_char(struct reader *r)
 {
+	/* /dev/zero or a runaway pipe: no scene is this long */
+	if (++r->bytes > MG_SCENE_MAX_BYTES) {
+		r->read_errno = EFBIG;
+		return EOF;
+	}
 	if (r->file) {
 		int c = getc(r->file);
 		if (c == EOF && ferror(r->file) && !r->read_errno)
@@ -825,6 +855,11 @@ static int parse_source(struct reader *r)
 	assert(mg_param_count == MG_N_PARAMS);
 	int rc = ini_parse_stream(read_line, r, on_pair, r);
 	finish_list(r);
+	if (r->read_errno == EFBIG) {
+		diag(r->diags, "%s: longer than %d bytes: not a scene file", r->path,
+		     MG_SCENE_MAX_BYTES);
+		return r->errors + 1;
+	}
 	if (r->read_errno) {
 		diag(r->diags, "%s: cannot read: %s", r->path, strerror(r->read_errno));
 		return r->errors + 1;
@@ -1062,58 +1097,11 @@ int mg_scene_write_stream(FILE *f, const struct mg_scene *scene)
 
 int mg_scene_write(const char *path, const struct mg_scene *scene, char *err, size_t errlen)
 {
-	int rc = -1, fd = -1;
-	bool created = false;
-	FILE *f = NULL;
-	size_t tmp_len = strlen(path) + 40;
-	char *tmp = malloc(tmp_len);
-	if (!tmp) {
-		mg_say(err, errlen, "%s: out of memory", path);
-		goto cleanup;
-	}
-	/* Same directory, so rename() is atomic; O_EXCL, so never someone else's file. */
-	for (int attempt = 0; attempt < 100; attempt++) {
-		snprintf(tmp, tmp_len, "%s.tmp-%ld-%d", path, (long)getpid(), attempt);
-		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-		if (fd >= 0 || errno != EEXIST)
-			break;
-	}
-	if (fd < 0) {
-		mg_say(err, errlen, "%s: cannot create a temporary file: %s", path, strerror(errno));
-		goto cleanup;
-	}
-	created = true;
-	f = fdopen(fd, "w");
-	if (!f) {
-		mg_say(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-		goto cleanup;
-	}
-	fd = -1; /* f owns it */
-	if (mg_scene_write_stream(f, scene) != 0 || fsync(fileno(f)) != 0) {
-		mg_say(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-		goto cleanup;
-	}
-	int closed = fclose(f);
-	f = NULL;
-	if (closed != 0) {
-		mg_say(err, errlen, "%s: cannot write: %s", path, strerror(errno));
-		goto cleanup;
-	}
-	if (rename(tmp, path) != 0) {
-		mg_say(err, errlen, "%s: cannot replace: %s", path, strerror(errno));
-		goto cleanup;
-	}
-	created = false;
-	rc = 0;
-cleanup:
-	if (f)
-		fclose(f);
-	if (fd >= 0)
-		close(fd);
-	if (created)
-		unlink(tmp);
-	free(tmp);
-	return rc;
+	struct mg_file out;
+	if (!mg_file_open(&out, path, err, errlen))
+		return -1;
+	mg_scene_write_stream(out.f, scene); /* a failed write fails the commit, with its errno */
+	return mg_file_commit(&out, err, errlen) ? 0 : -1;
 }
 
 /* ---- the table as text ---- */

@@ -29,6 +29,8 @@
 
 /* Longest line libinih reads whole (its 200-byte buffer, less newline and NUL). */
 #define MG_SCENE_MAX_LINE 198
+/* Longest scene read (a full scene file is about 6 kB): reading /dev/zero stops. */
+#define MG_SCENE_MAX_BYTES (1 << 20)
 
 enum { MG_DIAGS_MAX = 64, MG_DIAG_LEN = 256 };
 
@@ -97,10 +99,11 @@ void mg_param_get_text(const struct mg_scene *scene, const struct mg_param *p, c
 
 /**
  * Writes *scene to PATH: every key, by section, each after a comment with
- * its help and SI unit.  The text goes to a new file in the same directory
- * which is then renamed over PATH, so PATH is never half written; on
- * failure that file is removed.  mg_scene_read() of the result gives back
- * *scene exactly.  Returns 0, or -1 with a message in err.
+ * its help and SI unit, through mg_file_open() (atomic_file.h): PATH is
+ * never half written, a symlink is written through to its target, a device
+ * is written in place; on failure nothing is left behind.  PATH may be the
+ * scene just read.  mg_scene_read() of the result gives back *scene
+ * exactly.  Returns 0, or -1 with "PATH: REASON" in err.
  */
 int mg_scene_write(const char *path, const struct mg_scene *scene, char *err, size_t errlen);
 

@@ -5,7 +5,8 @@
  * "section.key=value" override per line, as `--set` would pass them.  The
  * target asserts what must hold for every input, not just "no crash":
  *
- *   - every diagnostic is terminated and says where it came from;
+ *   - every diagnostic is terminated, says where it came from, and is
+ *     printable text (no control bytes, no broken UTF-8 from the input);
  *   - every parameter ends inside its declared range (a bad value is never
  *     taken), every list inside its capacity;
  *   - a scene that passes mg_scene_check() derives finite, positive figures
@@ -92,11 +93,29 @@ static void check_ranges(const struct mg_scene *s)
 	}
 }
 
+/* No control bytes, and every byte above 0x7f in a well-formed UTF-8 sequence. */
+static bool printable_utf8(const char *text)
+{
+	const unsigned char *p = (const unsigned char *)text;
+	while (*p) {
+		int n = *p < 0x80 ? 1 : (*p & 0xe0) == 0xc0 ? 2 : (*p & 0xf0) == 0xe0 ? 3
+		                                          : (*p & 0xf8) == 0xf0 ? 4 : 0;
+		if (n == 0 || (n == 1 && (*p < 0x20 || *p == 0x7f)))
+			return false;
+		for (int i = 1; i < n; i++)
+			if ((p[i] & 0xc0) != 0x80)
+				return false;
+		p += n;
+	}
+	return true;
+}
+
 static void check_diags(const struct mg_diags *d)
 {
 	require(d->n >= 0 && d->n <= MG_DIAGS_MAX && d->dropped >= 0);
 	for (int i = 0; i < d->n; i++) {
 		require(memchr(d->text[i], '\0', MG_DIAG_LEN) != NULL);
+		require(printable_utf8(d->text[i]));
 		require(strncmp(d->text[i], "fuzz", 4) == 0 || strncmp(d->text[i], "--set", 5) == 0);
 	}
 }

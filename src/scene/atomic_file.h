@@ -1,0 +1,67 @@
+/*
+ * Output files written whole or not at all, for every face (the command
+ * line, the explorer, the PNG encoder threads).
+ *
+ * mg_file_open() creates a new file beside the target, in the same folder
+ * so that the final rename() is atomic, and mg_file_commit() renames it over
+ * the target: a reader, or the target after a crash, a signal or a full
+ * disk, sees the old file or the new one, never half of one.
+ *
+ *   - A symlink is kept and written through: the new file replaces the
+ *     link's (final) target, even a dangling one.
+ *   - A device, FIFO or socket (/dev/null, /dev/full, a named pipe) and an
+ *     open descriptor (/dev/stdout, /dev/fd/N, /proc/self/fd/N, shared with
+ *     the caller, offset and all) are written in place, never renamed over.
+ *   - A directory is refused.
+ *   - The new file gets the mode of the file it replaces (and its owner and
+ *     group where we may give them), else 0666 less the umask.
+ *   - Every write error, the first one with its errno, including those that
+ *     appear only when the buffer is flushed or the file closed (ENOSPC,
+ *     EDQUOT, NFS), makes the commit fail and remove the new file.
+ *
+ * Thread-safe: each struct mg_file is its own; no umask() (the kernel
+ * applies the umask to O_CREAT), no shared buffer.
+ */
+#ifndef MG_ATOMIC_FILE_H
+#define MG_ATOMIC_FILE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+enum { MG_FILE_PATH_MAX = 4096 };
+
+struct mg_file_sink; /* the descriptor behind f and its first write error */
+
+/* An output being written.  Caller-owned; zero it (or let mg_file_open fill it) before use. */
+struct mg_file {
+	FILE *f;                     /* write here; NULL when not open */
+	char name[MG_FILE_PATH_MAX]; /* the path as given, for messages */
+	char path[MG_FILE_PATH_MAX]; /* the file replaced: a symlink's target */
+	char tmp[MG_FILE_PATH_MAX];  /* the new file beside it; "" when written in place */
+	bool direct;                 /* a device, FIFO or descriptor, written in place */
+	bool replacing;              /* path existed (a regular file) when opened */
+	struct mg_file_sink *sink;
+};
+
+/**
+ * Opens path for writing as described above.  Returns true with o->f open,
+ * or false with "PATH: cannot write: REASON" in err and nothing created.
+ */
+bool mg_file_open(struct mg_file *o, const char *path, char *err, size_t errlen);
+
+/**
+ * Flushes and closes o->f and renames the new file over the target.  If
+ * any write, the flush, the close or the rename failed, removes the new
+ * file instead (the target is as it was) and returns false with
+ * "PATH: write failed: REASON (...)" in err.  Either way o->f is NULL after.
+ */
+bool mg_file_commit(struct mg_file *o, char *err, size_t errlen);
+
+/** Closes o->f and removes the new file: the target is as it was.  Does nothing if not open. */
+void mg_file_abort(struct mg_file *o);
+
+/** Whether a and b both exist and are one file (symlinks followed, hard links too). */
+bool mg_file_same(const char *a, const char *b);
+
+#endif
