@@ -40,6 +40,7 @@ if tui_dep.found()
   # in a real terminal (tmux; skipped without it): resize, idle CPU, the tty given back
   test('tui_terminal', bash, args : [files('test_tui_terminal.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120, is_parallel : false)
+  test('tui_faults', bash, args : [files('test_tui_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300, is_parallel : false)
 endif
 
 bench_exe = executable('bench', 'bench.c', link_with : harness, dependencies : [scene_dep])

@@ -86,13 +86,31 @@ check "one iteration allowed: diverged, with time, place, magnet and iterations"
 check "the JSON of a diverged run is valid and says so" \
 	python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["result"]; sys.exit(r["outcome"] != "diverged")' "$tmp/run.json"
 
+# a physical failure is a result: the outputs up to that instant are whole
+csv_whole() { # every row has the header's number of fields; prints the last t
+	awk -F, '/^#/ {next} !n {n = NF; next} NF != n {bad = 1} {t = $1} END {if (bad || !n) exit 1; print t}' "$1"
+}
+timeout -s KILL "$limit" "$maglev" run scenes/yau2009-mg1.scene --csv "$tmp/c.csv" --json "$tmp/c.json" -q \
+	>"$tmp/out" 2>"$tmp/err"
+rc=$?
+check "contact (the paper's MG-1): exit 3, magnet, time, place and span said" \
+	bash -c "[ $rc -eq 3 ] && grep -Eq 'CONTACT: magnet 1 touched the rail at t = 0.38[0-9]+ s, x = 42.[0-9]+ m, span 2' '$tmp/err'"
+check "contact: the CSV is whole and ends at the contact step (t = 0.385 s)" \
+	bash -c "t=\$($(declare -f csv_whole); csv_whole '$tmp/c.csv') && awk -v t=\$t 'BEGIN {exit !(t > 0.384 && t < 0.387)}'"
+check "contact: the JSON is valid and gives magnet 1, span 2" \
+	python3 -c 'import json,sys; r=json.load(open(sys.argv[1]))["result"]; sys.exit(not (r["outcome"] == "contact" and r["magnet"] == 1 and r["span"] == 2))' "$tmp/c.json"
+timeout -s KILL "$limit" "$maglev" run "$scene" --set "vehicle.gap=1 um" --csv "$tmp/d.csv" -q >"$tmp/out" 2>"$tmp/err"
+check "diverged: the CSV is whole, with the rest state and no row of the failed step" \
+	bash -c "t=\$($(declare -f csv_whole); csv_whole '$tmp/d.csv') && awk -v t=\$t 'BEGIN {exit !(t == 0)}'"
+
 # memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it
 # (not under AddressSanitizer, whose shadow memory and quarantine are not ours)
 if [ -r /proc/self/status ] && ! ldd "$maglev" 2>/dev/null | grep -q libasan; then
 	peak_kb() { # runs the command, prints its peak resident set (VmHWM) in kB
 		"$@" >/dev/null 2>&1 &
 		local pid=$! hwm=0 now
-		(sleep "$limit"; kill -9 "$pid" 2>/dev/null) &
+		# (its output away from the test's, or meson would wait for the sleep)
+		(sleep "$limit"; kill -9 "$pid") >/dev/null 2>&1 &
 		local watchdog=$!
 		while kill -0 "$pid" 2>/dev/null; do
 			now=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null)

@@ -301,8 +301,8 @@ static void test_bad_scene(void)
 	    "bad.scene:17: run.speed: cannot be auto (got 'auto')",
 	    "bad.scene:18: run.dt: must be a decimal number (got '0x1p-10')",
 	    "bad.scene:19: unknown section [vehical], did you mean [vehicle]?",
-	    "bad.scene:22: irregularity.enabled: must be yes or no (or true/false, on/off, 1/0) "
-	    "(got 'maybe')",
+	    ("bad.scene:22: irregularity.enabled: must be yes or no (or true/false, on/off, 1/0) "
+	     "(got 'maybe')"),
 	    "bad.scene:23: irregularity.seed: must be an unsigned 64-bit integer (got '-1')",
 	    "bad.scene:24: expected 'key = value' or '[section]' (got 'this line is wrong')",
 	    "bad.scene:25: missing ']' after the section name",

@@ -271,6 +271,48 @@ check "resize: the title reaches the new right edge" "$tmp/resized.txt" \
 	hasre "$tmp/resized.txt" '^ maglev .{100,}\? help$'
 check "resize: back at 80x24" "$tmp/resize.txt" test "$(wc -l <"$tmp/resize.txt")" -eq 24
 
+# --- smaller than the layout (80x19): only a centred message, and keys other than q do nothing
+tui small scenes/default.scene --size 40x10 <<EOF
+key j j Right Enter
+dump $tmp/small_40x10.txt
+resize 80 24
+EOF
+check "40x10: the smallest size and this one" "$tmp/small_40x10.txt" \
+	bash -c "grep -Eq '^ +maglev needs at least 80x19\$' '$tmp/small_40x10.txt' && grep -Eq '^ +\(this is 40x10\)\$' '$tmp/small_40x10.txt'"
+check "40x10: centred" "$tmp/small_40x10.txt" hasre "$tmp/small_40x10.txt" '^ {12}\(this is 40x10\)$'
+check "40x10: the keys changed nothing" "$tmp/small.txt" \
+	bash -c "grep -Eq '^>spans +12 ' '$tmp/small.txt' && ! grep -Fq '[modified]' '$tmp/small.txt'"
+tui tiny scenes/default.scene --size 1x1 <<'EOF'
+wait
+EOF
+check "1x1: one cell" "$tmp/tiny.txt" test "$(cat "$tmp/tiny.txt")" = m
+
+# --- a list as long as it gets (201 supports): edited whole; a paste too long is refused in sight
+"$maglev" check scenes/default.scene --set guideway.spans=200 --set settlement.profile=list \
+	--set "settlement.supports=$(for i in $(seq 0 199); do printf '%s mm, ' "$i"; done)200 mm" \
+	--write "$tmp/long.scene" >/dev/null
+tui long_list "$tmp/long.scene" <<EOF
+key /
+type settlement.supports
+key Enter Enter End BS BS BS BS BS BS
+type 250 mm
+key Enter
+key s C-u
+type $tmp/long_saved.scene
+key Enter
+EOF
+check "201 supports: the last one edited and saved" "$tmp/long_list.txt" \
+	bash -c "awk '/^supports/,/^\$/' '$tmp/long_saved.scene' | grep -q '199 mm, 250 mm\$'"
+tui paste scenes/default.scene <<EOF
+key /
+type run.speed
+key Enter Enter
+type $(head -c 1500 /dev/zero | tr '\0' 7)
+key Enter
+EOF
+check "a paste of 1500 digits: refused with the reason in sight" "$tmp/paste.txt" \
+	hasre "$tmp/paste.txt" '^run\.speed = \(1500 characters\) refused: is out of the range of a double'
+
 # --- render: started in the background, or the build says it has none
 tui render scenes/tr06.scene --set controller.law=flux-gap <<EOF
 key R C-u

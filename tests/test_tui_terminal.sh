@@ -9,7 +9,7 @@ command -v tmux >/dev/null || { echo "skip: no tmux"; exit 77; }
 tmp=$(mktemp -d)
 sock="maglev-test-$$"
 tm() { tmux -L "$sock" "$@"; }
-trap 'tm kill-server 2>/dev/null; rm -rf "$tmp"' EXIT
+trap 'tm kill-server 2>/dev/null; rm -rf "$tmp" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
 . "$(dirname "$0")/lib.sh"
 on_fail() { tm capture-pane -p -t t 2>/dev/null | sed 's/^/    | /'; }
 screen() { tm capture-pane -p -t t; }
@@ -35,8 +35,13 @@ wait_for() {
 start() {
 	tm kill-server 2>/dev/null
 	rm -f "$tmp/before" "$tmp/after" "$tmp/rc"
-	tm new-session -d -s t -x 80 -y 24 -c "$PWD" \
-		"stty -g >'$tmp/before'; env TERM=xterm-256color LC_ALL=C.UTF-8 '$maglev'; echo \$? >'$tmp/rc'; stty -g >'$tmp/after'; echo SHELL-AGAIN; sleep 60"
+	# a server that has just been killed may still refuse the new one for a moment
+	for _ in $(seq 10); do
+		tm new-session -d -s t -x 80 -y 24 -c "$PWD" \
+			"stty -g >'$tmp/before'; env TERM=xterm-256color LC_ALL=C.UTF-8 '$maglev'; echo \$? >'$tmp/rc'; stty -g >'$tmp/after'; echo SHELL-AGAIN; sleep 60" \
+			2>/dev/null && break
+		sleep 0.2
+	done
 	wait_for "1 run  2 peaks"
 }
 restored() { # the explorer ended, its status as given, and the tty is as it was

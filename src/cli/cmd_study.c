@@ -469,8 +469,10 @@ int mg_cmd_study(int argc, char **argv)
 	for (int i = 1; i < argc; i++) {
 		if (strcmp(argv[i], "--out") == 0 && i + 1 < argc)
 			dir = argv[++i];
-		else if (strcmp(argv[i], "--jobs") == 0 && i + 1 < argc)
-			jobs = atoi(argv[++i]);
+		else if (strcmp(argv[i], "--jobs") == 0 && i + 1 < argc) {
+			if (!mg_pool_parse_jobs("study", argv[++i], &jobs))
+				return MG_EXIT_USAGE;
+		}
 		else if (argv[i][0] != '-' && !name)
 			name = argv[i];
 		else

@@ -245,14 +245,8 @@ int mg_cmd_sweep(int argc, char **argv)
 			}
 			n_axes++;
 		} else if (strcmp(a, "--jobs") == 0 && has) {
-			char *end;
-			long j = strtol(argv[++i], &end, 10);
-			if (*end || j < 1 || j > 1024) {
-				fprintf(stderr, "maglev sweep: --jobs: a whole number 1..1024 (got %s)\n",
-				        argv[i]);
+			if (!mg_pool_parse_jobs("sweep", argv[++i], &jobs))
 				return MG_EXIT_USAGE;
-			}
-			jobs = (int)j;
 		} else if (strcmp(a, "--shard") == 0 && has) {
 			char extra;
 			if (sscanf(argv[++i], "%d/%d%c", &shard_k, &shard_n, &extra) != 2 || shard_n < 1 ||

@@ -107,3 +107,15 @@ int mg_pool_run(struct mg_job *jobs, const int *order, int n, int threads, bool 
 	free(p.rail);
 	return started ? started : 1;
 }
+
+bool mg_pool_parse_jobs(const char *cmd, const char *text, int *threads)
+{
+	char *end;
+	long j = strtol(text, &end, 10);
+	if (end == text || *end || j < 1 || j > 1024) {
+		fprintf(stderr, "maglev %s: --jobs: a whole number 1..1024 (got %s)\n", cmd, text);
+		return false;
+	}
+	*threads = (int)j;
+	return true;
+}

@@ -24,4 +24,10 @@ struct mg_job {
 int mg_pool_run(struct mg_job *jobs, const int *order, int n, int threads, bool bar,
                 const volatile sig_atomic_t *stop);
 
+/**
+ * Reads --jobs N (a whole number 1..1024) into *threads.  On a bad value
+ * says so on stderr, "maglev CMD: --jobs: ...", and returns false.
+ */
+bool mg_pool_parse_jobs(const char *cmd, const char *text, int *threads);
+
 #endif

@@ -15,10 +15,12 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -157,7 +159,7 @@ static void start_run(struct tui *t)
 static bool scenes_differ(const struct mg_scene *a, const struct mg_scene *b)
 {
 	for (int i = 0; i < mg_param_count; i++) {
-		char x[2048], y[2048];
+		char x[PARAM_TEXT], y[PARAM_TEXT];
 		mg_param_get_text(a, &mg_params[i], x, sizeof x);
 		mg_param_get_text(b, &mg_params[i], y, sizeof y);
 		if (strcmp(x, y))
@@ -203,10 +205,20 @@ void tui_commit(struct tui *t, const struct mg_scene *next, const char *what)
 	scene_changed(t);
 }
 
+/* text as a message shows it: itself, or its start and its length when it would crowd the line */
+static const char *shown(const char *text, char *buf, size_t len)
+{
+	size_t n = strlen(text);
+	if (n <= 60)
+		return text;
+	snprintf(buf, len, "%.40s... (%zu characters)", text, n);
+	return buf;
+}
+
 bool tui_set_param(struct tui *t, const struct mg_param *p, const char *text)
 {
 	struct mg_scene next = t->scene;
-	char why[300], old[300], now[300];
+	char why[300], old[PARAM_TEXT], now[PARAM_TEXT], a[80], b[80];
 	mg_param_get_text(&t->scene, p, old, sizeof old);
 	bool refused = mg_param_set_text(&next, p, text, why, sizeof why) != 0;
 	if (!refused) {
@@ -217,19 +229,28 @@ bool tui_set_param(struct tui *t, const struct mg_param *p, const char *text)
 		}
 	}
 	if (refused) {
-		tui_message(t, R_ERROR, "%s = %s refused (still %s): %s", p->name, text, old, why);
+		/* a long text: the reason first, in sight (the row shows the value kept) */
+		if (strlen(text) > 24)
+			tui_message(t, R_ERROR, "%s = (%zu characters) refused: %s", p->name,
+			            strlen(text), why);
+		else
+			tui_message(t, R_ERROR, "%s = %s refused (still %s): %s", p->name, text,
+			            shown(old, a, sizeof a), why);
 		t->refused_param = p;
-		snprintf(t->refused_text, sizeof t->refused_text, "%s", text);
+		str_copy(t->refused_text, sizeof t->refused_text, text);
 		return false;
 	}
 	t->refused_param = NULL;
 	mg_param_get_text(&next, p, now, sizeof now);
 	if (strcmp(now, old) == 0) {
-		tui_message(t, R_DIM, "%s is already %s", p->name, now);
+		tui_message(t, R_DIM, "%s is already %s", p->name,
+		            *now ? shown(now, a, sizeof a) : "empty");
 		return true;
 	}
-	char what[1000];
-	snprintf(what, sizeof what, "%s = %s (was %s)", p->name, now, old);
+	char what[300];
+	snprintf(what, sizeof what, "%s = %s (was %s)", p->name,
+	         *now ? shown(now, a, sizeof a) : "empty",
+	         *old ? shown(old, b, sizeof b) : "empty");
 	tui_commit(t, &next, what);
 	tui_message(t, R_GOOD, "%s   u: undo", what);
 	return true;
@@ -981,14 +1002,68 @@ static void draw_message(struct tui *t, int y, int cols)
 	}
 }
 
+static bool too_small(void)
+{
+	int rows, cols;
+	term_size(&rows, &cols);
+	return rows < MIN_ROWS || cols < MIN_COLS;
+}
+
+/* The screen is smaller than the layout: only what it needs, centred, words wrapped to fit. */
+static void draw_too_small(int rows, int cols)
+{
+	char need[64], have[64];
+	snprintf(need, sizeof need, "maglev needs at least %dx%d", MIN_COLS, MIN_ROWS);
+	snprintf(have, sizeof have, "(this is %dx%d)", cols, rows);
+	const char *text[3] = {need, have,
+	                       quit_armed ? "q again: stop the render and quit" : "q quits"};
+	const enum term_role role[3] = {R_WARN, R_NORMAL, R_DIM};
+	char line[16][64];
+	enum term_role line_role[16];
+	int n = 0;
+	for (int k = 0; k < 3; k++) {
+		const char *w = text[k];
+		while (n < 16) {
+			while (*w == ' ')
+				w++;
+			if (!*w)
+				break;
+			/* as many whole words as fit in cols; a word longer than that is cut */
+			int len = 0;
+			for (const char *p = w;;) {
+				const char *e = p;
+				while (*e && *e != ' ')
+					e++;
+				if ((int)(e - w) > cols) {
+					if (len == 0)
+						len = cols;
+					break;
+				}
+				len = (int)(e - w);
+				if (!*e)
+					break;
+				p = e + 1;
+			}
+			snprintf(line[n], sizeof line[n], "%.*s", len, w);
+			line_role[n++] = role[k];
+			w += len;
+		}
+	}
+	int y0 = rows > n ? (rows - n) / 2 : 0;
+	for (int i = 0; i < n && y0 + i < rows; i++) {
+		int len = (int)strlen(line[i]);
+		term_put(y0 + i, (cols - len) / 2, len, line_role[i], line[i]);
+	}
+}
+
 static void draw(struct tui *t)
 {
 	int rows, cols;
 	term_size(&rows, &cols);
 	term_cursor(-1, 0);
 	term_clear();
-	if (rows < 8 || cols < 40) {
-		term_put(0, 0, cols, R_ERROR, "maglev: the terminal is too small (40x8 at least)");
+	if (too_small()) {
+		draw_too_small(rows, cols);
 		term_flush();
 		return;
 	}
@@ -1064,6 +1139,11 @@ static void handle_key(struct tui *t, int key)
 	}
 	if (key == TK_RESIZE || key == TK_NONE)
 		return;
+	if (too_small()) { /* nothing can be seen: q quits, the rest does nothing */
+		if (key == 'q')
+			act_quit(t);
+		return;
+	}
 	if (key != 'q')
 		quit_armed = false;
 	switch (t->mode) {
@@ -1151,7 +1231,7 @@ static void usage(FILE *f)
 	      "  the terminal explorer; SCENE defaults to scenes/default.scene\n"
 	      "  --script FILE  drive it by a key script (headless: no terminal needed)\n"
 	      "  --dump FILE    write the screen as text when the script ends\n"
-	      "  --size WxH     the headless screen (default 80x24)\n"
+	      "  --size WxH     the headless screen (default 80x24; below 80x19 only a message)\n"
 	      "  --timing       print latencies (edit to first plot, key to redraw) at exit\n",
 	      f);
 }
@@ -1230,15 +1310,64 @@ static void interactive(struct tui *t)
 		int key = term_wait(busy ? 33 : -1, &fd, 1);
 		double t0 = now_s();
 		handle_key(t, key);
+		/* keys that came together (a paste, a held key, a flood) are all taken before one
+		 * redraw, for up to 50 ms: a redraw per key would fall ever further behind */
+		int keys = key != TK_NONE && key != TK_RESIZE;
+		while (keys && !t->quit && now_s() - t0 < 0.050) {
+			int more = term_wait(0, NULL, 0);
+			if (more == TK_NONE)
+				break;
+			handle_key(t, more);
+			keys += more != TK_RESIZE;
+		}
 		pump(t, NULL);
 		draw(t);
-		if (key != TK_NONE && key != TK_RESIZE) {
+		if (keys) {
 			double lat = now_s() - t0;
 			t->lat_key_max = fmax(t->lat_key_max, lat);
 			t->lat_key_sum += lat;
 			t->lat_key_n++;
 		}
 	}
+}
+
+/* Where edits not saved go when the session is ended from outside: next to the scene. */
+static void autosave_path(const struct tui *t, char *buf, size_t len)
+{
+	snprintf(buf, len, "%s.autosave", *t->path ? t->path : "maglev.scene");
+}
+
+/*
+ * SIGTERM or SIGHUP (or the terminal hung up) with edits not saved: they
+ * are written to the autosave file, which maglev run and o read.  Called
+ * before term_stop(), while the signals are still ours: a second SIGHUP
+ * cannot cut it short.  Ctrl-C quits as q does and keeps nothing.
+ */
+static void autosave(struct tui *t)
+{
+	int sig = term_quit_signal();
+	if (!t->modified || (sig != SIGTERM && sig != SIGHUP))
+		return;
+	char path[1100], err[1200];
+	autosave_path(t, path, sizeof path);
+	const char *why = sig == SIGTERM ? "SIGTERM" : "hang-up";
+	if (mg_scene_write(path, &t->scene, err, sizeof err) != 0)
+		fprintf(stderr, "maglev tui: %s: the edits not saved are lost: %s\n", why, err);
+	else
+		fprintf(stderr, "maglev tui: %s: the edits not saved are in %s\n", why, path);
+}
+
+/* An autosave newer than the scene it belongs to: said once, at the start. */
+static void offer_autosave(struct tui *t)
+{
+	char path[1100];
+	autosave_path(t, path, sizeof path);
+	struct stat a, s;
+	if (stat(path, &a) != 0)
+		return;
+	if (*t->path && stat(t->path, &s) == 0 && a.st_mtime < s.st_mtime)
+		return;
+	tui_message(t, R_WARN, "%s holds edits an earlier session did not save: o opens it", path);
 }
 
 int mg_cmd_tui(int argc, char **argv)
@@ -1259,9 +1388,10 @@ int mg_cmd_tui(int argc, char **argv)
 		} else if (strcmp(a, "--dump") == 0 && i + 1 < argc) {
 			dump = argv[++i];
 		} else if (strcmp(a, "--size") == 0 && i + 1 < argc) {
-			if (sscanf(argv[++i], "%dx%d", &cols, &rows) != 2 || cols < 40 || rows < 8 ||
+			if (sscanf(argv[++i], "%dx%d", &cols, &rows) != 2 || cols < 1 || rows < 1 ||
 			    cols > 1000 || rows > 500) {
-				fprintf(stderr, "maglev tui: --size: COLSxROWS, at least 40x8 (got %s)\n",
+				fprintf(stderr,
+				        "maglev tui: --size: COLSxROWS, 1x1 to 1000x500 (got %s)\n",
 				        argv[i]);
 				return MG_EXIT_USAGE;
 			}
@@ -1281,8 +1411,10 @@ int mg_cmd_tui(int argc, char **argv)
 		args.path = "scenes/default.scene";
 	bool headless = script_path != NULL;
 	if (!headless && !(isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))) {
-		fprintf(stderr, "maglev tui: needs a terminal (or --script FILE [--dump FILE] to run "
-		                "headless)\n");
+		fprintf(stderr,
+		        "maglev tui: needs a terminal: %s is not one "
+		        "(or --script FILE [--dump FILE] to run headless)\n",
+		        isatty(STDIN_FILENO) ? "stdout" : "stdin");
 		return MG_EXIT_USAGE;
 	}
 	struct script script = {0};
@@ -1329,11 +1461,13 @@ int mg_cmd_tui(int argc, char **argv)
 	const char *nc = getenv("NO_COLOR");
 	struct term_opts to = {.headless = headless, .rows = rows, .cols = cols,
 	                       .no_color = nc && *nc};
-	if (term_start(&to, err, sizeof err) != 0) {
+	int started = term_start(&to, err, sizeof err);
+	if (started != 0) {
 		fprintf(stderr, "maglev tui: %s\n", err);
-		rc = MG_EXIT_IO;
+		rc = started == TERM_UNSUITABLE ? MG_EXIT_USAGE : MG_EXIT_IO;
 		goto stop_jobs;
 	}
+	offer_autosave(t);
 	update_stability(t);
 	t->edit_at = now_s();
 	start_run(t);
@@ -1342,6 +1476,7 @@ int mg_cmd_tui(int argc, char **argv)
 		run_script(t, &script, dump, &rc);
 	else
 		interactive(t);
+	autosave(t);
 	term_stop();
 stop_jobs:
 	runner_finish(&t->runner);

@@ -13,6 +13,14 @@
 #include <stdbool.h>
 
 enum { MAX_UNDO = 200, MAX_ROWS = 96 };
+/* Room for any parameter as text: a list of 201 support settlements is some 2.5 kB. */
+enum { PARAM_TEXT = 4096 };
+/*
+ * The smallest screen the layout fits: 80 columns for the widest fixed line
+ * (the span table with a pinned run, 78) and 19 rows for the channel menu
+ * (12 channels, its box 15 rows in the body).  Smaller: only a message.
+ */
+enum { MIN_COLS = 80, MIN_ROWS = 19 };
 #define SWEEP_DEBOUNCE 0.15 /* s */
 
 struct rect {
@@ -34,7 +42,7 @@ extern const struct view_ops *const views[VIEW_COUNT];
 
 /* One line of text being typed: a value, a file name, a range. */
 struct line_edit {
-	char buf[512];
+	char buf[PARAM_TEXT];
 	int len, cur;
 	bool fresh; /* the first typed character replaces the whole text */
 };
@@ -117,7 +125,7 @@ struct tui {
 	char msg[400];
 	enum term_role msg_role;
 	const struct mg_param *refused_param; /* Enter on it offers the refused text again */
-	char refused_text[256];
+	char refused_text[PARAM_TEXT];
 
 	bool quit;
 	bool headless;

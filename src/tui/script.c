@@ -90,7 +90,7 @@ int script_load(const char *path, struct script *s, char *err, size_t errlen)
 			c.op = SC_DUMP;
 			c.arg = strdup(rest);
 		} else if (strncmp(p, "resize", wl) == 0 && wl == 6 &&
-		           sscanf(rest, "%d %d", &c.a, &c.b) == 2 && c.a >= 20 && c.b >= 8 &&
+		           sscanf(rest, "%d %d", &c.a, &c.b) == 2 && c.a >= 1 && c.b >= 1 &&
 		           c.a <= 1000 && c.b <= 500) {
 			c.op = SC_RESIZE;
 		} else if (strncmp(p, "sleep", wl) == 0 && wl == 5 && sscanf(rest, "%d", &c.a) == 1) {

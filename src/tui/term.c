@@ -9,12 +9,15 @@
 #include <langinfo.h>
 #include <limits.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <termios.h>
 #include <unistd.h>
 #include <wchar.h>
 
@@ -27,14 +30,168 @@ static struct {
 	short pair[R_ROLES];
 } T = {.wake = {-1, -1}};
 
-static volatile sig_atomic_t quit_flag, resize_flag;
+/*
+ * What a signal handler may use to give the terminal back, set up by
+ * term_start() so that the handler calls no curses (endwin() is not
+ * async-signal-safe: it takes curses' locks and stdio buffers, and a crash
+ * inside curses would re-enter it).  The handler only write()s the saved
+ * terminfo strings, tcsetattr()s the saved termios and raise()s.
+ */
+static struct {
+	volatile sig_atomic_t armed; /* the terminal is ours: a handler must give it back */
+	int tty_fd;                  /* the terminal (a dup of stdout) */
+	int null_fd;                 /* /dev/null: put over stdout so curses writes no more */
+	int err_fd;                  /* the real stderr while fd 2 goes to cap_fd, else -1 */
+	int cap_fd;                  /* unlinked file catching stderr while the screen is ours */
+	struct termios tio;          /* the terminal's modes before curses */
+	char seq[512];               /* CAN sgr0 op cnorm rmkx rmcup (or clear) */
+	size_t seq_len;
+} R = {.tty_fd = -1, .null_fd = -1, .err_fd = -1, .cap_fd = -1};
 
-/* ---- signals: every exit path gives the terminal back ---- */
+static volatile sig_atomic_t quit_sig, resize_flag, tstp_flag;
+static atomic_flag restoring = ATOMIC_FLAG_INIT;
 
+/* ---- giving the terminal back from anywhere, signal handlers included ---- */
+
+/* Appends a terminfo string without its padding ("$<5>"), which only tputs() understands. */
+static void seq_add(const char *cap)
+{
+	if (!cap || cap == (const char *)-1)
+		return;
+	for (const char *c = cap; *c && R.seq_len + 1 < sizeof R.seq; c++) {
+		if (c[0] == '$' && c[1] == '<' && strchr(c, '>')) {
+			c = strchr(c, '>');
+			continue;
+		}
+		R.seq[R.seq_len++] = *c;
+	}
+}
+
+static void write_all(int fd, const char *buf, size_t len)
+{
+	while (len > 0) {
+		ssize_t n = write(fd, buf, len);
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n <= 0)
+			return;
+		buf += n;
+		len -= (size_t)n;
+	}
+}
+
+static void write_str(int fd, const char *s)
+{
+	write_all(fd, s, strlen(s));
+}
+
+/* Copies what stderr got while the screen was ours to the real stderr (async-signal-safe). */
+static void replay_stderr(void)
+{
+	if (R.cap_fd < 0 || R.err_fd < 0)
+		return;
+	char buf[4096];
+	if (lseek(R.cap_fd, 0, SEEK_SET) != 0)
+		return;
+	for (ssize_t n; (n = read(R.cap_fd, buf, sizeof buf)) > 0;)
+		write_all(R.err_fd, buf, (size_t)n);
+}
+
+/*
+ * The terminal as it was, with nothing but async-signal-safe calls: stdout
+ * goes to /dev/null first, so that the UI thread, if it is drawing, cannot
+ * write after us; CAN ends an escape sequence cut in the middle.  Once only.
+ */
+static bool emergency_restore(void)
+{
+	if (!R.armed || atomic_flag_test_and_set(&restoring))
+		return false;
+	int saved = errno;
+	dup2(R.null_fd, STDOUT_FILENO);
+	write_all(R.tty_fd, R.seq, R.seq_len);
+	tcsetattr(R.tty_fd, TCSANOW, &R.tio);
+	if (R.err_fd >= 0) {
+		replay_stderr();
+		dup2(R.err_fd, STDERR_FILENO);
+	}
+	R.armed = 0;
+	errno = saved;
+	return true;
+}
+
+static const struct {
+	int sig;
+	const char *name, *what;
+} fatal_sigs[] = {
+	{SIGSEGV, "SIGSEGV", "invalid memory access"},
+	{SIGBUS, "SIGBUS", "bus error"},
+	{SIGFPE, "SIGFPE", "arithmetic exception"},
+	{SIGILL, "SIGILL", "illegal instruction"},
+	{SIGABRT, "SIGABRT", "aborted"},
+	{SIGSYS, "SIGSYS", "bad system call"},
+	{SIGXCPU, "SIGXCPU", "CPU time limit"},
+	{SIGXFSZ, "SIGXFSZ", "file size limit"},
+	{SIGPIPE, "SIGPIPE", "broken pipe"},
+	{SIGALRM, "SIGALRM", "alarm"},
+	{SIGVTALRM, "SIGVTALRM", "virtual alarm"},
+	{SIGUSR1, "SIGUSR1", "user signal 1"},
+	{SIGUSR2, "SIGUSR2", "user signal 2"},
+};
+
+/* Dies of sig with its default action: the exit status says so, a core is still dumped. */
+static void die_of(int sig)
+{
+	struct sigaction sa;
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = SIG_DFL;
+	sigemptyset(&sa.sa_mask);
+	sigaction(sig, &sa, NULL);
+	sigset_t set;
+	sigemptyset(&set);
+	sigaddset(&set, sig);
+	pthread_sigmask(SIG_UNBLOCK, &set, NULL);
+	raise(sig);
+	_exit(128 + sig); /* not reached: the default of every signal here ends the process */
+}
+
+/*
+ * A crash, or a signal whose default is to end the process: the terminal
+ * back, one line on stderr, then death by the same signal.  SIGSEGV and
+ * the like, raised again with the default action, fault again at once.
+ */
+static void on_fatal(int sig)
+{
+	if (emergency_restore()) {
+		const char *name = "a signal", *what = "";
+		for (size_t i = 0; i < sizeof fatal_sigs / sizeof fatal_sigs[0]; i++)
+			if (fatal_sigs[i].sig == sig) {
+				name = fatal_sigs[i].name;
+				what = fatal_sigs[i].what;
+			}
+		int fd = R.err_fd >= 0 ? R.err_fd : STDERR_FILENO;
+		write_str(fd, "maglev tui: fatal signal ");
+		write_str(fd, name);
+		write_str(fd, " (");
+		write_str(fd, what);
+		write_str(fd, "): the terminal is restored\n");
+	}
+	die_of(sig);
+}
+
+/*
+ * Ctrl-C, SIGQUIT, SIGTERM, SIGHUP: the main loop leaves at once.  Ctrl-C or
+ * SIGQUIT again before it has: the terminal back and death by the signal,
+ * so that a stuck loop cannot keep the terminal.  SIGTERM and SIGHUP never
+ * take that way: a hang-up often comes twice (the kernel, then the shell),
+ * and the loop's way out keeps unsaved edits.
+ */
 static void on_quit(int sig)
 {
-	(void)sig;
-	quit_flag = 1;
+	if (quit_sig && (sig == SIGINT || sig == SIGQUIT)) {
+		emergency_restore();
+		die_of(sig);
+	}
+	quit_sig = sig;
 	term_wake();
 }
 
@@ -45,42 +202,55 @@ static void on_winch(int sig)
 	term_wake();
 }
 
-/* A crash: restore the terminal, then die of the same signal (htop's CRT_handleSIGSEGV). */
-static void on_fatal(int sig)
+/* Ctrl-Z: taken by the main loop (suspend()), where curses may be called. */
+static void on_tstp(int sig)
 {
-	if (T.started && !T.headless)
-		endwin();
-	signal(sig, SIG_DFL);
-	raise(sig);
+	(void)sig;
+	tstp_flag = 1;
+	term_wake();
 }
+
+enum { N_QUIT = 4, N_FATAL = sizeof fatal_sigs / sizeof fatal_sigs[0] };
+static const int quit_sigs[N_QUIT] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+/* what the signals did before ours, given back at term_stop() */
+static struct sigaction old_quit[N_QUIT], old_winch, old_tstp, old_fatal[N_FATAL];
+static bool signals_ours;
 
 static void install_signals(void)
 {
+	if (signals_ours)
+		return;
 	struct sigaction sa;
 	memset(&sa, 0, sizeof sa);
 	sigemptyset(&sa.sa_mask);
 	sa.sa_handler = on_quit;
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
-	sigaction(SIGQUIT, &sa, NULL);
+	for (int i = 0; i < N_QUIT; i++)
+		sigaction(quit_sigs[i], &sa, &old_quit[i]);
 	sa.sa_handler = on_winch;
-	sigaction(SIGWINCH, &sa, NULL);
+	sa.sa_flags = SA_RESTART;
+	sigaction(SIGWINCH, &sa, &old_winch);
+	sa.sa_handler = on_tstp; /* headless: Ctrl-Z stops a script run as any program */
+	if (!T.headless)
+		sigaction(SIGTSTP, &sa, &old_tstp);
 	sa.sa_handler = on_fatal;
-	sa.sa_flags = SA_RESETHAND;
-	sigaction(SIGSEGV, &sa, NULL);
-	sigaction(SIGBUS, &sa, NULL);
-	sigaction(SIGFPE, &sa, NULL);
-	sigaction(SIGILL, &sa, NULL);
-	sigaction(SIGABRT, &sa, NULL);
+	sa.sa_flags = 0;
+	for (int i = 0; i < N_FATAL; i++)
+		sigaction(fatal_sigs[i].sig, &sa, &old_fatal[i]);
+	signals_ours = true;
 }
 
 static void restore_signals(void)
 {
-	int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGWINCH,
-	              SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
-	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
-		signal(sigs[i], SIG_DFL);
+	if (!signals_ours)
+		return;
+	for (int i = 0; i < N_QUIT; i++)
+		sigaction(quit_sigs[i], &old_quit[i], NULL);
+	sigaction(SIGWINCH, &old_winch, NULL);
+	if (!T.headless)
+		sigaction(SIGTSTP, &old_tstp, NULL);
+	for (int i = 0; i < N_FATAL; i++)
+		sigaction(fatal_sigs[i].sig, &old_fatal[i], NULL);
+	signals_ours = false;
 }
 
 void term_wake(void)
@@ -91,6 +261,11 @@ void term_wake(void)
 		(void)n; /* full pipe: a wake-up is already pending */
 		errno = saved;
 	}
+}
+
+int term_quit_signal(void)
+{
+	return quit_sig;
 }
 
 /* ---- colours ---- */
@@ -130,21 +305,149 @@ static void setup_roles(bool color)
 
 /* ---- start and stop ---- */
 
+/*
+ * From <term.h>, which is not included: its capability macros (lines,
+ * columns, bell...) would leak into this file, and -I src/tui finds this
+ * module's term.h first.  TERMINAL is struct term there.
+ */
+struct term;
+int setupterm(const char *name, int fd, int *err);
+struct term *set_curterm(struct term *t);
+int del_curterm(struct term *t);
+
+/*
+ * Can curses drive the terminal TERM names?  Asked of the terminal
+ * database alone (setupterm(), which writes nothing, and unlike a failed
+ * newterm() leaks nothing), so that a terminal that cannot is left exactly
+ * as it was.  0, or -1 with why.
+ */
+static int check_terminal(const char *term, char *err, size_t errlen)
+{
+	if (!term || !*term) {
+		snprintf(err, errlen,
+		         "TERM is not set, so there is no telling how to drive this terminal: "
+		         "set it (e.g. TERM=xterm-256color), or use `maglev run SCENE`, which "
+		         "prints the run as text");
+		return -1;
+	}
+	int found = 0;
+	if (setupterm(term, STDOUT_FILENO, &found) != OK) {
+		if (found == 1)
+			snprintf(err, errlen,
+			         "TERM=%s is a hard-copy terminal, and the explorer draws a whole "
+			         "screen: `maglev run SCENE` prints the same run as text",
+			         term);
+		else
+			snprintf(err, errlen,
+			         "TERM=%s: not in the terminal database (terminfo%s), so there is no "
+			         "telling how to drive it: set TERM to this terminal's name (e.g. "
+			         "xterm-256color), or use `maglev run SCENE`, which prints the run as text",
+			         term, found < 0 ? ", which is not installed" : "");
+		return -1;
+	}
+	const char *cup = tigetstr("cup");
+	bool addressable = cup && cup != (const char *)-1;
+	del_curterm(set_curterm(NULL));
+	if (!addressable) {
+		snprintf(err, errlen,
+		         "TERM=%s has no cursor addressing, and the explorer draws a whole "
+		         "screen: `maglev run SCENE` prints the same run as text",
+		         term);
+		return -1;
+	}
+	return 0;
+}
+
+/*
+ * While the screen is ours, what goes to stderr (a library's warning, a
+ * sanitizer's report, an assertion) would scribble over it and then vanish
+ * with the alternate screen: it goes to an unlinked file, copied to the
+ * real stderr when the terminal is given back.
+ */
+static void capture_stderr(void)
+{
+	if (!isatty(STDERR_FILENO))
+		return;
+	const char *dir = getenv("TMPDIR");
+	char path[PATH_MAX];
+	snprintf(path, sizeof path, "%s/maglev-stderr-XXXXXX", dir && *dir ? dir : "/tmp");
+	int fd = mkstemp(path);
+	if (fd < 0)
+		return; /* then stderr stays on the terminal */
+	unlink(path);
+	fcntl(fd, F_SETFD, FD_CLOEXEC);
+	int real = fcntl(STDERR_FILENO, F_DUPFD_CLOEXEC, 3);
+	if (real < 0 || dup2(fd, STDERR_FILENO) < 0) {
+		close(fd);
+		if (real >= 0)
+			close(real);
+		return;
+	}
+	R.cap_fd = fd;
+	R.err_fd = real;
+}
+
+static void release_stderr(void)
+{
+	if (R.err_fd < 0)
+		return;
+	dup2(R.err_fd, STDERR_FILENO);
+	replay_stderr();
+	close(R.cap_fd);
+	close(R.err_fd);
+	R.cap_fd = R.err_fd = -1;
+}
+
+static void close_fd(int *fd)
+{
+	if (*fd >= 0)
+		close(*fd);
+	*fd = -1;
+}
+
+/* What the handlers write to give the terminal back, from the terminfo of the screen. */
+static void save_restore_seq(bool color)
+{
+	R.seq_len = 0;
+	R.seq[R.seq_len++] = '\030'; /* CAN: ends an escape sequence we were cut off in */
+	seq_add(tigetstr("sgr0"));
+	if (color)
+		seq_add(tigetstr("op"));
+	seq_add(tigetstr("cnorm"));
+	seq_add(tigetstr("rmkx"));
+	const char *rmcup = tigetstr("rmcup");
+	if (rmcup && rmcup != (const char *)-1)
+		seq_add(rmcup);
+	else
+		seq_add(tigetstr("clear")); /* no alternate screen: at least not ours left on it */
+}
+
+static void at_exit(void)
+{
+	term_stop(); /* exit() called while the screen is ours: give it back all the same */
+}
+
 int term_start(const struct term_opts *o, char *err, size_t errlen)
 {
+	static bool at_exit_set;
 	T.utf8 = strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
 	T.headless = o->headless;
+	quit_sig = resize_flag = tstp_flag = 0;
+	const char *term = getenv("TERM");
+	if (!T.headless && check_terminal(term, err, errlen) != 0)
+		return TERM_UNSUITABLE;
 	if (pipe(T.wake) != 0) {
 		snprintf(err, errlen, "cannot make a pipe: %s", strerror(errno));
-		return -1;
+		return TERM_FAILED;
 	}
 	for (int i = 0; i < 2; i++) {
 		fcntl(T.wake[i], F_SETFL, fcntl(T.wake[i], F_GETFL) | O_NONBLOCK);
 		fcntl(T.wake[i], F_SETFD, FD_CLOEXEC);
 	}
-	/* ours before newterm(), so that curses installs none of its own */
+	if (!at_exit_set)
+		at_exit_set = atexit(at_exit) == 0;
+	/* ours before newterm(), so that curses installs none of its own (SIGTSTP included) */
 	install_signals();
-	const char *term = getenv("TERM");
 	if (T.headless) {
 		T.out = fopen("/dev/null", "w");
 		T.in = fopen("/dev/null", "r");
@@ -156,8 +459,12 @@ int term_start(const struct term_opts *o, char *err, size_t errlen)
 	} else {
 		T.out = stdout;
 		T.in = stdin;
-		if (!term || !*term)
-			term = "xterm";
+		R.tty_fd = fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+		R.null_fd = open("/dev/null", O_WRONLY | O_CLOEXEC);
+		if (R.tty_fd < 0 || R.null_fd < 0 || tcgetattr(STDOUT_FILENO, &R.tio) != 0) {
+			snprintf(err, errlen, "cannot take over the terminal: %s", strerror(errno));
+			goto fail;
+		}
 	}
 	T.screen = newterm(term, T.out, T.in);
 	if (!T.screen) {
@@ -180,14 +487,21 @@ int term_start(const struct term_opts *o, char *err, size_t errlen)
 	if (color)
 		use_default_colors();
 	setup_roles(color);
+	if (!T.headless) {
+		save_restore_seq(color);
+		capture_stderr();
+		atomic_flag_clear(&restoring);
+		R.armed = 1;
+	}
 	return 0;
 fail:
 	term_stop();
-	return -1;
+	return TERM_FAILED;
 }
 
 void term_stop(void)
 {
+	R.armed = 0;
 	if (T.started) {
 		/* a blank screen first: a terminal that grew while we ran (tmux) otherwise shows
 		 * part of ours over the restored one */
@@ -211,12 +525,12 @@ void term_stop(void)
 			fclose(T.in);
 	}
 	T.out = T.in = NULL;
+	release_stderr();
+	close_fd(&R.tty_fd);
+	close_fd(&R.null_fd);
 	restore_signals();
 	for (int i = 0; i < 2; i++)
-		if (T.wake[i] >= 0) {
-			close(T.wake[i]);
-			T.wake[i] = -1;
-		}
+		close_fd(&T.wake[i]);
 }
 
 bool term_utf8(void)
@@ -274,14 +588,45 @@ static void drain_wake(void)
 		;
 }
 
+/*
+ * Ctrl-Z, from the main loop: the terminal back to the shell, stopped until
+ * fg, then the whole screen again at its size now.  (curses' own SIGTSTP
+ * handler would call endwin() inside the handler, maybe in the middle of a
+ * redraw.)
+ */
+static void suspend(void)
+{
+	R.armed = 0;
+	endwin();
+	fflush(stdout);
+	struct sigaction dfl, ours;
+	memset(&dfl, 0, sizeof dfl);
+	dfl.sa_handler = SIG_DFL;
+	sigemptyset(&dfl.sa_mask);
+	sigaction(SIGTSTP, &dfl, &ours);
+	raise(SIGTSTP); /* stops here; an orphaned process group does not stop, and goes on */
+	sigaction(SIGTSTP, &ours, NULL);
+	struct winsize ws;
+	if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0)
+		resizeterm(ws.ws_row, ws.ws_col);
+	clearok(curscr, TRUE); /* the next refresh restores the modes and redraws it all */
+	R.armed = 1;
+}
+
 static int pending_event(void)
 {
-	if (quit_flag)
+	if (quit_sig)
 		return TK_QUIT;
+	if (tstp_flag) {
+		tstp_flag = 0;
+		suspend();
+		return TK_RESIZE;
+	}
 	if (resize_flag) {
 		resize_flag = 0;
 		struct winsize ws;
-		if (!T.headless && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0)
+		if (!T.headless && ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 &&
+		    ws.ws_col > 0)
 			resizeterm(ws.ws_row, ws.ws_col);
 		return TK_RESIZE;
 	}
@@ -310,6 +655,10 @@ int term_wait(int timeout_ms, const int *fds, int n_fds)
 	int r = poll(p, (nfds_t)n, timeout_ms);
 	if (r > 0 && (p[0].revents & POLLIN))
 		drain_wake();
+	/* the terminal hung up and no SIGHUP came (blocked, or not sent): poll() would say so at
+	 * once for ever, so this is a quit too, not a spin */
+	if (r > 0 && !T.headless && (p[1].revents & (POLLHUP | POLLERR | POLLNVAL)))
+		quit_sig = SIGHUP;
 	return pending_event();
 }
 

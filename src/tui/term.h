@@ -10,6 +10,20 @@
  * Headless mode (key scripts and tests) draws on a virtual screen of a
  * fixed size: curses writes to /dev/null and reads nothing; keys come from
  * the script.
+ *
+ * Giving the terminal back: term_stop() on the way out; Ctrl-C, SIGQUIT,
+ * SIGTERM, SIGHUP and a hang-up of the terminal make term_wait() return
+ * TK_QUIT, so the caller leaves by that way (Ctrl-C or SIGQUIT a second
+ * time ends the process from the handler).  A crash (SIGSEGV, SIGBUS,
+ * SIGFPE, SIGILL, SIGABRT) or another signal whose default ends the
+ * process gives the terminal back from its handler with async-signal-safe
+ * calls only (terminfo strings saved at start, the saved termios), writes
+ * one line naming the signal on stderr and dies of the same signal, core
+ * dump included.  exit() while the screen is ours restores it too.  Only
+ * SIGKILL leaves it as it was (`reset` mends it).  Ctrl-Z gives it to the
+ * shell until fg (done in term_wait(), not in the handler).  While the
+ * screen is ours, a stderr that is the terminal goes to a file instead,
+ * copied to the terminal when it is given back.
  */
 #ifndef MG_TUI_TERM_H
 #define MG_TUI_TERM_H
@@ -55,7 +69,7 @@ enum {
 	TK_BTAB,
 	TK_F1,         /* TK_F1 + n - 1 for Fn */
 	TK_RESIZE = 0x1100, /* the screen has a new size */
-	TK_QUIT,            /* Ctrl-C, SIGTERM or SIGHUP: leave now */
+	TK_QUIT,            /* Ctrl-C, SIGQUIT, SIGTERM, SIGHUP or a hang-up: leave now */
 };
 #define TK_CTRL(c) ((c) & 0x1f)
 
@@ -65,7 +79,11 @@ struct term_opts {
 	bool no_color;   /* NO_COLOR is set */
 };
 
-/** Starts the screen.  Returns 0, or -1 with a message in err. */
+enum {
+	TERM_FAILED = -1,     /* no pipe, no /dev/null, newterm() failed */
+	TERM_UNSUITABLE = -2, /* TERM unset, unknown, or no cursor addressing: nothing written */
+};
+/** Starts the screen.  Returns 0, or TERM_FAILED or TERM_UNSUITABLE with a message in err. */
 int term_start(const struct term_opts *opts, char *err, size_t errlen);
 /** Restores the terminal.  Safe to call twice and before term_start. */
 void term_stop(void);
@@ -84,6 +102,8 @@ void term_resize(int rows, int cols);
 int term_wait(int timeout_ms, const int *fds, int n_fds);
 /** Wakes term_wait() from another thread (async-signal-safe). */
 void term_wake(void);
+/** The signal that made term_wait() return TK_QUIT (SIGHUP for a hang-up), or 0. */
+int term_quit_signal(void);
 
 /* ---- drawing: cells of the current screen, clipped ---- */
 

@@ -98,7 +98,7 @@ void params_draw(struct tui *t, struct rect r)
 			continue;
 		}
 		const struct mg_param *p = &mg_params[t->row_param[row]];
-		char value[300], base[300];
+		char value[PARAM_TEXT], base[PARAM_TEXT];
 		param_show(t, p, value, sizeof value);
 		bool selected = row == t->sel;
 		enum term_role role = selected ? R_SELECT : R_NORMAL;
@@ -114,7 +114,7 @@ void params_draw(struct tui *t, struct rect r)
 			le_draw(&t->edit, y, vx, vw);
 			continue;
 		}
-		char shown[300];
+		char shown[PARAM_TEXT];
 		param_show(t, p, shown, sizeof shown);
 		if ((int)strlen(shown) > vw)
 			snprintf(shown, sizeof shown, "%s", value); /* "auto", without what it stands for */
@@ -226,7 +226,7 @@ bool params_key(struct tui *t, int key)
 		if (t->refused_param == p) {
 			le_start(&t->edit, t->refused_text, false);
 		} else {
-			char text[300];
+			char text[PARAM_TEXT];
 			mg_param_get_text(&t->scene, p, text, sizeof text);
 			le_start(&t->edit, text, true);
 		}
@@ -240,7 +240,7 @@ bool params_key(struct tui *t, int key)
 		if (!p)
 			return true;
 		struct mg_scene def = mg_scene_default();
-		char text[2048];
+		char text[PARAM_TEXT];
 		mg_param_get_text(&def, p, text, sizeof text);
 		tui_set_param(t, p, text);
 		return true;
