@@ -2,6 +2,8 @@
 #   check DESCRIPTION COMMAND...   passes if COMMAND succeeds
 #   exit_code WANT COMMAND...      succeeds if COMMAND exits WANT (output in $tmp/out, $tmp/err)
 #   finish                         prints "N passed, M failed" and fails if any failed
+#   wait_for CONDITION [SECONDS]   polls CONDITION (eval'd) every 50 ms, up to SECONDS (10)
+#   $slow                          1, or 20 under valgrind: scale for waits on the program
 # A test may define on_fail (called after a failure) to show what it saw.
 pass=0
 fail=0
@@ -31,4 +33,17 @@ exit_code() {
 finish() {
 	echo "$pass passed, $fail failed"
 	[ "$fail" -eq 0 ]
+}
+
+# meson test --setup valgrind sets MAGLEV_VALGRIND: the program runs ~20x slower
+slow=${MAGLEV_VALGRIND:+20}
+slow=${slow:-1}
+
+wait_for() {
+	local tries=$(( ${2:-10} * slow * 20 ))
+	for _ in $(seq "$tries"); do
+		eval "$1" && return 0
+		sleep 0.05
+	done
+	return 1
 }

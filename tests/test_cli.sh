@@ -56,7 +56,10 @@ if [ -c /dev/full ]; then
 fi
 "$maglev" run scenes/default.scene --set run.dt=0.01ms --csv "$tmp/term.csv" -q >/dev/null 2>"$tmp/term.err" &
 run_pid=$!
-sleep 1
+# the signal is sent once the run has begun (its temporary CSV exists): earlier,
+# a background job ignores SIGINT and the handler is not in place yet
+wait_for "[ -n \"\$(find '$tmp' -name 'term.csv.tmp.*')\" ]"
+sleep 0.5
 kill -TERM $run_pid
 wait $run_pid
 rc=$?
@@ -104,7 +107,8 @@ check "a point outside a key's range: exit 2 before any run" exit_code 2 "$magle
 # and 6001 of them, so that a fast build is still running after 2 s
 "$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/int.csv" >"$tmp/out" 2>"$tmp/err" &
 sweep_pid=$!
-sleep 2
+wait_for "[ -n \"\$(find '$tmp' -name 'int.csv.tmp.*')\" ]"
+sleep $((2 * slow))
 kill -INT $sweep_pid
 wait $sweep_pid
 rc=$?
@@ -119,7 +123,8 @@ check "the same key swept twice: exit 2" exit_code 2 "$maglev" sweep scenes/defa
 check "merge refuses shards run with other settings" exit_code 2 "$maglev" merge "$tmp/mixed.csv" "$tmp/shard1.csv" "$tmp/other2.csv"
 "$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/term_sweep.csv" >/dev/null 2>&1 &
 sweep_pid=$!
-sleep 2
+wait_for "[ -n \"\$(find '$tmp' -name 'term_sweep.csv.tmp.*')\" ]"
+sleep $((2 * slow))
 kill -TERM $sweep_pid
 wait $sweep_pid
 rc=$?

@@ -40,13 +40,6 @@ said() { # the message names the path and the reason
 whole_csv() { # not empty, and the last line ends
 	[ -s "$1" ] && [ "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n' ]
 }
-wait_for() { # up to 10 s for a condition
-	for _ in $(seq 200); do
-		eval "$1" && return 0
-		sleep 0.05
-	done
-	return 1
-}
 
 have_render=false
 if "$maglev" render 2>&1 | grep -q "this build has no renderer"; then
@@ -241,7 +234,7 @@ for sig in INT TERM; do
 	d=$tmp/int_study_$sig
 	"$maglev" study yau2009 --out "$d" >"$tmp/out" 2>"$tmp/err" &
 	pid=$!
-	sleep 0.3
+	wait_for "[ -d '$d' ]" # made after the handler is in place
 	kill -$sig $pid
 	wait $pid
 	rc=$?
