@@ -29,12 +29,24 @@ _maglev_run()
 	"$exe" "$@" 2>/dev/null
 }
 
+# Appends compgen's words to COMPREPLY one per line, so that names with
+# spaces stay whole and nothing is glob-expanded.
+_maglev_add()
+{
+	local word
+	while IFS= read -r word; do
+		COMPREPLY+=("$word")
+	done < <(compgen "$@")
+}
+
 # Scene files and folders here, and (for a word without '/') the installed scene names.
 _maglev_scenes()
 {
 	local cur=$1
 	compopt -o filenames 2>/dev/null
-	COMPREPLY=($(compgen -f -X '!*.scene' -- "$cur") $(compgen -d -- "$cur"))
+	COMPREPLY=()
+	_maglev_add -f -X '!*.scene' -- "$cur"
+	_maglev_add -d -- "$cur"
 	if [[ $cur != */* ]]; then
 		# `maglev scenes` lists "  NAME  TITLE" under each folder
 		COMPREPLY+=($(compgen -W "$(_maglev_run scenes | awk '/^  /{print $1}')" -- "$cur"))
@@ -89,15 +101,15 @@ _maglev()
 	--out | -o)
 		compopt -o filenames 2>/dev/null
 		if [[ $cmd == plot ]]; then
-			COMPREPLY=($(compgen -f -- "$cur"))
+			_maglev_add -f -- "$cur"
 		else
-			COMPREPLY=($(compgen -d -- "$cur"))
+			_maglev_add -d -- "$cur"
 		fi
 		return 0
 		;;
 	--csv | --json | --write | --script | --dump)
 		compopt -o filenames 2>/dev/null
-		COMPREPLY=($(compgen -f -- "$cur"))
+		_maglev_add -f -- "$cur"
 		return 0
 		;;
 	--every | --jobs | --shard | --speed | --fps | --size | --exaggerate | --slowmo | --frames | \
@@ -118,7 +130,8 @@ _maglev()
 	run | check | sweep | poles | tune | render | tui) _maglev_scenes "$cur" ;;
 	plot | merge)
 		compopt -o filenames 2>/dev/null
-		COMPREPLY=($(compgen -f -X '!*.csv' -- "$cur") $(compgen -d -- "$cur"))
+		_maglev_add -f -X '!*.csv' -- "$cur"
+		_maglev_add -d -- "$cur"
 		;;
 	study) COMPREPLY=($(compgen -W 'yau2009' -- "$cur")) ;;
 	help) COMPREPLY=($(compgen -W "$_maglev_commands" -- "$cur")) ;;

@@ -103,6 +103,37 @@ timeout -s KILL "$limit" "$maglev" run "$scene" --set "vehicle.gap=1 um" --csv "
 check "diverged: the CSV is whole, with the rest state and no row of the failed step" \
 	bash -c "t=\$($(declare -f csv_whole); csv_whole '$tmp/d.csv') && awk -v t=\$t 'BEGIN {exit !(t == 0)}'"
 
+# found by a new user trying to break it (issue 6 closing note)
+check "a sweep's rows to a full stdout: exit 1, said so" bash -c \
+	"'$maglev' sweep '$scene' --set guideway.spans=1 --speed 300:400:100 -q >/dev/full 2>'$tmp/err'; \
+	[ \$? -eq 1 ] && grep -q 'standard output: write failed' '$tmp/err'"
+check "--csv x --json ./x (not there yet): refused, exit 2" bash -c \
+	"cd '$tmp' && ! '$maglev' run '$OLDPWD/$scene' -q --csv same --json ./same 2>/dev/null && [ ! -e same ]"
+"$maglev" run "$scene" --set run.dt=0.01ms --csv "$tmp/hup.csv" -q >/dev/null 2>"$tmp/err" &
+pid=$!
+wait_for "[ -n \"\$(find '$tmp' -name 'hup.csv.tmp.*')\" ]"
+kill -HUP $pid
+wait $pid
+rc=$?
+check "SIGHUP (an ssh drop) of a run: exit 130, no CSV, no temporary file" bash -c \
+	"[ $rc -eq 130 ] && ! test -e '$tmp/hup.csv' && test -z \"\$(find '$tmp' -name 'hup.csv.tmp.*')\""
+"$maglev" sweep "$scene" --set guideway.spans=1 --speed 300:500:100 --shard 1/2 --csv "$tmp/s1.csv" -q
+"$maglev" sweep "$scene" --set guideway.spans=1 --speed 300:500:100 --shard 2/2 --csv "$tmp/s2.csv" -q
+sed '$ s/$/,junk/' "$tmp/s2.csv" >"$tmp/s2bad.csv"
+check "merge of a shard with a corrupt row: refused with file and line, exit 2" bash -c \
+	"! '$maglev' merge '$tmp/m.csv' '$tmp/s1.csv' '$tmp/s2bad.csv' 2>'$tmp/err' && grep -q 's2bad.csv:[0-9]*: not a whole row' '$tmp/err' && [ ! -e '$tmp/m.csv' ]"
+cp "$scene" "$tmp/t.scene"
+check "tune --write with --set: refused (the overrides would not be saved), scene untouched" bash -c \
+	"! '$maglev' tune '$tmp/t.scene' --set vehicle.gap=30mm --write 2>/dev/null && cmp -s '$scene' '$tmp/t.scene'"
+check "a tiny t_end: one step, said and run alike" bash -c \
+	"'$maglev' run '$scene' --set run.t_end=1e-300 | grep -q '1 steps, ' && '$maglev' run '$scene' --set run.t_end=1e-300 | grep -q 'completed: 1 steps'"
+if "$maglev" render 2>&1 | grep -q "this build has no renderer"; then
+	echo "skip: render frame limit (no renderer)"
+else
+	check "render of 2.9e9 frames (--fps 1000 --slowmo 1e6): refused before drawing, exit 2" \
+		exit_code 2 "$maglev" render "$scene" --out "$tmp" --fps 1000 --slowmo 1e6
+fi
+
 # memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it
 # (not under AddressSanitizer, whose shadow memory and quarantine are not ours)
 if [ -r /proc/self/status ] && ! ldd "$maglev" 2>/dev/null | grep -q libasan; then

@@ -5,6 +5,7 @@
 #include "render_cli.h"
 
 #include <errno.h>
+#include <dirent.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -95,6 +96,27 @@ static bool on_frame(const struct mg_movie_progress *p, void *user)
 	return !interrupted;
 }
 
+/* More frames than a report's video needs: 9 h at 30 fps. */
+enum { MAX_FRAMES = 1000000 };
+
+/* frame_NNNNN.png files in dir outside first..last: an earlier render's. */
+static int stale_frames(const char *dir, int first, int last)
+{
+	DIR *d = opendir(dir);
+	if (!d)
+		return 0;
+	int n = 0;
+	for (struct dirent *e; (e = readdir(d));) {
+		int index;
+		char tail[8];
+		if (sscanf(e->d_name, "frame_%d.%7s", &index, tail) == 2 && strcmp(tail, "png") == 0 &&
+		    (index < first || index > last))
+			n++;
+	}
+	closedir(d);
+	return n;
+}
+
 int mg_cmd_render(int argc, char **argv)
 {
 	struct mg_scene_args args = {0};
@@ -112,8 +134,8 @@ int mg_cmd_render(int argc, char **argv)
 		if (strcmp(a, "--out") == 0 && has_value) {
 			cfg.out_dir = v;
 		} else if (strcmp(a, "--fps") == 0 && has_value) {
-			if (!mg_parse_real(v, &cfg.fps) || !(cfg.fps > 0 && cfg.fps <= 1000)) {
-				fprintf(stderr, "maglev render: --fps: must be a number in (0, 1000] (got %s)\n", v);
+			if (!mg_parse_real(v, &cfg.fps) || !(cfg.fps >= 0.01 && cfg.fps <= 1000)) {
+				fprintf(stderr, "maglev render: --fps: must be a number in [0.01, 1000] (got %s)\n", v);
 				return MG_EXIT_USAGE;
 			}
 		} else if (strcmp(a, "--size") == 0 && has_value) {
@@ -182,18 +204,29 @@ int mg_cmd_render(int argc, char **argv)
 	int rc = mg_load_scene(&args, &sc);
 	if (rc)
 		return rc;
+	struct mg_derived d;
+	mg_derive(&sc, &d);
+	double frames = floor(d.t_end * cfg.fps * cfg.slowmo) + 1.0;
+	if (frames > MAX_FRAMES) {
+		fprintf(stderr, "maglev render: %.3g frames (t_end %g s x %g fps x slow motion %g): more "
+		                "than %d; lower --fps or --slowmo\n",
+		        frames, d.t_end, cfg.fps, cfg.slowmo, MAX_FRAMES);
+		return MG_EXIT_USAGE;
+	}
 
-	struct sigaction sa = {0}, old_int, old_term;
+	struct sigaction sa = {0}, old_int, old_term, old_hup;
 	sa.sa_handler = on_sigint;
 	sigemptyset(&sa.sa_mask);
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
+	sigaction(SIGHUP, &sa, &old_hup);
 	struct progress pr = {isatty(STDERR_FILENO) != 0, 0};
 	struct mg_movie_result res;
 	char err[1024] = "";
 	enum mg_movie_status st = mg_movie_render(&sc, &cfg, on_frame, &pr, &res, err, sizeof err);
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
+	sigaction(SIGHUP, &old_hup, NULL);
 	if (pr.last_len)
 		fputc('\n', stderr);
 	switch (st) {
@@ -219,6 +252,12 @@ int mg_cmd_render(int argc, char **argv)
 	printf("video: ffmpeg -framerate %g -start_number %d -i '%s/frame_%%05d.png'%s -c:v libx264 "
 	       "-pix_fmt yuv420p -crf 18 '%s/maglev.mp4'\n",
 	       cfg.fps, res.first, cfg.out_dir, pad, cfg.out_dir);
+	int stale = stale_frames(cfg.out_dir, res.first, res.last);
+	if (stale > 0)
+		fprintf(stderr, "maglev render: note: %s also holds %d frame_*.png of an earlier render "
+		                "outside %d..%d; the ffmpeg command would join them (use an empty "
+		                "folder)\n",
+		        cfg.out_dir, stale, res.first, res.last);
 	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
 	if (res.event.status != MG_OK)
 		mg_print_outcome(stdout, &res.event);

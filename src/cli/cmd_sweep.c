@@ -376,12 +376,14 @@ int mg_cmd_sweep(int argc, char **argv)
 		fprintf(stderr, "maglev sweep: %s\n", err);
 		code = MG_EXIT_IO; /* over an interruption too: nothing was kept */
 	} else if (mg_interrupted) {
-		fflush(f);
+		if (!csv_path)
+			fflush(stdout); /* the rows before the message (a --csv file is closed by now) */
 		fprintf(stderr, "maglev sweep: interrupted: %d of %d runs finished and written%s%s\n",
 		        written, n_todo, csv_path ? " to " : "", csv_path ? csv_path : "");
 		code = MG_EXIT_INTERRUPTED;
 	} else if (!quiet) {
-		fflush(f);
+		if (!csv_path)
+			fflush(stdout);
 		fprintf(stderr, "maglev sweep: %d runs (%d ended in contact) in %.2f s on %d threads\n",
 		        written, contacts, wall, threads);
 	}
@@ -421,6 +423,15 @@ static char *unshard(const char *line)
 	return out;
 }
 
+/* Fields of one CSV line (the sweep writes no quoted commas). */
+static int csv_fields(const char *line)
+{
+	int n = 1;
+	for (const char *p = line; *p; p++)
+		n += *p == ',';
+	return n;
+}
+
 int mg_cmd_merge(int argc, char **argv)
 {
 	if (argc < 3) {
@@ -428,7 +439,10 @@ int mg_cmd_merge(int argc, char **argv)
 		return MG_EXIT_USAGE;
 	}
 	const char *out_path = argv[1];
+	/* OUT may be one of the shards: every shard is read whole before OUT is
+	 * replaced, and the merged file holds that shard's rows too */
 	struct row *rows = NULL;
+	int header_fields = 0;
 	size_t n_rows = 0, cap = 0;
 	char *header = NULL, *first_comment = NULL;
 	char **refs = NULL;
@@ -446,7 +460,9 @@ int mg_cmd_merge(int argc, char **argv)
 		}
 		bool seen_header = false;
 		ssize_t got;
+		long lineno = 0;
 		while ((got = getline(&line, &len, f)) > 0) {
+			lineno++;
 			if (line[0] == '#') {
 				long t = -1;
 				char *runs = strstr(line, "# maglev sweep runs=");
@@ -490,9 +506,23 @@ int mg_cmd_merge(int argc, char **argv)
 					code = MG_EXIT_USAGE;
 					break;
 				}
-				if (!header)
+				if (!header) {
 					header = strdup(line);
+					header_fields = csv_fields(line);
+				}
 				continue;
+			}
+			/* a row as the sweep writes it: whole, the header's fields (empty where a
+			 * run ended before a span), a run number first */
+			char *end;
+			long index = strtol(line, &end, 10);
+			int fields = csv_fields(line);
+			if (line[got - 1] != '\n' || fields != header_fields || end == line || *end != ',') {
+				fprintf(stderr, "maglev merge: %s:%ld: not a whole row of this sweep (%d fields, "
+				                "the header has %d)\n",
+				        argv[a], lineno, fields, header_fields);
+				code = MG_EXIT_USAGE;
+				break;
 			}
 			if (n_rows == cap) {
 				size_t want = cap ? 2 * cap : 256;
@@ -505,7 +535,7 @@ int mg_cmd_merge(int argc, char **argv)
 				rows = more;
 				cap = want;
 			}
-			rows[n_rows].index = strtol(line, NULL, 10);
+			rows[n_rows].index = index;
 			rows[n_rows].text = strdup(line);
 			n_rows++;
 		}

@@ -132,6 +132,15 @@ int mg_cmd_tune(int argc, char **argv)
 	int rc = mg_load_scene(&args, &s);
 	if (rc)
 		return rc;
+	if (write && args.n_sets > 0) {
+		/* the gains would be tuned for the scene with its overrides, but only
+		 * the gains would be saved: a file whose other keys disagree with them */
+		fprintf(stderr, "maglev tune: --write saves the gains into %s, not the --set overrides "
+		                "they were tuned with: save the scene first (maglev check %s --set ... "
+		                "--write my.scene), then tune my.scene --write\n",
+		        args.path, args.path);
+		return MG_EXIT_USAGE;
+	}
 	if (write && args.installed) { /* before the runs, not after */
 		fprintf(stderr, "maglev tune: %s is an installed scene: tune a copy of it (cp %s "
 		                "my.scene)\n",

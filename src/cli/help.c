@@ -181,8 +181,8 @@ static const struct mg_help commands[] = {
 	                              "both)"},
 	  {"--write", "write the gains into [controller] of the SCENE file itself, keeping its "
 	              "other lines and comments (the gains from the poles if found, else from "
-	              "simulation); exit 2 if none were found, or if SCENE is an installed scene "
-	              "(tune a copy)"}},
+	              "simulation); exit 2 if none were found, if SCENE is an installed scene "
+	              "(tune a copy), or with --set (the overrides would not be saved)"}},
 	 {"maglev tune default",
 	  "cp scenes/default.scene my.scene && maglev tune my.scene --write"},
 	 EX_OK | EX_IO | EX_USAGE, NULL, true},
@@ -215,7 +215,7 @@ static const struct mg_help commands[] = {
 	 {ARG_SCENE,
 	  {"--out DIR", "the folder for the frames (it must exist and be writable)"},
 	  OPT_SET,
-	  {"--fps N", "frames per second of the video, 0 < N <= 1000 (default 30)"},
+	  {"--fps N", "frames per second of the video, 0.01 to 1000 (default 30); at most 1e6 frames in all"},
 	  {"--size WxH", "frame size in px, 16 to 8192 a side (default 1280x720)"},
 	  {"--view side|follow|span",
 	   "side: an elevation like the paper's Fig. 2; follow: a three-quarter view that tracks "

@@ -251,7 +251,24 @@ int mg_cmd_check(int argc, char **argv)
 	return MG_EXIT_OK;
 }
 
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+	int rc = dispatch(argc, argv);
+	/* What went to standard output (a sweep's rows, a summary, a listing)
+	 * must have arrived: a full disk or a closed stdout is an output failure. */
+	errno = 0;
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		fprintf(stderr, "maglev: standard output: write failed%s%s\n", errno ? ": " : "",
+		        errno ? strerror(errno) : "");
+		if (rc != MG_EXIT_INTERRUPTED)
+			rc = MG_EXIT_IO;
+	}
+	return rc;
+}
+
+static int dispatch(int argc, char **argv)
 {
 	setlocale(LC_ALL, "");
 	setlocale(LC_NUMERIC, "C"); /* numbers in files and output are always C-locale */

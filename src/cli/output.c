@@ -5,7 +5,7 @@
 volatile sig_atomic_t mg_interrupted;
 
 /*
- * The first SIGINT/SIGTERM asks the command to stop at its next step and
+ * The first SIGINT/SIGTERM/SIGHUP asks the command to stop at its next step and
  * clean up; a second one, for a phase that has no steps to check at (the
  * synthesis of a large rail table), ends the process at once with the
  * default action, as a user pressing Ctrl-C twice expects.  A temporary
@@ -28,6 +28,7 @@ void mg_catch_interrupts(void)
 	sa.sa_handler = on_signal;
 	sigaction(SIGINT, &sa, NULL);
 	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGHUP, &sa, NULL); /* an ssh session that drops: the same clean stop */
 }
 
 bool mg_out_open(struct mg_out *o, const char *path, char *err, size_t errlen)

@@ -30,7 +30,7 @@ bool mg_out_open(struct mg_out *o, const char *path, char *err, size_t errlen);
  */
 bool mg_out_close(struct mg_out *o, bool commit, char *err, size_t errlen);
 
-/* Set (to the signal) by SIGINT or SIGTERM once mg_catch_interrupts() ran. */
+/* Set (to the signal) by SIGINT, SIGTERM or SIGHUP once mg_catch_interrupts() ran. */
 extern volatile sig_atomic_t mg_interrupted;
 /** Long commands call this so that Ctrl-C or a batch system's SIGTERM stops them cleanly. */
 void mg_catch_interrupts(void);

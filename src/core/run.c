@@ -47,7 +47,10 @@ enum mg_status mg_run_on(const struct mg_scene *scene, const struct mg_rail *rai
 		if (st == MG_ERR_DIVERGED)
 			break; /* the step was not accepted: nothing new to fold */
 		out->steps++;
-		fold(sim, half, out, comfort);
+		/* the contact step overshoots the touch (a negative gap): the model
+		 * ends at the touch, so its state is not a response to fold in */
+		if (st != MG_ERR_CONTACT)
+			fold(sim, half, out, comfort);
 		go = !fn || fn(sim, user);
 		if (st != MG_OK)
 			break; /* completed, or the contact step */
@@ -56,9 +59,12 @@ enum mg_status mg_run_on(const struct mg_scene *scene, const struct mg_rail *rai
 	if (out->event.status == MG_ERR_CONTACT) {
 		/* the step overshoots the touch by a fraction of a step: the gap's
 		 * minimum is the touch itself, at the interpolated instant */
+		const struct mg_derived *d = mg_sim_derived(sim);
+		int k = out->event.magnet - 1;
 		out->peaks.gap_min.value = 0.0;
 		out->peaks.gap_min.index = out->event.magnet;
 		out->peaks.gap_min.at.t = out->event.t;
+		out->peaks.gap_min.at.x_front = out->event.x + d->chi[0] - d->chi[k];
 		out->peaks.gap_min.at.gap_min = 0.0;
 	}
 	if (!go && out->event.status == MG_OK && !mg_sim_done(sim)) {

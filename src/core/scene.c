@@ -85,9 +85,12 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 	double steps = ceil(t_end / r->dt - 1e-9);
 	struct mg_cost cost = mg_scene_cost(s);
 	if (steps > MG_LIMIT_STEPS) {
-		n = add_problem(out, n, max, "run.dt",
-		                "gives %.3g steps for t_end = %g s: more than 5e7, choose a larger step",
-		                steps, t_end);
+		bool set_end = !isnan(r->t_end);
+		n = add_problem(out, n, max, set_end ? "run.t_end" : "run.dt",
+		                "gives %.3g steps (t_end %g s / dt %g s): more than 5e7, choose a "
+		                "larger dt%s",
+		                steps, t_end, r->dt,
+		                set_end ? " or a shorter t_end" : ", or a higher run.speed");
 	} else if (cost.bytes > MG_LIMIT_BYTES) {
 		bool rail = cost.rail_bytes >= cost.record_bytes;
 		n = add_problem(out, n, max, rail ? "irregularity.wavelength_min" : "run.dt",
@@ -144,7 +147,7 @@ struct mg_cost mg_scene_cost(const struct mg_scene *s)
 	const struct mg_irregularity *ir = &s->irregularity;
 	double K = s->vehicle.n_magnets, N = g->n_spans, nm = g->n_modes, l = s->vehicle.length;
 	double t_end = isnan(s->run.t_end) ? (N * g->span_length + l) / s->run.speed : s->run.t_end;
-	c.steps = ceil(t_end / s->run.dt - 1e-9);
+	c.steps = fmax(1.0, ceil(t_end / s->run.dt - 1e-9));
 
 	/* the rail: -l - 1 to N L + l + L/2 + 1 (rail.c), one node per lambda_min/16 */
 	double route = N * g->span_length + 2.0 * l + 0.5 * g->span_length + 2.0;
@@ -224,5 +227,5 @@ void mg_derive(const struct mg_scene *s, struct mg_derived *d)
 		                   : c->rate_gain;
 	}
 	d->t_end = isnan(s->run.t_end) ? (g->n_spans * g->span_length + l) / s->run.speed : s->run.t_end;
-	d->n_steps = (int)ceil(d->t_end / s->run.dt - 1e-9);
+	d->n_steps = (int)fmax(1.0, ceil(d->t_end / s->run.dt - 1e-9)); /* a step at least */
 }

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -302,9 +303,31 @@ void mg_file_abort(struct mg_file *o)
 	o->tmp[0] = '\0';
 }
 
+/* The name path ends at, as an absolute path: symlinks followed, the folder
+ * made canonical; the file itself need not exist.  False if it cannot be said. */
+static bool canonical(const char *path, char *out, size_t outlen)
+{
+	char end[MG_FILE_PATH_MAX], dir[MG_FILE_PATH_MAX], real[PATH_MAX];
+	int fd;
+	if (resolve(path, end, sizeof end, &fd) != 0 || fd >= 0)
+		return false;
+	const char *slash = strrchr(end, '/');
+	const char *base = slash ? slash + 1 : end;
+	if (slash == end)
+		snprintf(dir, sizeof dir, "/");
+	else
+		snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - end) : 1, slash ? end : ".");
+	if (!realpath(dir, real))
+		return false;
+	return snprintf(out, outlen, "%s/%s", real, base) < (int)outlen;
+}
+
 bool mg_file_same(const char *a, const char *b)
 {
 	struct stat sa, sb;
-	return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-	       sa.st_ino == sb.st_ino;
+	if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+		return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+	/* not both there yet: the same name once links and folders are resolved */
+	char ca[MG_FILE_PATH_MAX + PATH_MAX], cb[MG_FILE_PATH_MAX + PATH_MAX];
+	return canonical(a, ca, sizeof ca) && canonical(b, cb, sizeof cb) && strcmp(ca, cb) == 0;
 }

@@ -61,7 +61,11 @@ bool mg_file_commit(struct mg_file *o, char *err, size_t errlen);
 /** Closes o->f and removes the new file: the target is as it was.  Does nothing if not open. */
 void mg_file_abort(struct mg_file *o);
 
-/** Whether a and b both exist and are one file (symlinks followed, hard links too). */
+/**
+ * Whether a and b are one file: the same inode if both exist (symlinks and
+ * hard links followed), else the same name once symlinks and folders are
+ * resolved (two outputs that are yet to be written).
+ */
 bool mg_file_same(const char *a, const char *b);
 
 #endif

@@ -325,6 +325,13 @@ static void open_done(struct tui *t, const char *path)
 	struct mg_scene s = mg_scene_default();
 	struct mg_diags d;
 	mg_diags_init(&d);
+	/* a FIFO or a device would block the screen until something writes to
+	 * it: the explorer opens regular files only (the command line reads any) */
+	struct stat st;
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		tui_message(t, R_ERROR, "%s: not a regular file (the scene is unchanged)", path);
+		return;
+	}
 	int errors = mg_scene_read(path, &s, &d);
 	if (errors) {
 		tui_message(t, R_ERROR, "%s%s (%d error%s; the scene is unchanged)",
