@@ -46,7 +46,7 @@ static const struct {
 	{EX_LOST, MG_EXIT_LOST, "levitation lost",
 	 "levitation lost: a gap opened to 4 h0 and the car dropped onto its skids"},
 	{EX_INTERRUPTED, MG_EXIT_INTERRUPTED, "interrupted",
-	 "interrupted by Ctrl-C or SIGTERM"},
+	 "interrupted by Ctrl-C, SIGTERM or SIGHUP"},
 };
 
 struct mg_help_option {
