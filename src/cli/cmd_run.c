@@ -252,7 +252,7 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 	print_peak("frame acceleration", &pk->frame_acc, 1.0, "m/s^2");
 	print_peak("minimum gap", &pk->gap_min, 1e3, "mm");
 	print_peak("largest coil current", &pk->current_max, 1.0, "A");
-	print_peak("largest |coil voltage|", &pk->voltage_max, 1.0, "V");
+	print_peak("coil voltage, max |V|", &pk->voltage_max, 1.0, "V");
 	const struct mg_comfort_result *c = &sum->comfort;
 	printf("\n  ride comfort of the car body      mid     front      rear\n");
 	printf("  ISO 2631-1 W_k rms [m/s^2]  %9.4f %9.4f %9.4f\n", c->wk_rms[0], c->wk_rms[1],

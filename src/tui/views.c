@@ -587,7 +587,7 @@ static void peaks_draw(struct tui *t, struct rect r)
 	peak_row(y++, r.x, r.w, "minimum gap", &p->gap_min, q ? &q->gap_min : NULL, 1e3, "mm");
 	peak_row(y++, r.x, r.w, "largest coil current", &p->current_max,
 	         q ? &q->current_max : NULL, 1.0, "A");
-	peak_row(y++, r.x, r.w, "largest |coil voltage|", &p->voltage_max,
+	peak_row(y++, r.x, r.w, "coil voltage, max |V|", &p->voltage_max,
 	         q ? &q->voltage_max : NULL, 1.0, "V");
 	int st = atomic_load(&t->run->state);
 	if (st == RUN_DONE && y < bottom) {
