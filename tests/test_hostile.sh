@@ -132,6 +132,12 @@ if "$maglev" render 2>&1 | grep -q "this build has no renderer"; then
 else
 	check "render of 2.9e9 frames (--fps 1000 --slowmo 1e6): refused before drawing, exit 2" \
 		exit_code 2 "$maglev" render "$scene" --out "$tmp" --fps 1000 --slowmo 1e6
+	"$maglev" sweep scenes/yau2009-mg1.scene --speed 300:400:100 --csv "$tmp/contact.csv" -q
+	check "plot of a sweep whose every run ended in contact: refused, exit 2, no figure" bash -c \
+		"! '$maglev' plot '$tmp/contact.csv' --out '$tmp/contact.png' 2>'$tmp/err' && grep -q 'no run completed' '$tmp/err' && [ ! -e '$tmp/contact.png' ]"
+	"$maglev" sweep "$scene" --set vehicle.gap=6mm --speed 300:700:100 --csv "$tmp/mixed.csv" -q # 2 complete, 3 touch
+	check "plot of a sweep with early-ended runs: drawn without them, and says how many" bash -c \
+		"'$maglev' plot '$tmp/mixed.csv' --out '$tmp/mixed.png' 2>'$tmp/err' && grep -q '3 of 5 runs ended early' '$tmp/err'"
 fi
 
 # memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it

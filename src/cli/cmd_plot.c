@@ -24,6 +24,8 @@ struct table {
 	double *cells;         /* n_rows x n_cols, NAN where not a number */
 	bool sweep;
 	int n_swept;           /* sweep: swept columns after "run" */
+	bool *completed;       /* sweep: per row, the run reached its end (outcome) */
+	int n_early;           /* sweep: rows whose run ended early (contact, lost, ...) */
 	struct mg_plot_vline refs[MAX_REFS];
 	char ref_text[MAX_REFS][96];
 	double ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
@@ -35,6 +37,7 @@ static void table_free(struct table *t)
 	for (int i = 0; i < t->n_cols; i++)
 		free(t->names[i]);
 	free(t->cells);
+	free(t->completed);
 }
 
 /* Splits line at commas in place; returns the number of fields. */
@@ -131,7 +134,19 @@ static bool table_read(const char *path, struct table *t)
 				break;
 			}
 			t->cells = c;
+			bool *done = realloc(t->completed, (size_t)cap_rows * sizeof *done);
+			if (!done) {
+				fprintf(stderr, "maglev plot: %s: out of memory\n", path);
+				ok = false;
+				break;
+			}
+			t->completed = done;
 		}
+		/* a sweep's peaks of a run that ended in contact or diverged are not
+		 * the response over the route: such rows are left out of the curves */
+		bool complete = !t->sweep || strcmp(field[t->n_swept + 1], "completed") == 0;
+		t->completed[t->n_rows] = complete;
+		t->n_early += !complete;
 		double *row = t->cells + (size_t)t->n_rows * (size_t)t->n_cols;
 		for (int i = 0; i < n; i++) {
 			char *end;
@@ -260,7 +275,7 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 			double *sx = xs + (size_t)s * t.n_rows, *sy = ys + (size_t)s * t.n_rows;
 			for (int r = 0; r < t.n_rows; r++) {
 				const double *row = t.cells + (size_t)r * t.n_cols;
-				if (gc >= 0 && row[gc] != groups[gi])
+				if ((gc >= 0 && row[gc] != groups[gi]) || !t.completed[r])
 					continue;
 				sx[n] = row[xc];
 				sy[n] = mag ? fabs(row[yc[yi]]) : row[yc[yi]];
@@ -299,9 +314,23 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 	base = base ? base + 1 : rq->csv;
 	if (rq->title)
 		snprintf(title, sizeof title, "%s", rq->title);
+	else if (t.n_early)
+		snprintf(title, sizeof title, "%s: peaks of the %d of %d runs that completed", base,
+		         t.n_rows - t.n_early, t.n_rows);
 	else
 		snprintf(title, sizeof title, "%s: %s", base,
 		         t.sweep ? "peaks against the swept value" : "time history");
+	if (t.sweep && t.n_early == t.n_rows) {
+		fprintf(stderr, "maglev plot: %s: no run completed (all %d ended in contact, lost "
+		                "levitation or diverged): no peaks over the route to draw\n",
+		        rq->csv, t.n_rows);
+		rc = MG_EXIT_USAGE;
+		goto done;
+	}
+	if (t.n_early)
+		fprintf(stderr, "maglev plot: %d of %d runs ended early (contact, lost or diverged) and "
+		                "are left out: their peaks are not the response over the route\n",
+		        t.n_early, t.n_rows);
 	struct mg_plot plot = {title, t.names[xc], ylabel, series, n_series, t.refs,
 	                       t.sweep ? t.n_refs : 0};
 
