@@ -331,7 +331,10 @@ check "500 keys: all taken, and the next key answered" \
 	within 30 shows "vehicle.gap = 16 mm (was 15 mm)"
 check "500 keys: the run after them completes" within 30 showsre '^run [0-9]+ completed'
 tm send-keys -t "$S" q
-check "500 keys, then q: exit 0, terminal restored" restored 0
+check "500 keys, then q: asks first (the scene has unsaved edits)" \
+	within 10 shows "unsaved edits: q again quits without them"
+tm send-keys -t "$S" q
+check "and q again: exit 0, terminal restored" restored 0
 
 # ---- absurd values: refused in place with the reason, the row unchanged
 launch 80x24 "${utf8[@]}" -- tui "$tmp/s.scene"

@@ -75,7 +75,9 @@ tm resize-window -t t -x 80 -y 24
 check "resize back to 80x24" title_is '^ maglev .{50,66}\? help ?$'
 
 tm send-keys -t t q
-check "q: exit 0, terminal restored" restored 0
+check "q with unsaved edits asks first" wait_for "unsaved edits: q again quits without them"
+tm send-keys -t t q
+check "q again: exit 0, terminal restored" restored 0
 
 start
 tm send-keys -t t C-c

@@ -256,7 +256,7 @@ static const struct mg_help commands[] = {
 
 	{"tui", "[SCENE] [--set ...] [--script FILE --dump FILE]\n[--size COLSxROWS] [--timing]",
 	 "the terminal explorer (also `maglev` alone, in a terminal)",
-	 "Opens the terminal explorer (80x24 and up; ? lists every key): every scene key by "
+	 "Opens the terminal explorer (80x19 and up; ? lists every key): every scene key by "
 	 "section with its unit, edited with any unit; each accepted edit reruns the scene in the "
 	 "background and its plots grow as it runs; the peak table, the peaks against speed, "
 	 "stability, Ziegler-Nichols tuning, saving a scene, rendering. SCENE defaults to "
@@ -266,7 +266,7 @@ static const struct mg_help commands[] = {
 	  OPT_SET,
 	  {"--script FILE", "drive it by a key script, headless: no terminal needed"},
 	  {"--dump FILE", "write the screen as text when the script ends"},
-	  {"--size COLSxROWS", "the headless screen, at least 40x8 (default 80x24)"},
+	  {"--size COLSxROWS", "the headless screen, 1x1 to 1000x500 (default 80x24)"},
 	  {"--timing", "print latencies (edit to first plot, key to redraw) at exit"}},
 	 {"maglev tui default", "maglev tui default --script keys.txt --dump screen.txt"},
 	 EX_OK | EX_IO | EX_USAGE, "the terminal explorer", MG_HAVE_TUI},

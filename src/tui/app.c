@@ -593,6 +593,11 @@ static void act_quit(struct tui *t)
 		tui_message(t, R_WARN, "a render is running: q again quits and stops it");
 		return;
 	}
+	if (t->modified && !quit_armed) { /* edits are work: one more key to drop them */
+		quit_armed = true;
+		tui_message(t, R_WARN, "the scene has unsaved edits: q again quits without them, s saves");
+		return;
+	}
 	t->quit = true;
 }
 
@@ -1023,7 +1028,7 @@ static void draw_too_small(int rows, int cols)
 	snprintf(need, sizeof need, "maglev needs at least %dx%d", MIN_COLS, MIN_ROWS);
 	snprintf(have, sizeof have, "(this is %dx%d)", cols, rows);
 	const char *text[3] = {need, have,
-	                       quit_armed ? "q again: stop the render and quit" : "q quits"};
+	                       quit_armed ? "q again quits" : "q quits"};
 	const enum term_role role[3] = {R_WARN, R_NORMAL, R_DIM};
 	char line[16][64];
 	enum term_role line_role[16];
