@@ -3,8 +3,10 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static int n_pass, n_fail;
 
@@ -55,4 +57,21 @@ struct mg_scene mg_test_scene(const char *path)
 		exit(1);
 	}
 	return s;
+}
+
+bool mg_same_param(const struct mg_scene *a, const struct mg_scene *b, const struct mg_param *p)
+{
+	const char *fa = (const char *)a + p->offset, *fb = (const char *)b + p->offset;
+	switch (p->kind) {
+	case MG_KIND_REAL: return memcmp(fa, fb, sizeof(double)) == 0;
+	case MG_KIND_INT:
+	case MG_KIND_ENUM: return memcmp(fa, fb, sizeof(int)) == 0;
+	case MG_KIND_BOOL: return *(const bool *)fa == *(const bool *)fb;
+	case MG_KIND_SEED: return memcmp(fa, fb, sizeof(uint64_t)) == 0;
+	case MG_KIND_LIST: {
+		const struct mg_list *la = (const void *)fa, *lb = (const void *)fb;
+		return la->n == lb->n && memcmp(la->v, lb->v, sizeof(double) * (size_t)la->n) == 0;
+	}
+	}
+	return false;
 }

@@ -24,30 +24,12 @@ static bool same_bits(double a, double b)
 	return memcmp(&a, &b, sizeof a) == 0;
 }
 
-/* One parameter of two scenes, compared exactly (doubles bit for bit, NAN included). */
-static bool same_param(const struct mg_scene *a, const struct mg_scene *b, const struct mg_param *p)
-{
-	const char *fa = (const char *)a + p->offset, *fb = (const char *)b + p->offset;
-	switch (p->kind) {
-	case MG_KIND_REAL: return memcmp(fa, fb, sizeof(double)) == 0;
-	case MG_KIND_INT:
-	case MG_KIND_ENUM: return memcmp(fa, fb, sizeof(int)) == 0;
-	case MG_KIND_BOOL: return memcmp(fa, fb, sizeof(bool)) == 0;
-	case MG_KIND_SEED: return memcmp(fa, fb, sizeof(uint64_t)) == 0;
-	case MG_KIND_LIST: {
-		const struct mg_list *la = (const void *)fa, *lb = (const void *)fb;
-		return la->n == lb->n && memcmp(la->v, lb->v, sizeof(double) * (size_t)la->n) == 0;
-	}
-	}
-	return false;
-}
-
 /* Checks every parameter; returns how many differ, naming them if what is given. */
 static int count_differences(const struct mg_scene *a, const struct mg_scene *b, const char *what)
 {
 	int n = 0;
 	for (int i = 0; i < mg_param_count; i++)
-		if (!same_param(a, b, &mg_params[i])) {
+		if (!mg_same_param(a, b, &mg_params[i])) {
 			if (what)
 				printf("  %s: %s differs\n", what, mg_params[i].name);
 			n++;
@@ -522,7 +504,7 @@ static void test_open_and_set(void)
 		char text[4096], why[200];
 		mg_param_get_text(&def, &mg_params[i], text, sizeof text);
 		if (mg_param_set_text(&back, &mg_params[i], text, why, sizeof why) ||
-		    !same_param(&def, &back, &mg_params[i])) {
+		    !mg_same_param(&def, &back, &mg_params[i])) {
 			printf("  %s: '%s' %s\n", mg_params[i].name, text, why);
 			bad++;
 		}

@@ -18,6 +18,7 @@
  * libFuzzer, and with replay.c's main() for the normal test suite, which
  * runs the seed corpus and every input that ever crashed it.
  */
+#include "harness.h"
 #include "mg.h"
 #include "params.h"
 #include "scene_io.h"
@@ -41,23 +42,6 @@ enum { MAX_INPUT = 1 << 16 };
 			abort();                                                                          \
 		}                                                                                     \
 	} while (0)
-
-static bool same_param(const struct mg_scene *a, const struct mg_scene *b, const struct mg_param *p)
-{
-	const char *fa = (const char *)a + p->offset, *fb = (const char *)b + p->offset;
-	switch (p->kind) {
-	case MG_KIND_REAL: return memcmp(fa, fb, sizeof(double)) == 0;
-	case MG_KIND_INT:
-	case MG_KIND_ENUM: return memcmp(fa, fb, sizeof(int)) == 0;
-	case MG_KIND_BOOL: return *(const bool *)fa == *(const bool *)fb;
-	case MG_KIND_SEED: return memcmp(fa, fb, sizeof(uint64_t)) == 0;
-	case MG_KIND_LIST: {
-		const struct mg_list *la = (const void *)fa, *lb = (const void *)fb;
-		return la->n == lb->n && memcmp(la->v, lb->v, sizeof(double) * (size_t)la->n) == 0;
-	}
-	}
-	return false;
-}
 
 static bool in_range(const struct mg_param *p, double v)
 {
@@ -147,10 +131,10 @@ static void check_good_scene(const struct mg_scene *s)
 	}
 	require(errors == 0);
 	for (int i = 0; i < mg_param_count; i++) {
-		if (!same_param(s, &back, &mg_params[i]))
+		if (!mg_same_param(s, &back, &mg_params[i]))
 			fprintf(stderr, "fuzz_scene: %s.%s differs after write + read\n",
 			        mg_params[i].section, mg_params[i].key);
-		require(same_param(s, &back, &mg_params[i]));
+		require(mg_same_param(s, &back, &mg_params[i]));
 	}
 	free(text);
 }
@@ -167,7 +151,7 @@ static void check_text_forms(const struct mg_scene *s)
 		if (rc)
 			fprintf(stderr, "fuzz_scene: %s.%s = '%s': %s\n", p->section, p->key, buf, why);
 		require(rc == 0);
-		require(same_param(s, &back, p));
+		require(mg_same_param(s, &back, p));
 	}
 }
 
