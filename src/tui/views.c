@@ -361,6 +361,18 @@ static void pad_range(double *lo, double *hi, double empty_lo)
 	*hi += pad;
 }
 
+/* A plot's top line: its title on the left, the peak on the right; where
+ * both do not fit, the title drops its label and keeps name and unit. */
+static void plot_header(struct rect r, char *title, size_t len, const char *key, const char *unit,
+                        const char *peak)
+{
+	int pl = (int)strlen(peak);
+	if ((int)strlen(title) + pl + 1 > r.w)
+		snprintf(title, len, "%s [%s]", key, unit);
+	term_put(r.y, r.x, r.w - pl - 1, R_HEADER, title);
+	term_put(r.y, r.x + r.w - pl, pl, R_NORMAL, peak);
+}
+
 static void draw_strip(struct tui *t, int c, struct rect r, const struct run_live *live,
                        const struct run_live *pin_live)
 {
@@ -383,11 +395,7 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 		if ((int)(strlen(title) + strlen(peak) + strlen(d)) + 2 <= r.w)
 			strcat(peak, d);
 	}
-	int pl = (int)strlen(peak);
-	if ((int)strlen(title) + pl + 1 > r.w) /* narrow: the label goes, name and unit stay */
-		snprintf(title, sizeof title, "%s [%s]", ci->key, ci->unit);
-	term_put(r.y, r.x, r.w - pl - 1, R_HEADER, title);
-	term_put(r.y, r.x + r.w - pl, pl, R_NORMAL, peak);
+	plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
 		return;
@@ -695,11 +703,7 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
 	if (isfinite(best))
 		snprintf(peak, sizeof peak, "%s %.4g at %g km/h", c == SW_GAP_MIN ? "min" : "max", best,
 		         best_v);
-	int pl = (int)strlen(peak);
-	if ((int)strlen(title) + pl + 1 > r.w)
-		snprintf(title, sizeof title, "%s [%s]", ci->key, ci->unit);
-	term_put(r.y, r.x, r.w - pl - 1, R_HEADER, title);
-	term_put(r.y, r.x + r.w - pl, pl, R_NORMAL, peak);
+	plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
 		return;
