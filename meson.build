@@ -35,6 +35,7 @@ core_lib = static_library('mgcore',
   'src/core/run.c',
   'src/core/tune.c',
   'src/core/resonance.c',
+  'src/core/clock.c',
   include_directories : core_inc,
   dependencies : [m_dep, lapacke_dep])
 core_dep = declare_dependency(link_with : core_lib, include_directories : core_inc,

@@ -6,7 +6,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 struct run_opts {
 	struct mg_scene_args scene;
@@ -18,12 +17,6 @@ struct run_opts {
 static const char *const law_name[] = {"flux-pi", "flux-gap"};
 static const char *const profile_name[] = {"none", "bowl", "parabola", "list"};
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void csv_header(FILE *f, int K, int N)
 {
@@ -344,9 +337,9 @@ int mg_cmd_run(int argc, char **argv)
 	}
 	struct csv_writer w = {csv.f, sc.vehicle.n_magnets, sc.guideway.n_spans, o.every, 0, false};
 	struct mg_summary sum;
-	double t0 = now_s();
+	double t0 = mg_now_s();
 	enum mg_status st = mg_run(&sc, write_row, &w, &sum);
-	double wall = now_s() - t0;
+	double wall = mg_now_s() - t0;
 	if (w.failed) { /* the commit fails, removes the file and says why */
 		mg_out_close(&csv, true, err, sizeof err);
 		mg_out_close(&js, false, NULL, 0);

@@ -19,7 +19,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 enum { V_MIN = 100, V_MAX = 700, V_STEP = 10, N_SPEEDS = (V_MAX - V_MIN) / V_STEP + 1 };
@@ -49,12 +48,6 @@ static struct mg_job *job(struct study *st, int v, int l, int s, int i)
 	return &st->jobs[((v * N_LAW + l) * N_SET + s) * N_SPEEDS + i];
 }
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* A shipped scene, or false with its errors printed. */
 static bool load(const char *path, struct mg_scene *s)
@@ -513,7 +506,7 @@ int mg_cmd_study(int argc, char **argv)
 	           "\"flux-gap\" adds the gap loop of docs/model.md sec. 5.3 with its auto gains. "
 	           "Vehicles: `%s`, `%s`; rail irregularity as in those scenes.\n\n",
 	        veh_scene[0], veh_scene[1]);
-	double t0 = now_s();
+	double t0 = mg_now_s();
 	/* 6.1 and 6.2 first: a full disk shows before the 488 runs, not after */
 	bool ok = sec61(&st, r) && sec62(&st, r);
 	int n = N_VEH * N_LAW * N_SET * N_SPEEDS;
@@ -547,7 +540,7 @@ int mg_cmd_study(int argc, char **argv)
 		speed_section(&st, r, SETTLED);
 		conclusions(&st, r);
 	}
-	double wall = now_s() - t0;
+	double wall = mg_now_s() - t0;
 	if (mg_interrupted || !ok) { /* nothing written: whatever failed said why */
 		fprintf(stderr, "maglev study: %s: nothing written to %s\n",
 		        mg_interrupted ? "interrupted" : "failed", dir);
@@ -555,7 +548,7 @@ int mg_cmd_study(int argc, char **argv)
 		goto out;
 	}
 	/* the figures are drawn from the CSV files, under their names */
-	double t_figs = now_s();
+	double t_figs = mg_now_s();
 	if (!close_files(&st, true) || !figures(&st, r)) {
 		fprintf(stderr, "maglev study: %s: %s/report.md not written (the files written before "
 		                "are whole)\n",
@@ -564,7 +557,7 @@ int mg_cmd_study(int argc, char **argv)
 		created = false; /* not empty */
 		goto out;
 	}
-	double figs = now_s() - t_figs;
+	double figs = mg_now_s() - t_figs;
 	fprintf(r, "---\n%d runs of 12 spans plus the tuning and TR06 runs in %.2f s on %d threads; "
 	           "figures in %.2f s.\n",
 	        n, wall, st.threads, figs);

@@ -14,7 +14,6 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #define MAX_RUNS 100000
@@ -27,12 +26,6 @@ struct axis {
 	int n;
 };
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* "FROM:TO:STEP" with an optional unit after the triple (default: the key's show unit). */
 static bool parse_axis(const char *spec, struct axis *ax)
@@ -338,10 +331,10 @@ int mg_cmd_sweep(int argc, char **argv)
 		f = out.f;
 	}
 
-	double t0 = now_s();
+	double t0 = mg_now_s();
 	int threads = mg_pool_run(runs, todo, n_todo, jobs, !quiet && isatty(STDERR_FILENO),
 	                          &mg_interrupted);
-	double wall = now_s() - t0;
+	double wall = mg_now_s() - t0;
 
 	/* the first line names the sweep; merge checks and rewrites only "shard=" */
 	fprintf(f, "# maglev sweep runs=%d shard=%d/%d scene=%s", n_runs, shard_k, shard_n,

@@ -39,16 +39,10 @@ static void *worker(void *arg)
 	return NULL;
 }
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void progress(int done, int total, double t0)
 {
-	double el = now_s() - t0, eta = done ? el / done * (total - done) : 0.0;
+	double el = mg_now_s() - t0, eta = done ? el / done * (total - done) : 0.0;
 	int width = 30, fill = total ? done * width / total : width;
 	fprintf(stderr, "\r[%.*s%*s] %d/%d runs, %.1f s, %.1f s left ", fill,
 	        "##############################", width - fill, "", done, total, el, eta);
@@ -85,7 +79,7 @@ int mg_pool_run(struct mg_job *jobs, const int *order, int n, int threads, bool 
 		threads = 256;
 	pthread_t tid[256];
 	int started = 0;
-	double t0 = now_s();
+	double t0 = mg_now_s();
 	for (int t = 0; t < threads; t++)
 		if (pthread_create(&tid[t], NULL, worker, &p) == 0)
 			started++;

@@ -125,6 +125,9 @@ struct mg_scene {
 	struct mg_run run;
 };
 
+/** Seconds on a monotonic clock (CLOCK_MONOTONIC), for timing runs and frames; only differences mean anything. */
+double mg_now_s(void);
+
 /** The scene of params.def's defaults (scenes/default.scene). */
 struct mg_scene mg_scene_default(void);
 

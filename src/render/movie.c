@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 struct mg_movie_config mg_movie_config_default(void)
 {
@@ -28,12 +27,6 @@ struct mg_movie_config mg_movie_config_default(void)
 	                                .workers = 2};
 }
 
-static double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int mg_movie_frame_count(const struct mg_movie_config *cfg, double t_end)
 {
@@ -79,7 +72,7 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene, const struct 
 	struct mg_png_ring *ring = NULL;
 	struct mg_sim *sim = NULL;
 	double *store = NULL;
-	double t0 = now_s();
+	double t0 = mg_now_s();
 
 	struct mg_gfx_config gc = {cfg->backend, cfg->width, cfg->height, cfg->samples, NULL};
 	g = mg_gfx_create(&gc, err, errlen);
@@ -234,7 +227,7 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene, const struct 
 		mg_png_ring_submit(ring, path);
 		queued++;
 		out->last = f;
-		struct mg_movie_progress p = {f, queued, last - first + 1, now_s() - t0};
+		struct mg_movie_progress p = {f, queued, last - first + 1, mg_now_s() - t0};
 		if (fn && !fn(&p, user)) {
 			result = MG_MOVIE_CANCELLED;
 			break;
@@ -250,7 +243,7 @@ done:;
 	}
 	if (sim)
 		out->event = *mg_sim_event(sim);
-	out->elapsed = now_s() - t0;
+	out->elapsed = mg_now_s() - t0;
 	mg_sim_destroy(sim);
 	free(store);
 	mg_world_destroy(w);

@@ -173,13 +173,13 @@ static void scene_changed(struct tui *t)
 {
 	t->modified = scenes_differ(&t->scene, &t->baseline);
 	update_stability(t);
-	t->edit_at = now_s();
+	t->edit_at = mg_now_s();
 	start_run(t);
 	t->edit_run = t->run ? t->run->id : 0;
 	if (t->view == VIEW_SWEEP) {
 		/* a moment after the last edit: holding a key does not restart it at every step */
 		sweep_stop(&t->sweep);
-		t->sweep_due = now_s() + SWEEP_DEBOUNCE;
+		t->sweep_due = mg_now_s() + SWEEP_DEBOUNCE;
 	} else if (t->sweep.n) {
 		sweep_stop(&t->sweep);
 		t->sweep_stale = true;
@@ -472,7 +472,7 @@ static void act_cancel(struct tui *t)
 
 static void act_rerun(struct tui *t)
 {
-	t->edit_at = now_s();
+	t->edit_at = mg_now_s();
 	start_run(t);
 	t->edit_run = t->run ? t->run->id : 0;
 }
@@ -965,7 +965,7 @@ static void draw_status(struct tui *t, int y, int cols)
 	struct render_job *rj = &t->render;
 	if (render_busy(rj))
 		n += (size_t)snprintf(extra + n, sizeof extra - n, " | render %d/~%d frames, %.0f s",
-		                      rj->frames, rj->frames_due, now_s() - rj->started);
+		                      rj->frames, rj->frames_due, mg_now_s() - rj->started);
 	else if (rj->ended && rj->saw_unknown)
 		n += (size_t)snprintf(extra + n, sizeof extra - n,
 		                      " | render: this maglev was built without the renderer");
@@ -1106,7 +1106,7 @@ static void draw(struct tui *t)
 	term_flush();
 	/* speed: the first plot of the run an edit started */
 	if (t->edit_at > 0 && t->run && t->run->id == t->edit_run && tui_samples(t->run) >= 2) {
-		double lat = now_s() - t->edit_at;
+		double lat = mg_now_s() - t->edit_at;
 		t->lat_edit_max = fmax(t->lat_edit_max, lat);
 		t->lat_edit_sum += lat;
 		t->lat_edit_n++;
@@ -1192,7 +1192,7 @@ static bool pump(struct tui *t, bool *busy_for_wait)
 			t->msg[0] = '\0';
 		}
 	}
-	if (t->sweep_due > 0 && now_s() >= t->sweep_due)
+	if (t->sweep_due > 0 && mg_now_s() >= t->sweep_due)
 		tui_start_sweep(t);
 	runner_reap(&t->runner);
 	sweep_reap(&t->sweep);
@@ -1255,11 +1255,11 @@ static void run_script(struct tui *t, const struct script *s, const char *dump, 
 		switch (c->op) {
 		case SC_KEYS:
 			for (int k = 0; k < c->n_keys && !t->quit; k++) {
-				double t0 = now_s();
+				double t0 = mg_now_s();
 				handle_key(t, c->keys[k]);
 				pump(t, NULL);
 				draw(t);
-				double lat = now_s() - t0;
+				double lat = mg_now_s() - t0;
 				t->lat_key_max = fmax(t->lat_key_max, lat);
 				t->lat_key_sum += lat;
 				t->lat_key_n++;
@@ -1320,12 +1320,12 @@ static void interactive(struct tui *t)
 		int fd = t->render.fd;
 		/* no busy loop: block until a key or a job's wake-up; redraw at most 30 Hz while busy */
 		int key = term_wait(busy ? 33 : -1, &fd, 1);
-		double t0 = now_s();
+		double t0 = mg_now_s();
 		handle_key(t, key);
 		/* keys that came together (a paste, a held key, a flood) are all taken before one
 		 * redraw, for up to 50 ms: a redraw per key would fall ever further behind */
 		int keys = key != TK_NONE && key != TK_RESIZE;
-		while (keys && !t->quit && now_s() - t0 < 0.050) {
+		while (keys && !t->quit && mg_now_s() - t0 < 0.050) {
 			int more = term_wait(0, NULL, 0);
 			if (more == TK_NONE)
 				break;
@@ -1335,7 +1335,7 @@ static void interactive(struct tui *t)
 		pump(t, NULL);
 		draw(t);
 		if (keys) {
-			double lat = now_s() - t0;
+			double lat = mg_now_s() - t0;
 			t->lat_key_max = fmax(t->lat_key_max, lat);
 			t->lat_key_sum += lat;
 			t->lat_key_n++;
@@ -1481,7 +1481,7 @@ int mg_cmd_tui(int argc, char **argv)
 	}
 	offer_autosave(t);
 	update_stability(t);
-	t->edit_at = now_s();
+	t->edit_at = mg_now_s();
 	start_run(t);
 	t->edit_run = t->run ? t->run->id : 0;
 	if (headless)

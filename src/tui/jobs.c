@@ -41,12 +41,6 @@ const struct channel_info channel_info[CH_COUNT] = {
 	[CH_SPAN_ACC] = {"a_s", "mid-span acceleration", "m/s^2", 1.0, false},
 };
 
-double now_s(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* ---- runs ---- */
 
@@ -105,7 +99,7 @@ static void publish(struct worker *w)
 	pthread_mutex_lock(&w->r->lock);
 	w->r->live = w->live;
 	pthread_mutex_unlock(&w->r->lock);
-	w->last_publish = now_s();
+	w->last_publish = mg_now_s();
 	term_wake();
 }
 
@@ -168,22 +162,22 @@ static bool on_step(const struct mg_sim *sim, void *user)
 		r->s[n] = s;
 		atomic_store_explicit(&r->n, n + 1, memory_order_release);
 		if (n == 1)
-			r->first_sample = now_s();
+			r->first_sample = mg_now_s();
 	}
 	w->step++;
-	double now = now_s();
+	double now = mg_now_s();
 	if (w->step == 2 || now - w->last_publish >= PUBLISH_EVERY)
 		publish(w);
 	struct runner *rn = w->rn;
 	if (atomic_load(&rn->paused)) {
 		atomic_store(&r->state, RUN_PAUSED);
 		publish(w);
-		double t_paused = now_s();
+		double t_paused = mg_now_s();
 		pthread_mutex_lock(&rn->m);
 		while (atomic_load(&rn->paused) && !atomic_load(&r->cancel))
 			pthread_cond_wait(&rn->cv, &rn->m);
 		pthread_mutex_unlock(&rn->m);
-		w->pace_origin += now_s() - t_paused;
+		w->pace_origin += mg_now_s() - t_paused;
 		atomic_store(&r->state, RUN_RUNNING);
 	}
 	/* pacing: simulated time t shows after t / factor s of wall clock */
@@ -191,8 +185,8 @@ static bool on_step(const struct mg_sim *sim, void *user)
 	double factor = pace_factor[pace >= 0 && pace < PACE_COUNT ? pace : 0];
 	if (factor > 0.0) {
 		double due = w->pace_origin + (s.t - w->t_origin) / factor;
-		while (!atomic_load(&r->cancel) && now_s() < due) {
-			double left = fmin(due - now_s(), 0.02);
+		while (!atomic_load(&r->cancel) && mg_now_s() < due) {
+			double left = fmin(due - mg_now_s(), 0.02);
 			if (left > 0) {
 				struct timespec ts = {0, (long)(left * 1e9)};
 				nanosleep(&ts, NULL);
@@ -222,11 +216,11 @@ static void *run_thread(void *arg)
 	struct tui_run *r = arg;
 	struct runner *rn = r->runner;
 	yield_to_ui(5);
-	struct worker w = {.rn = rn, .r = r, .pace_origin = now_s()};
+	struct worker w = {.rn = rn, .r = r, .pace_origin = mg_now_s()};
 	mg_peaks_init(&w.live.peaks, r->scene.guideway.n_spans);
-	r->started = now_s();
+	r->started = mg_now_s();
 	enum mg_status st = mg_run(&r->scene, on_step, &w, &r->sum);
-	r->wall = now_s() - r->started;
+	r->wall = mg_now_s() - r->started;
 	r->status = st;
 	publish(&w);
 	atomic_store(&r->state, st == MG_OK ? RUN_DONE : st == MG_CANCELLED ? RUN_CANCELLED
@@ -359,7 +353,7 @@ static void *sweep_thread(void *arg)
 	struct sweep_pool *p = arg;
 	yield_to_ui(10);
 	mg_pool_run(p->jobs, NULL, p->n, 0, false, &p->stop);
-	p->wall = now_s() - p->started;
+	p->wall = mg_now_s() - p->started;
 	atomic_store(&p->finished, true);
 	term_wake();
 	return NULL;
@@ -409,7 +403,7 @@ double sweep_wall(const struct sweep *sw)
 {
 	if (!sw->pool)
 		return 0.0;
-	return atomic_load(&sw->pool->finished) ? sw->pool->wall : now_s() - sw->pool->started;
+	return atomic_load(&sw->pool->finished) ? sw->pool->wall : mg_now_s() - sw->pool->started;
 }
 
 /* The current pool goes aside, stopping, or is freed if it has ended. */
@@ -475,7 +469,7 @@ int sweep_start(struct sweep *sw, const struct mg_scene *scene, double from, dou
 	sw->n_refs = mg_resonance_speeds(scene, p->speed[0] / 3.6, p->speed[m - 1] / 3.6, sw->refs,
 	                              (int)(sizeof sw->refs / sizeof sw->refs[0]));
 	atomic_init(&p->finished, false);
-	p->started = sw->started = now_s();
+	p->started = sw->started = mg_now_s();
 	if (pthread_create(&p->thread, NULL, sweep_thread, p) != 0) {
 		snprintf(why, len, "cannot start a thread");
 		goto fail;
@@ -629,7 +623,7 @@ int render_start(struct render_job *rj, const char *exe, const struct mg_scene *
 	rj->blen = 0;
 	rj->saw_unknown = false;
 	rj->ended = false;
-	rj->started = now_s();
+	rj->started = mg_now_s();
 	rj->frames = 0;
 	rj->counted = 0;
 	struct mg_derived d;
@@ -665,7 +659,7 @@ static void reap(struct render_job *rj, int options)
 		rj->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 		rj->pid = 0;
 		rj->ended = true;
-		rj->wall = now_s() - rj->started;
+		rj->wall = mg_now_s() - rj->started;
 		unlink(rj->scene_tmp);
 	}
 }
@@ -685,9 +679,9 @@ static int count_frames(const char *dir)
 bool render_poll(struct render_job *rj)
 {
 	bool was_running = rj->pid > 0, changed = false;
-	if (rj->pid > 0 && now_s() - rj->counted > 0.5) {
+	if (rj->pid > 0 && mg_now_s() - rj->counted > 0.5) {
 		rj->frames = count_frames(rj->out_dir);
-		rj->counted = now_s();
+		rj->counted = mg_now_s();
 	}
 	if (rj->fd >= 0) {
 		char data[4096];

@@ -232,7 +232,5 @@ static inline void str_copy(char *dst, size_t len, const char *src)
 	dst[n] = '\0';
 }
 
-/** Monotonic clock, s. */
-double now_s(void);
 
 #endif
