@@ -4,6 +4,9 @@
 #   finish                         prints "N passed, M failed" and fails if any failed
 #   wait_for CONDITION [SECONDS]   polls CONDITION (eval'd) every 50 ms, up to SECONDS (10)
 #   $slow                          1, or 20 under valgrind: scale for waits on the program
+#   interrupt SIG COND SECS CMD... runs CMD in the background (stdout $tmp/out, stderr
+#                                  $tmp/err), sends SIG once COND holds and SECS more
+#                                  have passed, and sets $rc to CMD's exit code
 # A test may define on_fail (called after a failure) to show what it saw.
 pass=0
 fail=0
@@ -46,4 +49,19 @@ wait_for() {
 		sleep 0.05
 	done
 	return 1
+}
+
+# The signal goes only once the command has begun (COND: its temporary file or
+# folder exists): earlier, a background job ignores SIGINT and the handler is
+# not in place yet.
+interrupt() {
+	local sig=$1 cond=$2 settle=$3
+	shift 3
+	"$@" >"$tmp/out" 2>"$tmp/err" &
+	local pid=$!
+	wait_for "$cond"
+	sleep "$settle"
+	kill -"$sig" "$pid"
+	wait "$pid"
+	rc=$?
 }

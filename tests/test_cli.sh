@@ -54,15 +54,8 @@ check "a device is written in place, not replaced" bash -c "'$maglev' run scenes
 if [ -c /dev/full ]; then
 	check "a full disk: exit 1, said so, the device kept" bash -c "'$maglev' run scenes/default.scene -q --csv /dev/full 2>'$tmp/full.err'; [ \$? -eq 1 ] && grep -q 'write failed' '$tmp/full.err' && test -c /dev/full"
 fi
-"$maglev" run scenes/default.scene --set run.dt=0.01ms --csv "$tmp/term.csv" -q >/dev/null 2>"$tmp/term.err" &
-run_pid=$!
-# the signal is sent once the run has begun (its temporary CSV exists): earlier,
-# a background job ignores SIGINT and the handler is not in place yet
-wait_for "[ -n \"\$(find '$tmp' -name 'term.csv.tmp.*')\" ]"
-sleep 0.5
-kill -TERM $run_pid
-wait $run_pid
-rc=$?
+interrupt TERM "[ -n \"\$(find '$tmp' -name 'term.csv.tmp.*')\" ]" 0.5 \
+	"$maglev" run scenes/default.scene --set run.dt=0.01ms --csv "$tmp/term.csv" -q
 check "SIGTERM of a run: exit 130" test $rc -eq 130
 check "SIGTERM of a run: no CSV and no temporary file" bash -c "! test -e '$tmp/term.csv' && test -z \"\$(find '$tmp' -name 'term.csv.tmp.*')\""
 
@@ -105,13 +98,8 @@ check "shard out of range: exit 2" exit_code 2 "$maglev" sweep scenes/default.sc
 check "a point outside a key's range: exit 2 before any run" exit_code 2 "$maglev" sweep scenes/default.scene --over vehicle.gap=-10:10:10
 # one-span runs, so that a slow (sanitizer) build also finishes rows within 2 s,
 # and 6001 of them, so that a fast build is still running after 2 s
-"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/int.csv" >"$tmp/out" 2>"$tmp/err" &
-sweep_pid=$!
-wait_for "[ -n \"\$(find '$tmp' -name 'int.csv.tmp.*')\" ]"
-sleep $((2 * slow))
-kill -INT $sweep_pid
-wait $sweep_pid
-rc=$?
+interrupt INT "[ -n \"\$(find '$tmp' -name 'int.csv.tmp.*')\" ]" $((2 * slow)) \
+	"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/int.csv"
 check "Ctrl-C: exit 130" test $rc -eq 130
 check "Ctrl-C: says how far it got" grep -Eq "interrupted: [0-9]+ of 6001 runs finished and written" "$tmp/err"
 check "Ctrl-C: finished rows kept, whole" bash -c "test \$(grep -vc '^#' '$tmp/int.csv') -gt 2 && tail -c 1 '$tmp/int.csv' | od -c | grep -q '\\n'"
@@ -121,13 +109,8 @@ check "sweep of an integer key: 3 rows" test "$(grep -vc '^#' "$tmp/int.csv")" -
 check "the same key swept twice: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --speed 300:500:100 --over run.speed=1:2:1
 "$maglev" sweep scenes/default.scene --speed 300:500:50 --shard 2/2 --set vehicle.gap=20mm --csv "$tmp/other2.csv" --quiet >/dev/null 2>&1
 check "merge refuses shards run with other settings" exit_code 2 "$maglev" merge "$tmp/mixed.csv" "$tmp/shard1.csv" "$tmp/other2.csv"
-"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/term_sweep.csv" >/dev/null 2>&1 &
-sweep_pid=$!
-wait_for "[ -n \"\$(find '$tmp' -name 'term_sweep.csv.tmp.*')\" ]"
-sleep $((2 * slow))
-kill -TERM $sweep_pid
-wait $sweep_pid
-rc=$?
+interrupt TERM "[ -n \"\$(find '$tmp' -name 'term_sweep.csv.tmp.*')\" ]" $((2 * slow)) \
+	"$maglev" sweep scenes/default.scene --set guideway.spans=1 --speed 100:700:0.1 --jobs 2 --csv "$tmp/term_sweep.csv"
 check "SIGTERM of a sweep (a batch system's time limit): exit 130, finished rows kept" bash -c "[ $rc -eq 130 ] && test \$(grep -vc '^#' '$tmp/term_sweep.csv') -gt 2"
 
 # tune

@@ -205,13 +205,9 @@ for sig in INT TERM; do
 	d=$tmp/int_run_$sig
 	mkdir -p "$d"
 	echo old >"$d/run.csv"
-	"$maglev" run "$scene" --set guideway.spans=100 --set run.dt=0.1ms -q --csv "$d/run.csv" \
-		--json "$d/run.json" >"$tmp/out" 2>"$tmp/err" &
-	pid=$!
-	wait_for "[ -n \"\$(find '$d' -name 'run.csv.tmp.*' -size +8k)\" ]"
-	kill -$sig $pid
-	wait $pid
-	rc=$?
+	interrupt $sig "[ -n \"\$(find '$d' -name 'run.csv.tmp.*' -size +8k)\" ]" 0 \
+		"$maglev" run "$scene" --set guideway.spans=100 --set run.dt=0.1ms -q --csv "$d/run.csv" \
+		--json "$d/run.json"
 	check "SIG$sig of a run: exit 130" test $rc -eq 130
 	check "SIG$sig of a run: says which files were not written" said "not written: $d/run.csv, $d/run.json"
 	check "SIG$sig of a run: the old CSV kept, no JSON, no temporary file" bash -c \
@@ -219,25 +215,16 @@ for sig in INT TERM; do
 
 	d=$tmp/int_sweep_$sig
 	mkdir -p "$d"
-	"$maglev" sweep "$scene" --speed 100:700:1 --jobs 2 --csv "$d/sw.csv" >"$tmp/out" 2>"$tmp/err" &
-	pid=$!
-	wait_for "[ -n \"\$(find '$d' -name 'sw.csv.tmp.*')\" ]"
-	sleep 0.3
-	kill -$sig $pid
-	wait $pid
-	rc=$?
+	interrupt $sig "[ -n \"\$(find '$d' -name 'sw.csv.tmp.*')\" ]" 0.3 \
+		"$maglev" sweep "$scene" --speed 100:700:1 --jobs 2 --csv "$d/sw.csv"
 	check "SIG$sig of a sweep: exit 130" test $rc -eq 130
 	check "SIG$sig of a sweep: says how far it got and where" grep -Eq "interrupted: [0-9]+ of 601 runs finished and written to $d/sw.csv" "$tmp/err"
 	check "SIG$sig of a sweep: the finished rows, whole; no temporary file" bash -c \
 		"$(declare -f whole_csv); whole_csv '$d/sw.csv' && grep -q '^run,' '$d/sw.csv' && test -z \"\$(find '$d' -name '*.tmp.*')\""
 
 	d=$tmp/int_study_$sig
-	"$maglev" study yau2009 --out "$d" >"$tmp/out" 2>"$tmp/err" &
-	pid=$!
-	wait_for "[ -d '$d' ]" # made after the handler is in place
-	kill -$sig $pid
-	wait $pid
-	rc=$?
+	# the folder is made after the handler is in place
+	interrupt $sig "[ -d '$d' ]" 0 "$maglev" study yau2009 --out "$d"
 	check "SIG$sig of a study: exit 130" test $rc -eq 130
 	check "SIG$sig of a study: says nothing was written, and where" said "interrupted: nothing written to $d"
 	check "SIG$sig of a study: no folder, no file left" test ! -e "$d"
@@ -245,12 +232,8 @@ for sig in INT TERM; do
 	if $have_render; then
 		d=$tmp/int_render_$sig
 		mkdir -p "$d"
-		"$maglev" render "$scene" --out "$d" --size 160x90 --slowmo 20 >"$tmp/out" 2>"$tmp/err" &
-		pid=$!
-		wait_for "[ \$(ls '$d' | wc -l) -ge 3 ]"
-		kill -$sig $pid
-		wait $pid
-		rc=$?
+		interrupt $sig "[ \$(ls '$d' | wc -l) -ge 3 ]" 0 \
+			"$maglev" render "$scene" --out "$d" --size 160x90 --slowmo 20
 		check "SIG$sig of a render: exit 130" test $rc -eq 130
 		check "SIG$sig of a render: says how many frames are kept, and where" grep -Eq "interrupted: [0-9]+ whole frames kept in $d" "$tmp/err"
 		check "SIG$sig of a render: whole PNGs only, no temporary file" bash -c \

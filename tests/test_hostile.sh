@@ -109,12 +109,8 @@ check "a sweep's rows to a full stdout: exit 1, said so" bash -c \
 	[ \$? -eq 1 ] && grep -q 'standard output: write failed' '$tmp/err'"
 check "--csv x --json ./x (not there yet): refused, exit 2" bash -c \
 	"cd '$tmp' && ! '$maglev' run '$OLDPWD/$scene' -q --csv same --json ./same 2>/dev/null && [ ! -e same ]"
-"$maglev" run "$scene" --set run.dt=0.01ms --csv "$tmp/hup.csv" -q >/dev/null 2>"$tmp/err" &
-pid=$!
-wait_for "[ -n \"\$(find '$tmp' -name 'hup.csv.tmp.*')\" ]"
-kill -HUP $pid
-wait $pid
-rc=$?
+interrupt HUP "[ -n \"\$(find '$tmp' -name 'hup.csv.tmp.*')\" ]" 0 \
+	"$maglev" run "$scene" --set run.dt=0.01ms --csv "$tmp/hup.csv" -q
 check "SIGHUP (an ssh drop) of a run: exit 130, no CSV, no temporary file" bash -c \
 	"[ $rc -eq 130 ] && ! test -e '$tmp/hup.csv' && test -z \"\$(find '$tmp' -name 'hup.csv.tmp.*')\""
 "$maglev" sweep "$scene" --set guideway.spans=1 --speed 300:500:100 --shard 1/2 --csv "$tmp/s1.csv" -q

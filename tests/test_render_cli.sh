@@ -60,15 +60,8 @@ check "bad scene key: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/ou
 
 # Ctrl-C in the middle: exit 130, the frames written are whole and kept
 mkdir -p "$tmp/int"
-"$maglev" render $scene --out "$tmp/int" "${small[@]}" --slowmo 20 >"$tmp/out" 2>"$tmp/err" &
-pid=$!
-for _ in $(seq 100); do
-	[ "$(ls "$tmp/int" | wc -l)" -ge 5 ] && break
-	sleep 0.05
-done
-kill -INT $pid
-wait $pid
-rc=$?
+interrupt INT "[ \$(ls '$tmp/int' | wc -l) -ge 5 ]" 0 \
+	"$maglev" render $scene --out "$tmp/int" "${small[@]}" --slowmo 20
 check "Ctrl-C: exit 130" test $rc -eq 130
 check "Ctrl-C: says how many frames are kept" grep -q "interrupted: [0-9]* whole frames kept" "$tmp/err"
 check "Ctrl-C: the frames are whole, no temporary file" whole_pngs "$tmp/int" 5
