@@ -15,6 +15,7 @@ c_tests = {
   'tune' : ['unit', 60],
   'comfort' : ['unit', 60],
   'bode' : ['unit', 60],
+  'layout' : ['unit', 60],
   'convergence' : ['slow', 300],
   'speeds' : ['slow', 300],
 }

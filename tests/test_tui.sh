@@ -259,7 +259,37 @@ EOF
 check_showing "sweep: the span-passing family is not cut off at 80 columns" "$tmp/sweepfull.txt" \
 	hasre "$tmp/sweepfull.txt" "│A span f1 6\.48 Hz \(f L/i\): 583 292 194"
 check_showing "sweep: a rise without a peak says where the first orders lie" "$tmp/sweepfull.txt" \
-	has "$tmp/sweepfull.txt" "a_v rises to 700 km/h, no peak inside: i = 1"
+	has "$tmp/sweepfull.txt" "a_v rises to 700 km/h, no peak inside; i = 1:"
+# span passing at 583 km/h: the eight magnets 25/7 m apart leave 1/8 of the span's free
+# vibration (docs/model.md M-9.2b, checked by RK4 in test_layout), so no peak there
+check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at 583 km/h)" \
+	"$tmp/sweepfull.txt" has "$tmp/sweepfull.txt" "A 583 (layout leaves 12 %)"
+
+# --- a sweep of two keys: a heat map, the values under the cursor
+tui heat scenes/default.scene <<'EOF'
+key w C-u
+type run.speed=100:700:20 vehicle.gap=8:14:1
+key Enter
+wait
+key , , , , , , , , , , , , , , , , < < < < < < < < . . . >
+EOF
+check_showing "heat map: two keys, the grid's runs" "$tmp/heat.txt" \
+	has "$tmp/heat.txt" "v x gap (31 x 7): 217/217 runs in"
+# to the first cell (100 km/h, 8 mm), then three steps along v and one along the gap
+want=$("$maglev" run scenes/default.scene --set run.speed=160km/h --set vehicle.gap=9mm \
+	--json "$tmp/heat.json" >/dev/null 2>&1 && tr -d ' \n' <"$tmp/heat.json" |
+	sed -n 's/.*"peaks":{"body_acc":{"value":\([-0-9.e+]*\).*/\1/p')
+want=$(printf '%.4g' "${want#-}")
+check_showing "heat map: the value under the cursor is the run's ($want m/s^2 by maglev run)" \
+	"$tmp/heat.txt" has "$tmp/heat.txt" "v 160 km/h, gap 9 mm: a_v $want m/s^2"
+check_showing "heat map: the gap's values up the left, 14 mm on top" "$tmp/heat.txt" \
+	hasre "$tmp/heat.txt" "│ +14 [·░▒▓█]+"
+check_showing "heat map: 8 mm at the bottom" "$tmp/heat.txt" hasre "$tmp/heat.txt" "│ +8 [·░▒▓█]+"
+# a_v grows with speed at every gap (the strips of a one-key sweep show it): coldest left, hottest right
+check_showing "heat map: the coldest glyph at 100 km/h, the hottest at 700 km/h" \
+	"$tmp/heat.txt" hasre "$tmp/heat.txt" "│ +11 ·+[·░▒▓]*█+$"
+check_showing "heat map: the scale says each level's lower bound and the top, with the unit" \
+	"$tmp/heat.txt" hasre "$tmp/heat.txt" "│·[0-9.]+ ░[0-9.]+ ▒[0-9.]+ ▓[0-9.]+ █[0-9.]+ to [0-9.]+ m/s\^2"
 
 # --- the elevation view (key 4): the settled girders and the car, read from the braille dots
 py=/usr/bin/python3

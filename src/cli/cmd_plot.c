@@ -65,9 +65,10 @@ static int split(char *line, char **field, int max)
 
 static void reference_line(struct table *t, char *line)
 {
-	/* "# reference,KIND,i,freq [Hz],speed [m/s],speed [km/h]" */
+	/* "# reference,KIND,i,freq [Hz],speed [m/s],speed [km/h][,layout leaves]" */
 	char *f[8];
-	if (t->n_refs >= MAX_REFS || split(line, f, 8) != 6)
+	int nf = t->n_refs < MAX_REFS ? split(line, f, 8) : 0;
+	if (nf != 6 && nf != 7)
 		return;
 	char kind[64];
 	const char *k = strstr(f[1], "= ");

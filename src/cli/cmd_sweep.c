@@ -220,11 +220,15 @@ static void reference_speeds(FILE *f, const struct mg_scene *s, double lo, doubl
 	struct mg_resonance r[64];
 	int n = mg_resonance_speeds(s, lo, hi, r, 64);
 	fputs("# reference speeds inside the swept range: kind,i,frequency [Hz],speed [m/s],speed "
-	      "[km/h]\n",
+	      "[km/h],layout leaves (M-9.2b; span families)\n",
 	      f);
-	for (int i = 0; i < n; i++)
-		fprintf(f, "# reference,%s (v = %s),%d,%.6g,%.6g,%.6g\n", r[i].kind, r[i].rule,
+	for (int i = 0; i < n; i++) {
+		fprintf(f, "# reference,%s (v = %s),%d,%.6g,%.6g,%.6g,", r[i].kind, r[i].rule,
 		        r[i].order, r[i].freq, r[i].speed, r[i].speed * 3.6);
+		if (isfinite(r[i].layout))
+			fprintf(f, "%.4f", r[i].layout);
+		fputc('\n', f);
+	}
 }
 
 /* A long sweep says up front how long (the cost model of docs/model.md sec. 12). */

@@ -685,6 +685,7 @@ struct mg_resonance {
 	int order;     /* i */
 	double freq;   /* Hz */
 	double speed;  /* m/s */
+	double layout; /* span families: mg_layout_factor at this speed, 0..1; NAN otherwise */
 };
 
 /**
@@ -695,6 +696,14 @@ struct mg_resonance {
  */
 int mg_resonance_speeds(const struct mg_scene *scene, double lo, double hi,
                         struct mg_resonance *out, int max);
+/**
+ * M-9.2b: the first-mode free vibration the whole train leaves on a simple
+ * span crossed at v (m/s), as a fraction (0..1) of what its loads would
+ * leave in phase, each at its largest: 0 is a layout that cancels the
+ * resonance at v, 1 one that adds it up whole.  NAN on continuous girders,
+ * unequal spans and the rigid guideway.
+ */
+double mg_layout_factor(const struct mg_scene *scene, double v);
 
 /* ---- Ziegler-Nichols tuning (src/core/tune.c, docs/model.md sec. 5.6) ---- */
 

@@ -1,8 +1,35 @@
 /* Analytic resonance speeds of a crossing (docs/model.md sec. 9.2). */
 #include "mg.h"
 
+#include <complex.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
+
+/*
+ * M-9.2b: the first-mode free vibration the train's loads leave on a simple
+ * span, as a fraction of what the same loads would leave in phase and each at
+ * its largest: |cos(pi f1 L / v)| (one load's, Xia et al.'s first kind of
+ * cancellation) times |sum_k exp(i 2 pi f1 o_k / v)| / n (the intervals
+ * between loads, the second kind), o_k the loads' positions along the train.
+ */
+double mg_layout_factor(const struct mg_scene *s, double v)
+{
+	const struct mg_guideway *g = &s->guideway;
+	if (g->continuous > 1 || g->span_lengths.n > 0 || g->n_modes == 0 || !(v > 0))
+		return NAN; /* a sine first mode on equal simple spans only */
+	struct mg_derived d;
+	mg_derive(s, &d);
+	double L = g->span_length;
+	double w = 2.0 * MG_PI * d.f1;
+	double complex sum = 0.0;
+	for (int c = 0; c < d.cars; c++)
+		for (int k = 0; k < s->vehicle.n_magnets; k++) {
+			double o = mg_car_front(s, c) + d.offset[k];
+			sum += cexp(I * w * o / v);
+		}
+	return fabs(cos(0.5 * w * L / v)) * cabs(sum) / d.loads;
+}
 
 int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct mg_resonance *out,
                         int max)
@@ -45,6 +72,8 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 				o->order = i;
 				o->freq = rules[r].freq;
 				o->speed = v;
+				o->layout =
+				    rules[r].length > 0 && r < 2 ? mg_layout_factor(s, v) : NAN;
 			}
 		}
 	return m;

@@ -79,35 +79,75 @@ static void open_done(struct tui *t, const char *path)
 	tui_message(t, R_GOOD, "opened %s   u: back to the scene before", path);
 }
 
-/* "KEY=FROM:TO:STEP" (a numeric key, in its shown unit) or "FROM:TO:STEP" (the key swept). */
-static void range_done(struct tui *t, const char *text)
+/* One "KEY=FROM:TO:STEP" (or "FROM:TO:STEP", the key *key) into *key, a, b, c; 0, or -1 said. */
+static int parse_range(struct tui *t, const char *text, const struct mg_param **key, double abc[3])
 {
-	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_find("run.speed");
 	const char *eq = strchr(text, '='), *range = eq ? eq + 1 : text;
 	if (eq) {
 		char name[64];
 		snprintf(name, sizeof name, "%.*s", (int)(eq - text), text);
-		key = mg_param_find(name);
-		if (!key || (key->kind != MG_KIND_REAL && key->kind != MG_KIND_INT)) {
+		*key = mg_param_find(name);
+		if (!*key || ((*key)->kind != MG_KIND_REAL && (*key)->kind != MG_KIND_INT)) {
 			tui_message(t, R_ERROR,
 			            "sweep: %s is not a numeric key (maglev params lists them)",
 			            name);
+			return -1;
+		}
+	}
+	char tail;
+	if (sscanf(range, "%lf:%lf:%lf %c", &abc[0], &abc[1], &abc[2], &tail) != 3) {
+		tui_message(t, R_ERROR,
+		            "sweep: KEY=FROM:TO:STEP in the key's unit, e.g. "
+		            "run.speed=100:700:10, and a second for a heat map (got '%s')",
+		            text);
+		return -1;
+	}
+	return 0;
+}
+
+/*
+ * "KEY=FROM:TO:STEP" (a numeric key, in its shown unit) or "FROM:TO:STEP" (the
+ * key swept), and optionally a second "KEY=FROM:TO:STEP" after a space: the
+ * grid of both, drawn as a heat map.
+ */
+static void range_done(struct tui *t, const char *text)
+{
+	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_find("run.speed");
+	const struct mg_param *key2 = NULL;
+	char first[PARAM_TEXT];
+	snprintf(first, sizeof first, "%s", text);
+	char *second = strpbrk(first, " \t,;");
+	if (second) {
+		*second++ = '\0';
+		second += strspn(second, " \t,;");
+		if (!*second)
+			second = NULL;
+	}
+	double r1[3], r2[3] = {0};
+	if (parse_range(t, first, &key, r1) != 0)
+		return;
+	if (second) {
+		if (!strchr(second, '=')) {
+			tui_message(t, R_ERROR,
+			            "sweep: the second range needs its key: KEY=FROM:TO:STEP");
+			return;
+		}
+		if (parse_range(t, second, &key2, r2) != 0)
+			return;
+		if (key2 == key) {
+			tui_message(t, R_ERROR, "sweep: %s twice; a heat map needs two keys",
+			            key->name);
 			return;
 		}
 	}
-	double a, b, c;
-	char tail;
-	if (sscanf(range, "%lf:%lf:%lf %c", &a, &b, &c, &tail) != 3) {
-		tui_message(t, R_ERROR,
-		            "sweep: KEY=FROM:TO:STEP in the key's unit, e.g. "
-		            "run.speed=100:700:10 (got '%s')",
-		            text);
-		return;
-	}
 	t->sweep.key = key;
-	t->sweep.from = a;
-	t->sweep.to = b;
-	t->sweep.step = c;
+	t->sweep.from = r1[0];
+	t->sweep.to = r1[1];
+	t->sweep.step = r1[2];
+	t->sweep.key2 = key2;
+	t->sweep.from2 = r2[0];
+	t->sweep.to2 = r2[1];
+	t->sweep.step2 = r2[2];
 	tui_start_sweep(t);
 }
 
@@ -343,12 +383,15 @@ static void act_tune(struct tui *t)
 
 static void act_range(struct tui *t)
 {
-	char text[160];
+	char text[320];
 	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_find("run.speed");
-	snprintf(text, sizeof text, "%s=%g:%g:%g", key->name, t->sweep.from, t->sweep.to,
-	         t->sweep.step);
+	int n = snprintf(text, sizeof text, "%s=%g:%g:%g", key->name, t->sweep.from, t->sweep.to,
+	                 t->sweep.step);
+	if (t->sweep.key2)
+		snprintf(text + n, sizeof text - (size_t)n, " %s=%g:%g:%g", t->sweep.key2->name,
+		         t->sweep.from2, t->sweep.to2, t->sweep.step2);
 	set_view(t, VIEW_SWEEP);
-	tui_prompt(t, "sweep KEY=FROM:TO:STEP (shown unit): ", text, range_done);
+	tui_prompt(t, "sweep KEY=FROM:TO:STEP [KEY2=...] (shown unit): ", text, range_done);
 }
 
 static void act_render(struct tui *t)
@@ -436,7 +479,7 @@ const struct binding tui_bindings[] = {
     {'a', "a", "axis: time / position", act_axis, -1},
     {']', "[ ]", "car shown (a train)", act_car_next, -1},
     {'[', NULL, NULL, act_car_prev, -1},
-    {0, ", .", "move the cursor", NULL, VIEW_RUN},
+    {0, ", . < >", "cursor; < > heat map's", NULL, VIEW_RUN},
     {'f', "f", "cursor follows vehicle", act_follow, -1},
     {'c', "c C", "pin to compare; unpin", tui_act_pin, -1},
     {'C', NULL, NULL, act_unpin, -1},

@@ -91,6 +91,9 @@ struct sweep_channel_info {
 extern const struct sweep_channel_info sweep_channel_info[SW_COUNT];
 /** The value of channel c for a finished sweep job, in its shown unit. */
 double sweep_value(const struct mg_job *j, enum sweep_channel c);
+/** A sweep of two keys (view_heat.c): the heat map from row y of r down, and its cursor keys. */
+void sweep_heat_draw(struct tui *t, int y, struct rect r);
+bool sweep_heat_key(struct tui *t, int key);
 
 struct tui {
 	struct mg_scene scene;    /* the accepted scene: every edit is checked first */

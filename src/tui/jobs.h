@@ -170,7 +170,9 @@ bool runner_busy(struct runner *rn);
 /* The runs of one sweep and the thread that runs them on the pool. */
 struct sweep_pool {
 	struct mg_job *jobs;
-	double *speed; /* km/h of jobs[i] */
+	double *speed;  /* km/h of jobs[i] (the first key's value, shown unit) */
+	double *value2; /* the second key's value of jobs[i], shown unit (two keys only) */
+	int *cell;      /* the grid, i1 + n1 i2 -> job, -1 where the values do not make a run */
 	int n;
 	pthread_t thread;
 	volatile sig_atomic_t stop;
@@ -184,6 +186,13 @@ struct sweep {
 	int n;                        /* runs of the current pool */
 	struct mg_job *jobs;          /* the current pool's */
 	double *speed;                /* the swept values, shown unit */
+	/* a second key: the runs are the grid of both ranges, cell[i1 + n1 i2] the job */
+	const struct mg_param *key2; /* NULL: one key */
+	double from2, to2, step2;    /* in its shown unit */
+	int n1, n2;                  /* the grid's values of each key */
+	double *value2;              /* the current pool's */
+	int *cell;                   /* the current pool's */
+	int cur1, cur2;              /* the heat map's cursor, a cell */
 	struct mg_resonance refs[64]; /* reference speeds inside the range (run.speed only) */
 	int n_refs;
 	struct mg_resonance first[16]; /* each family's order 1, wherever it lies */
@@ -197,7 +206,8 @@ struct sweep {
 void sweep_init(struct sweep *sw);
 /**
  * Sweeps sw->key (run.speed if NULL) of scene over from:to:step in its shown
- * unit.  A sweep in progress is told to stop and set aside (sweep_reap).  0,
+ * unit, and when sw->key2 is set, every value of it over sw->from2:to2:step2
+ * too (a grid, at most 2000 runs).  A sweep in progress is told to stop and set aside (sweep_reap).  0,
  * or -1 with why.
  */
 int sweep_start(struct sweep *sw, const struct mg_scene *scene, double from, double to, double step,

@@ -297,6 +297,12 @@ static void setup_roles(bool color)
 	    [R_PINNED] = {COLOR_MAGENTA, -1, A_NORMAL, A_DIM},
 	    [R_MARKER] = {COLOR_YELLOW, -1, A_BOLD, A_BOLD},
 	    [R_REF] = {COLOR_BLUE, -1, A_NORMAL, A_DIM},
+	    /* the heat map's levels, cold to hot; without colour the glyphs alone tell them */
+	    [R_HEAT0] = {COLOR_BLUE, -1, A_NORMAL, A_NORMAL},
+	    [R_HEAT1] = {COLOR_CYAN, -1, A_NORMAL, A_NORMAL},
+	    [R_HEAT2] = {COLOR_GREEN, -1, A_NORMAL, A_NORMAL},
+	    [R_HEAT3] = {COLOR_YELLOW, -1, A_BOLD, A_NORMAL},
+	    [R_HEAT4] = {COLOR_RED, -1, A_BOLD, A_BOLD},
 	};
 	T.color = color;
 	for (int r = 0; r < R_ROLES; r++) {

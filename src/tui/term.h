@@ -49,6 +49,11 @@ enum term_role {
 	R_PINNED, /* the pinned run */
 	R_MARKER, /* where the vehicle is */
 	R_REF,    /* reference speeds, axes */
+	R_HEAT0,  /* a heat map's five levels, low to high (R_HEAT0 + k) */
+	R_HEAT1,
+	R_HEAT2,
+	R_HEAT3,
+	R_HEAT4,
 	R_ROLES
 };
 

@@ -142,38 +142,103 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
 		term_putf(r.y + ph, r.x, LABEL_W - 1, R_DIM, "%7.3g", lo);
 }
 
+/* A family's short name: "span f1" for "span passing = span f1", "magnets f1" for the magnets'. */
+static const char *family_short(const char *kind)
+{
+	if (strncmp(kind, "span passing = ", 15) == 0)
+		return kind + 15;
+	if (strncmp(kind, "magnet passing = span ", 22) == 0)
+		return "magnets f1";
+	return kind;
+}
+
 /*
  * When the first plotted response is largest at the range's end (a rise with
- * no peak inside), one line says where each family's first-order resonance
- * lies: above the range, the rise is the approach to it.
+ * no peak inside), the text says where each family's first order lies (by
+ * its letter when it is inside the range) and, for the span's families, how
+ * much of it the layout leaves (M-9.2b): a resonance inside the range with
+ * no peak is one the layout cancels.  0 when there is nothing to say.
  */
-static void no_peak_line(struct tui *t, int y, struct rect r)
+static int no_peak_text(const struct tui *t, char *line, size_t size)
 {
 	const struct sweep *sw = &t->sweep;
 	int c = 0;
 	while (c < SW_COUNT && !t->sweep_on[c])
 		c++;
-	if (c == SW_COUNT || sweep_done_count(sw) < sw->n || sw->n < 3 || c == SW_GAP_MIN)
-		return;
+	if (c == SW_COUNT || sweep_done_count(sw) < sw->n || sw->n < 3 || c == SW_GAP_MIN ||
+	    sw->n_first == 0 || sw->key2)
+		return 0; /* n_first 0: a sweep of another key than the speed, no resonance speeds
+		           */
 	int best = 0;
 	for (int i = 1; i < sw->n; i++)
 		if (sweep_value(&sw->jobs[i], c) > sweep_value(&sw->jobs[best], c))
 			best = i;
 	if (best != sw->n - 1)
-		return;
-	char line[300];
-	if (sw->n_first == 0)
-		return; /* a sweep of another key than the speed: no resonance speeds */
-	int n = snprintf(line, sizeof line, "%s rises to %g km/h, no peak inside: i = 1 at",
-	                 sweep_channel_info[c].key, sw->speed[sw->n - 1]);
-	for (int k = 0; k < sw->n_first && n < (int)sizeof line - 40; k++) {
-		const char *kind = sw->first[k].kind;
-		if (strncmp(kind, "span passing = ", 15) == 0)
-			kind += 15;
-		n += snprintf(line + n, sizeof line - (size_t)n, "%s %s %.0f", k ? "," : "", kind,
-		              sw->first[k].speed * 3.6);
+		return 0;
+	const char *kinds[8];
+	int n_kinds = 0;
+	for (int k = 0; k < sw->n_refs; k++)
+		family_of(&sw->refs[k], kinds, &n_kinds);
+	double top = sw->speed[sw->n - 1], bottom = sw->speed[0];
+	int n =
+	    snprintf(line, size,
+	             "%s rises to %g km/h, no peak inside; i = 1:", sweep_channel_info[c].key, top);
+	int shown = 0, above = 0, below = 0;
+	for (int k = 0; k < sw->n_first && n < (int)size - 60; k++) {
+		const struct mg_resonance *f = &sw->first[k];
+		double kmh = f->speed * 3.6;
+		if (kmh < bottom) { /* every order of it below the range: not what the rise meets */
+			below++;
+			continue;
+		}
+		above += kmh > top;
+		int letter = -1;
+		for (int j = 0; j < n_kinds; j++)
+			if (!strcmp(kinds[j], f->kind))
+				letter = j;
+		if (letter >= 0)
+			n += snprintf(line + n, size - (size_t)n, "%s %c %.0f", shown ? "," : "",
+			              'A' + letter, kmh);
+		else
+			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "",
+			              family_short(f->kind), kmh);
+		shown++;
+		if (isfinite(f->layout) && f->layout < 0.05)
+			n += snprintf(line + n, size - (size_t)n, " (the layout cancels it)");
+		else if (isfinite(f->layout))
+			n += snprintf(line + n, size - (size_t)n, " (layout leaves %.0f %%)",
+			              100 * f->layout);
 	}
-	term_put(y, r.x, r.w, R_DIM, line);
+	if (!shown)
+		n += snprintf(line + n, size - (size_t)n, " every family's below %g", bottom);
+	if (!above && n < (int)size - 40)
+		n += snprintf(line + n, size - (size_t)n, "; none above %g", top);
+	else if (below && n < (int)size - 40)
+		n += snprintf(line + n, size - (size_t)n, "; %d below %g", below, bottom);
+	return n;
+}
+
+/* Word-wraps text into rows of w cells from y, at most rows; returns the rows used. */
+static int put_wrapped(int y, int x, int w, int rows, enum term_role role, const char *text)
+{
+	int used = 0;
+	while (*text && used < rows && w > 0) {
+		int len = (int)strlen(text), cut = len;
+		if (len > w) {
+			cut = w;
+			while (cut > 0 && text[cut] != ' ')
+				cut--;
+			if (cut == 0)
+				cut = w;
+		}
+		char row[400];
+		snprintf(row, sizeof row, "%.*s", cut, text);
+		term_put(y + used++, x, w, role, row);
+		text += cut;
+		while (*text == ' ')
+			text++;
+	}
+	return used;
 }
 
 static void sweep_draw(struct tui *t, struct rect r)
@@ -195,11 +260,20 @@ static void sweep_draw(struct tui *t, struct rect r)
 	else
 		snprintf(state, sizeof state, "%d/%d runs in %.2f s%s", done, sw->n, sweep_wall(sw),
 		         t->sweep_stale ? " (scene changed since: r)" : "");
-	term_putf(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s: %s", sweep_name(sw), sw->from, sw->to,
-	          sw->step, sweep_unit(sw), state);
+	if (sw->key2)
+		/* the ranges are the map's axes; the header names the keys */
+		term_putf(y++, r.x, r.w, R_HEADER, "%s x %s (%d x %d): %s", sweep_name(sw),
+		          sw->key2->key, sw->n1, sw->n2, state);
+	else
+		term_putf(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s: %s", sweep_name(sw), sw->from,
+		          sw->to, sw->step, sweep_unit(sw), state);
 	if (contact)
 		term_putf(y++, r.x, r.w, R_ERROR,
 		          "%d runs ended in contact or lost levitation (marked)", contact);
+	if (sw->key2) {
+		sweep_heat_draw(t, y, r);
+		return;
+	}
 	/* legend of the reference speeds below the strips: a family a line, its letter first */
 	int legend = 0;
 	char lines[8][300];
@@ -208,9 +282,8 @@ static void sweep_draw(struct tui *t, struct rect r)
 		int before = legend;
 		int j = family_of(&sw->refs[k], kinds, &legend);
 		if (legend > before) {
-			const char *kind = sw->refs[k].kind; /* short: the rule says what passes */
-			if (strncmp(kind, "span passing = ", 15) == 0)
-				kind += 15;
+			const char *kind =
+			    family_short(sw->refs[k].kind); /* the rule says what passes */
 			const char *rule = strchr(sw->refs[k].rule, ' '); /* "f1 L/i": v = f L/i */
 			snprintf(lines[j], sizeof lines[0], "%c %s %.3g Hz (f %s):", 'A' + j, kind,
 			         sw->refs[k].freq, rule ? rule + 1 : sw->refs[k].rule);
@@ -218,7 +291,11 @@ static void sweep_draw(struct tui *t, struct rect r)
 		size_t len = strlen(lines[j]);
 		snprintf(lines[j] + len, sizeof lines[0] - len, " %.0f", sw->refs[k].speed * 3.6);
 	}
-	int room = bottom - y - 1 - (legend > 0); /* and a row for the no-peak line */
+	char nopeak[400];
+	int nopeak_len = no_peak_text(t, nopeak, sizeof nopeak);
+	int nopeak_rows = nopeak_len == 0 ? 1 : (nopeak_len + r.w - 12) / (r.w - 10);
+	nopeak_rows = nopeak_rows < 1 ? 1 : nopeak_rows > 3 ? 3 : nopeak_rows;
+	int room = bottom - y - nopeak_rows - (legend > 0); /* and the no-peak line's rows */
 	int show_legend = legend < room / 3 ? legend : room / 3;
 	int list[SW_COUNT], n = 0;
 	for (int c = 0; c < SW_COUNT; c++)
@@ -246,8 +323,8 @@ static void sweep_draw(struct tui *t, struct rect r)
 		term_put(y++, r.x, r.w, R_REF, "reference speeds [km/h] by letter, i = 1, 2, ...:");
 	for (int j = 0; j < show_legend && y < bottom; j++)
 		term_put(y++, r.x, r.w, R_NORMAL, lines[j]);
-	if (y < bottom)
-		no_peak_line(t, y, r);
+	if (nopeak_len && y < bottom)
+		put_wrapped(y, r.x, r.w, bottom - y, R_DIM, nopeak);
 }
 
 static void sweep_enter(struct tui *t)
@@ -258,6 +335,8 @@ static void sweep_enter(struct tui *t)
 
 static bool sweep_key(struct tui *t, int key)
 {
+	if (t->sweep.key2 && t->sweep.n > 0 && sweep_heat_key(t, key))
+		return true;
 	if (key == 'r') {
 		tui_start_sweep(t);
 		return true;

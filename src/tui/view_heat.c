@@ -1,0 +1,233 @@
+/*
+ * A sweep of two keys as a heat map: the first key across, the second up,
+ * each run a cell whose glyph and colour say which fifth of the range its
+ * value lies in, and the values under a cursor (, . along the first key,
+ * < > along the second) written out in full below.
+ */
+#include "app.h"
+#include "scene_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+enum { LEVELS = 5 };
+
+static const char *level_glyph(int k)
+{
+	static const char *utf8[LEVELS] = {"·", "░", "▒", "▓", "█"};
+	static const char *ascii[LEVELS] = {".", ":", "+", "#", "@"};
+	return term_utf8() ? utf8[k] : ascii[k];
+}
+
+/* the key as the heat map names it: "v" for run.speed, else its name in its section */
+static const char *key_name(const struct mg_param *p)
+{
+	return !p || !strcmp(p->name, "run.speed") ? "v" : p->key;
+}
+
+static const char *key_unit(const struct mg_param *p)
+{
+	if (!p)
+		return "km/h";
+	return strcmp(p->show_unit, "1") ? p->show_unit : "";
+}
+
+/* the job of cell (i1, i2) if it ran, else -1 */
+static int cell_job(const struct sweep *sw, int i1, int i2)
+{
+	int j = sw->cell[i1 + sw->n1 * i2];
+	return j >= 0 && atomic_load(&sw->jobs[j].done) ? j : -1;
+}
+
+static bool failed(const struct mg_job *j)
+{
+	return j->sum.event.status == MG_ERR_CONTACT || j->sum.event.status == MG_ERR_LOST;
+}
+
+/* the plotted channel: the first one on */
+static enum sweep_channel heat_channel(const struct tui *t)
+{
+	for (int c = 0; c < SW_COUNT; c++)
+		if (t->sweep_on[c])
+			return (enum sweep_channel)c;
+	return SW_BODY;
+}
+
+static void value_range(const struct sweep *sw, enum sweep_channel c, double *lo, double *hi)
+{
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (int i = 0; i < sw->n; i++)
+		if (atomic_load(&sw->jobs[i].done) && !failed(&sw->jobs[i])) {
+			double v = sweep_value(&sw->jobs[i], c);
+			*lo = fmin(*lo, v);
+			*hi = fmax(*hi, v);
+		}
+	if (!(*hi > *lo)) {
+		*hi = isfinite(*lo) ? *lo + 1.0 : 1.0;
+		*lo = isfinite(*lo) ? *lo : 0.0;
+	}
+}
+
+static int level_of(double v, double lo, double hi)
+{
+	int k = (int)floor((v - lo) / (hi - lo) * LEVELS);
+	return k < 0 ? 0 : k >= LEVELS ? LEVELS - 1 : k;
+}
+
+/* The map's cells: column col of pw shows value i1 = col n1 / pw (each value as wide as it
+ * can be), row row of ph shows i2 from the top. */
+static int col_value(const struct sweep *sw, int col, int pw)
+{
+	return (int)((long)col * sw->n1 / pw);
+}
+
+static int row_value(const struct sweep *sw, int row, int ph)
+{
+	return sw->n2 - 1 - (int)((long)row * sw->n2 / ph);
+}
+
+static void draw_cells(const struct tui *t, struct rect m, double lo, double hi)
+{
+	const struct sweep *sw = &t->sweep;
+	enum sweep_channel c = heat_channel(t);
+	for (int row = 0; row < m.h; row++) {
+		int i2 = row_value(sw, row, m.h);
+		for (int col = 0; col < m.w; col++) {
+			int i1 = col_value(sw, col, m.w), j = cell_job(sw, i1, i2);
+			bool cursor = i1 == sw->cur1 && i2 == sw->cur2;
+			if (sw->cell[i1 + sw->n1 * i2] < 0) {
+				term_cell(m.y + row, m.x + col, cursor ? R_SELECT : R_DIM, ' ');
+			} else if (j < 0) {
+				term_put(m.y + row, m.x + col, 1, cursor ? R_SELECT : R_DIM, " ");
+			} else if (failed(&sw->jobs[j])) {
+				term_put(m.y + row, m.x + col, 1, cursor ? R_SELECT : R_ERROR, "x");
+			} else {
+				int k = level_of(sweep_value(&sw->jobs[j], c), lo, hi);
+				term_put(m.y + row, m.x + col, 1, cursor ? R_SELECT : R_HEAT0 + k,
+				         level_glyph(k));
+			}
+		}
+	}
+}
+
+/* the second key's values down the left, as many as fit a row apart */
+static void draw_axes(const struct tui *t, struct rect m)
+{
+	const struct sweep *sw = &t->sweep;
+	int last = -1;
+	for (int row = 0; row < m.h; row++) {
+		int i2 = row_value(sw, row, m.h);
+		if (i2 == last)
+			continue;
+		last = i2;
+		if (row == 0 || row == m.h - 1 || row % 2 == 0)
+			term_putf(m.y + row, m.x - LABEL_W, LABEL_W - 1, R_DIM, "%7.4g",
+			          sw->from2 + i2 * sw->step2);
+	}
+	char a[32], b[32], what[120];
+	snprintf(a, sizeof a, "%g", sw->from);
+	snprintf(b, sizeof b, "%g", sw->from + (sw->n1 - 1) * sw->step);
+	int y = m.y + m.h;
+	term_put(y, m.x, m.w, R_DIM, a);
+	term_put(y, m.x + m.w - (int)strlen(b), (int)strlen(b), R_DIM, b);
+	snprintf(what, sizeof what, "%s [%s]", key_name(sw->key), key_unit(sw->key));
+	int wl = (int)strlen(what);
+	if (wl < m.w - (int)strlen(a) - (int)strlen(b) - 2)
+		term_put(y, m.x + (m.w - wl) / 2, wl, R_DIM, what);
+}
+
+/* the levels' glyphs with their lower bounds, then the top: as many digits as fit */
+static void draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi)
+{
+	const struct sweep_channel_info *ci = &sweep_channel_info[heat_channel(t)];
+	static const char *const formats[] = {"%s%.3g ", "%s%.2g "};
+	char text[400];
+	for (size_t f = 0; f < 2; f++) {
+		int n = 0;
+		for (int k = 0; k < LEVELS; k++)
+			n += snprintf(text + n, sizeof text - (size_t)n, formats[f], level_glyph(k),
+			              lo + (hi - lo) * k / LEVELS);
+		snprintf(text + n, sizeof text - (size_t)n, "to %.3g %s, x contact", hi, ci->unit);
+		if (n + 20 <= r.w)
+			break;
+	}
+	/* drawn level by level, each glyph in its colour */
+	int x = r.x;
+	const char *p = text;
+	for (int k = 0; k < LEVELS && x < r.x + r.w; k++) {
+		const char *g = level_glyph(k);
+		size_t gl = strlen(g), run = strcspn(p + gl, " ") + 1;
+		x += term_put(y, x, r.x + r.w - x, R_HEAT0 + k, g);
+		char part[64];
+		snprintf(part, sizeof part, "%.*s", (int)run, p + gl);
+		x += term_put(y, x, r.x + r.w - x, R_DIM, part);
+		p += gl + run;
+	}
+	term_put(y, x, r.x + r.w - x, R_DIM, p);
+}
+
+/* the values under the cursor, in full */
+static void draw_readout(const struct tui *t, int y, struct rect r)
+{
+	const struct sweep *sw = &t->sweep;
+	enum sweep_channel c = heat_channel(t);
+	const struct sweep_channel_info *ci = &sweep_channel_info[c];
+	double v1 = sw->from + sw->cur1 * sw->step, v2 = sw->from2 + sw->cur2 * sw->step2;
+	char where[200], what[200];
+	snprintf(where, sizeof where, "%s %g %s, %s %g %s: ", key_name(sw->key), v1,
+	         key_unit(sw->key), key_name(sw->key2), v2, key_unit(sw->key2));
+	int j = cell_job(sw, sw->cur1, sw->cur2);
+	if (sw->cell[sw->cur1 + sw->n1 * sw->cur2] < 0)
+		snprintf(what, sizeof what, "not a valid scene");
+	else if (j < 0)
+		snprintf(what, sizeof what, "not run yet");
+	else if (failed(&sw->jobs[j]))
+		snprintf(what, sizeof what, "%s at %.3f s",
+		         mg_status_str(sw->jobs[j].sum.event.status), sw->jobs[j].sum.event.t);
+	else
+		snprintf(what, sizeof what, "%s %.4g %s", ci->key, sweep_value(&sw->jobs[j], c),
+		         ci->unit);
+	int x = r.x + term_put(y, r.x, r.w, R_DIM, where);
+	x += term_put(y, x, r.x + r.w - x, R_MARKER, what);
+	term_put(y, x, r.x + r.w - x, R_DIM, "  (, . < > move)");
+}
+
+void sweep_heat_draw(struct tui *t, int y, struct rect r)
+{
+	const struct sweep *sw = &t->sweep;
+	enum sweep_channel c = heat_channel(t);
+	const struct sweep_channel_info *ci = &sweep_channel_info[c];
+	int bottom = r.y + r.h;
+	term_putf(y++, r.x, r.w, R_HEADER, "%s [%s] by %s and, up, %s [%s] (p: channel)", ci->key,
+	          ci->unit, key_name(sw->key), key_name(sw->key2), key_unit(sw->key2));
+	double lo, hi;
+	value_range(sw, c, &lo, &hi);
+	int ph = bottom - y - 3, pw = r.w - LABEL_W; /* axis, scale, readout below */
+	if (ph < 1 || pw < 2)
+		return;
+	/* every value as many cells as the others (at most two rows: cells near square) */
+	if (sw->n1 <= pw)
+		pw = sw->n1 * (pw / sw->n1);
+	if (sw->n2 <= ph)
+		ph = sw->n2 * (ph / sw->n2 < 2 ? ph / sw->n2 : 2);
+	struct rect m = {y, r.x + LABEL_W, ph, pw};
+	draw_cells(t, m, lo, hi);
+	draw_axes(t, m);
+	y += ph + 1;
+	draw_scale(t, y++, r, lo, hi);
+	draw_readout(t, y, r);
+}
+
+bool sweep_heat_key(struct tui *t, int key)
+{
+	struct sweep *sw = &t->sweep;
+	switch (key) {
+	case ',': sw->cur1 = sw->cur1 > 0 ? sw->cur1 - 1 : 0; return true;
+	case '.': sw->cur1 = sw->cur1 + 1 < sw->n1 ? sw->cur1 + 1 : sw->n1 - 1; return true;
+	case '<': sw->cur2 = sw->cur2 > 0 ? sw->cur2 - 1 : 0; return true;
+	case '>': sw->cur2 = sw->cur2 + 1 < sw->n2 ? sw->cur2 + 1 : sw->n2 - 1; return true;
+	}
+	return false;
+}
