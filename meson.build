@@ -143,7 +143,6 @@ if have_render
     'src/render/gfx.c',
     'src/render/world.c',
     'src/render/hud.c',
-    'src/render/plot.c',
     'src/render/png_ring.c',
     'src/render/movie.c',
     render_shaders,
@@ -160,7 +159,6 @@ if have_render
   render_module = shared_module('maglev-render',
     'src/cli/render_entry.c',
     'src/cli/cmd_render.c',
-    'src/cli/cmd_plot.c',
     cli_helper_src,
     name_prefix : '',
     include_directories : include_directories('src/cli'),
@@ -174,6 +172,39 @@ if have_render
   render_cli_deps = [dl_dep]
 endif
 render_c_args = ['-DMG_HAVE_RENDER=@0@'.format(have_render ? 1 : 0)]
+
+# ---- figures (src/figure: maglev plot, the figures of study, bode, modes) ----
+# cairo draws PNG, SVG and PDF from one drawing code, with text through
+# FreeType (cairo-ft); like the renderer, a module opened on first use
+# (src/cli/figure_module.h), so no other command maps cairo's libraries
+cairo_dep = dependency('cairo', required : get_option('figures'))
+cairo_ft_dep = dependency('cairo-ft', required : get_option('figures'))
+freetype_dep = dependency('freetype2', required : get_option('figures'))
+have_figures = cairo_dep.found() and cairo_ft_dep.found() and freetype_dep.found()
+if have_figures
+  figure_lib = static_library('mgfigure', 'src/figure/figure.c',
+    include_directories : include_directories('src/figure'),
+    dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, m_dep])
+  figure_dep = declare_dependency(link_with : figure_lib,
+    include_directories : include_directories('src/figure'),
+    dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, m_dep])
+  figure_module = shared_module('maglev-figure',
+    'src/cli/figure_entry.c',
+    'src/cli/cmd_plot.c',
+    'src/cli/plot_table.c',
+    cli_helper_src,
+    name_prefix : '',
+    include_directories : include_directories('src/cli'),
+    c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version())],
+    gnu_symbol_visibility : 'hidden',
+    link_args : ['-Wl,--no-undefined', '-Wl,-Bsymbolic', '-Wl,--exclude-libs,ALL'],
+    dependencies : [scene_dep, figure_dep],
+    install : true,
+    install_dir : module_dir)
+  render_cli_src = files('src/cli/render_load.c')
+  render_cli_deps = [dl_dep]
+endif
+figure_c_args = ['-DMG_HAVE_FIGURES=@0@'.format(have_figures ? 1 : 0)]
 
 # ---- terminal explorer (src/tui: maglev tui) ----
 tui_dep = dependency('ncursesw', required : get_option('tui'))
@@ -205,7 +236,7 @@ maglev = executable('maglev',
   tui_dep.found() ? files('src/cli/cmd_tui.c') : [],
   include_directories : include_directories('src/cli'),
   c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version()),
-    '-DMG_MODULE_DIR="@0@"'.format(module_dir)] + render_c_args + tui_c_args,
+    '-DMG_MODULE_DIR="@0@"'.format(module_dir)] + render_c_args + figure_c_args + tui_c_args,
   dependencies : [scene_dep, threads_dep] + render_cli_deps + tui_cli,
   install : true)
 
@@ -233,7 +264,8 @@ install_data('assets/maglev.bash',
 summary({
   'command line (maglev run, check, poles, params)' : true,
   'terminal explorer (-Dtui)' : tui_dep.found() ? 'built (maglev tui; ncursesw)' : 'not built',
-  'offscreen renderer (-Drender)' : not have_render ? 'not built' : 'built (maglev render, plot; @0@)'.format(
+  'offscreen renderer (-Drender)' : not have_render ? 'not built' : 'built (maglev render; @0@)'.format(
     ' and '.join(gl_names)),
   'shaders checked (glslangValidator)' : have_render and glslang.found(),
+  'figures (-Dfigures)' : have_figures ? 'built (maglev plot; cairo: PNG, SVG, PDF)' : 'not built',
 }, section : 'Faces')

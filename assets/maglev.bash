@@ -17,7 +17,7 @@ _maglev_options()
 	tune) echo --set --method --write ;;
 	study) echo --out --jobs --grid ;;
 	render) echo --out --set --fps --size --view --exaggerate --slowmo --frames --backend --overwrite ;;
-	plot) echo --out --y --x --title --size --dpi --signed --backend ;;
+	plot) echo --out --y --x --title --labels --size --dpi --abs ;;
 	tui) echo --set --script --dump --size --timing ;;
 	esac
 	echo --help
@@ -115,7 +115,7 @@ _maglev()
 		return 0
 		;;
 	--every | --jobs | --shard | --speed | --fps | --size | --exaggerate | --slowmo | --frames | \
-		--dpi | --title | --x | --y)
+		--dpi | --title | --x | --y | --labels)
 		return 0 # a value to type
 		;;
 	esac

@@ -73,7 +73,7 @@ if have_render
   # the EGL driver is unloaded by eglTerminate, so its leaks have no module to
   # name: leak checking is off for that one test, on for every other.
   gl_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp']
-  foreach name : ['render', 'plot', 'egl']
+  foreach name : ['render', 'egl']
     exe = executable('test_' + name, 'test_' + name + '.c',
       link_with : harness, dependencies : [scene_dep, render_dep])
     env = name == 'egl' ? gl_env + ['ASAN_OPTIONS=detect_leaks=0'] : gl_env

@@ -68,10 +68,12 @@ refused() { # WRITER PATH WHY: exit 1, "PATH: WHY" said, nothing under PATH, no 
 	local rc=$?
 	[ $rc -eq 1 ] && said "$2: $3" && ! test -e "$2" && no_temp "$(dirname "$2")"
 }
-refused_all() { # DIR WHY WHAT: every writer to DIR/out.WRITER
-	local w
+refused_all() { # DIR WHY WHAT: every writer to DIR/out.WRITER (a figure's named .png)
+	local w name
 	for w in "${writers[@]}"; do
-		check "$3: $w: exit 1, '$2' said, no file, no temporary file" refused $w "$1/out.$w" "$2"
+		name=out.$w
+		[ $w = plot ] && name=out.plot.png
+		check "$3: $w: exit 1, '$2' said, no file, no temporary file" refused $w "$1/$name" "$2"
 	done
 }
 device_full() { # WRITER: exit 1, said, the device kept

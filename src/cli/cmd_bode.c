@@ -5,8 +5,8 @@
  */
 #include "cli.h"
 #include "output.h"
-#if MG_HAVE_RENDER
-#include "render_module.h"
+#if MG_HAVE_FIGURES
+#include "figure_module.h"
 #endif
 
 #include <complex.h>
@@ -85,32 +85,22 @@ static bool write_csv(FILE *f, const struct grid *g, const double *re, const dou
 	return !ferror(f);
 }
 
-#if MG_HAVE_RENDER
-/* The gain and the phase against log10 f, one figure each: out and out's "-phase" twin. */
+#if MG_HAVE_FIGURES
+/* The gain over the phase against log10 f: one figure, two panels sharing the frequency axis. */
 static int draw(const char *csv, const char *out, const struct mg_loop *lp)
 {
-	char title[160], phase_out[1024];
-	const char *dot = strrchr(out, '.');
-	size_t stem = dot && !strchr(dot, '/') ? (size_t)(dot - out) : strlen(out);
-	snprintf(phase_out, sizeof phase_out, "%.*s-phase%s", (int)stem, out, out + stem);
-	snprintf(title, sizeof title, "open loop of magnet %d: gain [dB] against log10 f [Hz]",
+	char title[160];
+	snprintf(title, sizeof title, "open loop of magnet %d, broken where its gain acts",
 	         lp->magnet);
 	struct mg_plot_request rq = {.csv = csv,
 	                             .out = out,
 	                             .title = title,
 	                             .x = "log10_f",
-	                             .y = "gain_db",
-	                             .signed_peaks = true};
+	                             .y = "gain_db,phase",
+	                             .labels = "gain;phase"};
 	int rc = mg_plot_csv_lazy(&rq);
-	if (rc == MG_EXIT_OK) {
-		snprintf(title, sizeof title,
-		         "open loop of magnet %d: phase [deg] against log10 f [Hz]", lp->magnet);
-		rq.out = phase_out;
-		rq.y = "phase";
-		rc = mg_plot_csv_lazy(&rq);
-		if (rc == MG_EXIT_OK)
-			printf("figures: %s (gain), %s (phase)\n", out, phase_out);
-	}
+	if (rc == MG_EXIT_OK)
+		printf("figure: %s (gain over phase)\n", out);
 	return rc;
 }
 #endif
@@ -169,10 +159,11 @@ int mg_cmd_bode(int argc, char **argv)
 	int rc = parse(argc, argv, &args, &lp, &g, &csv, &out);
 	if (rc)
 		return rc;
-#if !MG_HAVE_RENDER
+#if !MG_HAVE_FIGURES
 	if (out) {
-		fprintf(stderr, "maglev bode: --out: this build has no renderer (meson setup "
-		                "-Drender=enabled); --csv writes the response\n");
+		fprintf(stderr, "maglev bode: --out: this build has no figures (cairo: apt-get "
+		                "install libcairo2-dev, then meson setup again); --csv writes the "
+		                "response\n");
 		return MG_EXIT_USAGE;
 	}
 #endif
@@ -238,7 +229,7 @@ int mg_cmd_bode(int argc, char **argv)
 			rc = MG_EXIT_IO;
 		}
 	}
-#if MG_HAVE_RENDER
+#if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
 		rc = draw(path, out, &lp);
 #endif

@@ -6,8 +6,8 @@
 #include "cli.h"
 #include "output.h"
 #include "scene_io.h"
-#if MG_HAVE_RENDER
-#include "render_module.h"
+#if MG_HAVE_FIGURES
+#include "figure_module.h"
 #endif
 
 #include <math.h>
@@ -145,7 +145,7 @@ static bool write_shapes(FILE *f, const struct mg_scene *sc, struct mg_girder *c
 	return !ferror(f);
 }
 
-#if MG_HAVE_RENDER
+#if MG_HAVE_FIGURES
 /* Girder 1's first modes scaled to 1, drawn through maglev plot from a CSV of columns. */
 static int draw_shapes(const char *png, const struct mg_girder *g)
 {
@@ -190,8 +190,7 @@ static int draw_shapes(const char *png, const struct mg_girder *g)
 		                             .out = png,
 		                             .title = "girder 1: mode shapes, each scaled to 1",
 		                             .x = "x",
-		                             .y = ylist,
-		                             .signed_peaks = true};
+		                             .y = ylist};
 		rc = mg_plot_csv_lazy(&rq);
 	}
 	unlink(tmp);
@@ -213,10 +212,11 @@ int mg_cmd_modes(int argc, char **argv)
 		        "usage: maglev modes SCENE [--set k=v ...] [--csv F] [--out F.png]\n");
 		return MG_EXIT_USAGE;
 	}
-#if !MG_HAVE_RENDER
+#if !MG_HAVE_FIGURES
 	if (out) {
-		fprintf(stderr, "maglev modes: --out: this build has no renderer (meson setup "
-		                "-Drender=enabled); --csv writes the shapes\n");
+		fprintf(stderr, "maglev modes: --out: this build has no figures (cairo: apt-get "
+		                "install libcairo2-dev, then meson setup again); --csv writes the "
+		                "shapes\n");
 		return MG_EXIT_USAGE;
 	}
 #endif
@@ -269,7 +269,7 @@ int mg_cmd_modes(int argc, char **argv)
 			}
 		}
 	}
-#if MG_HAVE_RENDER
+#if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
 		rc = draw_shapes(out, g[0]);
 #endif

@@ -1,178 +1,45 @@
 /*
  * maglev plot: figures from the CSV files of `maglev run` (time histories)
  * and `maglev sweep` (peaks against the swept value, the analytic
- * reference speeds of its `#` lines as marked vertical lines).
+ * reference speeds of its `#` lines as labelled vertical lines), drawn by
+ * the figure layer (cairo) as PNG, SVG or PDF.  Each quantity goes in the
+ * unit the explorer shows it in, and quantities of different units in
+ * panels of their own, stacked over one x axis.
  */
+#include "atomic_file.h"
 #include "channels.h"
 #include "cli.h"
-#include "csv_in.h"
+#include "figure.h"
+#include "figure_cli.h"
 #include "output.h"
-#include "params.h"
-#include "plot.h"
-#include "png_ring.h"
-#include "render_cli.h"
-#include "units.h"
+#include "plot_table.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_COLS 4096
-#define MAX_SERIES 16
-#define MAX_REFS 64
+#define MAX_Y 16
 
-struct table {
-	int n_cols, n_rows;
-	char *names[MAX_COLS]; /* header cells, "t [s]" */
-	double *cells;         /* n_rows x n_cols, NAN where not a number */
-	bool sweep;
-	int n_swept;     /* sweep: swept columns after "run" */
-	bool *completed; /* sweep: per row, the run reached its end (outcome) */
-	int n_early;     /* sweep: rows whose run ended early (contact, lost, ...) */
-	struct mg_plot_vline refs[MAX_REFS];
-	char ref_text[MAX_REFS][96];
-	double ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
-	int n_refs;
+/* what a figure is made of, before it is drawn */
+struct build {
+	const struct mg_plot_request *rq;
+	struct table t;
+	int xc, gc;         /* x column; the column whose values group the curves, or -1 */
+	int yc[MAX_Y], n_y; /* the plotted columns */
+	struct column_info xi, gi, yi[MAX_Y];
+	double groups[MG_FIG_MAX_SERIES];
+	int n_groups;
+	double *xs, *ys; /* n_rows points for each series */
+	struct mg_fig_series series[MG_FIG_MAX_SERIES];
+	char names[MG_FIG_MAX_SERIES][420];
+	int n_series;
+	struct mg_fig fig;
+	char ylabels[MG_FIG_MAX_PANELS][240], units[MG_FIG_MAX_PANELS][32];
+	struct mg_fig_vline vl[MAX_REFS];
+	char vl_text[MAX_REFS][8], subtitle[600];
+	char title[300], xlabel[200], colorbar[200], note[200];
 };
-
-static void table_free(struct table *t)
-{
-	for (int i = 0; i < t->n_cols; i++)
-		free(t->names[i]);
-	free(t->cells);
-	free(t->completed);
-}
-
-/* Splits line at commas in place; returns the number of fields. */
-static int split(char *line, char **field, int max)
-{
-	int n = 0;
-	char *p = line;
-	for (;;) {
-		if (n < max)
-			field[n] = p;
-		n++;
-		char *c = strchr(p, ',');
-		if (!c)
-			break;
-		*c = '\0';
-		p = c + 1;
-	}
-	return n;
-}
-
-static void reference_line(struct table *t, char *line)
-{
-	/* "# reference,KIND,i,freq [Hz],speed [m/s],speed [km/h][,layout leaves]" */
-	char *f[8];
-	int nf = t->n_refs < MAX_REFS ? split(line, f, 8) : 0;
-	if (nf != 6 && nf != 7)
-		return;
-	char kind[64];
-	const char *k = strstr(f[1], "= ");
-	k = k ? k + 2 : f[1];
-	size_t n = strcspn(k, "(");
-	while (n > 0 && k[n - 1] == ' ')
-		n--;
-	snprintf(kind, sizeof kind, "%.*s", (int)n, k);
-	int r = t->n_refs++;
-	snprintf(t->ref_text[r], sizeof t->ref_text[r], "%s, i = %s", kind, f[2]);
-	t->ref_ms[r] = strtod(f[4], NULL);
-	t->ref_kmh[r] = strtod(f[5], NULL);
-}
-
-static bool table_read(const char *path, struct table *t)
-{
-	memset(t, 0, sizeof *t);
-	struct mg_csv_in in;
-	if (!mg_csv_open(&in, "plot", path)) /* a folder, a missing file: said */
-		return false;
-	long len;
-	int cap_rows = 0;
-	bool ok = true;
-	char *field[MAX_COLS];
-	while ((len = mg_csv_next(&in)) >= 0) {
-		char *line = in.line;
-		long lineno = in.lineno;
-		if (line[0] == '#') { /* a sweep's are after its rows */
-			if (strncmp(line, "# reference,", 12) == 0)
-				reference_line(t, line + 2);
-			continue;
-		}
-		if (!len)
-			continue;
-		int n = split(line, field, MAX_COLS);
-		if (!t->n_cols) {
-			if (n > MAX_COLS) {
-				fprintf(stderr, "maglev plot: %s:%ld: more than %d columns\n", path,
-				        lineno, MAX_COLS);
-				ok = false;
-				break;
-			}
-			t->n_cols = n;
-			for (int i = 0; i < n; i++) {
-				t->names[i] = strdup(field[i]);
-				/* a sweep's header: run, the swept keys, outcome, ... */
-				t->sweep |= i > 0 && strcmp(field[0], "run") == 0 &&
-				            strcmp(field[i], "outcome") == 0;
-			}
-			if (t->sweep)
-				for (int i = 1; i < n && strcmp(field[i], "outcome") != 0; i++)
-					t->n_swept++;
-			continue;
-		}
-		if (n != t->n_cols) {
-			fprintf(stderr, "maglev plot: %s:%ld: %d fields, the header has %d\n", path,
-			        lineno, n, t->n_cols);
-			ok = false;
-			break;
-		}
-		if (t->n_rows == cap_rows) {
-			cap_rows = cap_rows ? 2 * cap_rows : 1024;
-			double *c =
-			    realloc(t->cells, (size_t)cap_rows * (size_t)t->n_cols * sizeof *c);
-			if (!c) {
-				fprintf(stderr, "maglev plot: %s: out of memory\n", path);
-				ok = false;
-				break;
-			}
-			t->cells = c;
-			bool *done = realloc(t->completed, (size_t)cap_rows * sizeof *done);
-			if (!done) {
-				fprintf(stderr, "maglev plot: %s: out of memory\n", path);
-				ok = false;
-				break;
-			}
-			t->completed = done;
-		}
-		/* a sweep's peaks of a run that ended in contact or diverged are not
-		 * the response over the route: such rows are left out of the curves */
-		bool complete = !t->sweep || strcmp(field[t->n_swept + 1], "completed") == 0;
-		t->completed[t->n_rows] = complete;
-		t->n_early += !complete;
-		double *row = t->cells + (size_t)t->n_rows * (size_t)t->n_cols;
-		for (int i = 0; i < n; i++) {
-			const char *end;
-			double v;
-			row[i] = mg_number_parse(field[i], &end, &v) == 0 && *end == '\0' ? v : NAN;
-		}
-		t->n_rows++;
-	}
-	if (len == -2)
-		ok = false; /* said why */
-	mg_csv_close(&in);
-	if (ok && (!t->n_cols || !t->n_rows)) {
-		fprintf(stderr,
-		        "maglev plot: %s: no data rows (is it a CSV of maglev run or sweep?)\n",
-		        path);
-		ok = false;
-	}
-	if (!ok)
-		table_free(t);
-	return ok;
-}
 
 /* A value an axis can hold: finite and not absurd (a range over +-1e308 overflows). */
 static bool drawable(double v)
@@ -180,291 +47,407 @@ static bool drawable(double v)
 	return isfinite(v) && fabs(v) <= 1e300;
 }
 
-/* Column index by name: the whole header cell, or its name before " [unit]". */
-static int column(const struct table *t, const char *name)
+static void default_out(const char *csv, char *out, size_t n)
 {
-	size_t n = strlen(name);
-	for (int i = 0; i < t->n_cols; i++) {
-		const char *h = t->names[i];
-		if (strcmp(h, name) == 0 ||
-		    (strncmp(h, name, n) == 0 && strncmp(h + n, " [", 2) == 0))
-			return i;
+	size_t len = strlen(csv);
+	const char *dot = strrchr(csv, '.');
+	if (dot && strcmp(dot, ".csv") == 0)
+		len = (size_t)(dot - csv);
+	snprintf(out, n, "%.*s.png", (int)len, csv);
+}
+
+/* --x, --y: the columns; false after saying why */
+static bool pick_columns(struct build *b)
+{
+	const struct mg_plot_request *rq = b->rq;
+	const struct table *t = &b->t;
+	b->xc = rq->x      ? table_column(t, rq->x)
+	        : t->sweep ? (t->n_swept ? 1 : -1)
+	                   : table_column(t, "t");
+	if (b->xc < 0) {
+		fprintf(stderr, "maglev plot: %s: no column '%s' for x\n", rq->csv,
+		        rq->x ? rq->x : "t");
+		return false;
 	}
-	return -1;
+	char list[1024] = "";
+	if (rq->y)
+		snprintf(list, sizeof list, "%s", rq->y);
+	else /* the channels the table plots by default (channels.def: MG_CH_PLOT) */
+		for (int c = 0; c < MG_CH_COUNT; c++)
+			if (mg_channels[c].flags & MG_CH_PLOT)
+				snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s",
+				         list[0] ? "," : "", mg_channels[c].name);
+	char *save = NULL;
+	for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		int c = table_column(t, tok);
+		if (c < 0) {
+			fprintf(stderr,
+			        "maglev plot: %s: no column '%s' (the header has e.g. %s, %s)\n",
+			        rq->csv, tok, t->names[0], t->n_cols > 1 ? t->names[1] : "");
+			return false;
+		}
+		if (b->n_y == MAX_Y) {
+			fprintf(stderr, "maglev plot: at most %d columns in --y\n", MAX_Y);
+			return false;
+		}
+		column_describe(t->names[c], t->sweep, &b->yi[b->n_y]);
+		b->yc[b->n_y++] = c;
+	}
+	column_describe(t->names[b->xc], t->sweep, &b->xi);
+	/* a sweep of two keys: a curve for each value of the key that is not along x */
+	b->gc = -1;
+	if (t->sweep && t->n_swept >= 2)
+		b->gc = b->xc == 2 ? 1 : 2;
+	if (b->gc == b->xc)
+		b->gc = -1;
+	b->n_groups = 1;
+	if (b->gc >= 0) {
+		column_describe(t->names[b->gc], t->sweep, &b->gi);
+		b->n_groups = 0;
+		for (int r = 0; r < t->n_rows; r++) {
+			double v = t->cells[(size_t)r * t->n_cols + b->gc];
+			bool seen = false;
+			for (int k = 0; k < b->n_groups && !seen; k++)
+				seen = b->groups[k] == v;
+			if (!seen && b->n_groups == MG_FIG_MAX_SERIES) {
+				fprintf(stderr,
+				        "maglev plot: %s: more than %d values of %s: plot a part "
+				        "of it (a sweep of fewer values)\n",
+				        rq->csv, MG_FIG_MAX_SERIES, b->gi.name);
+				return false;
+			}
+			if (!seen)
+				b->groups[b->n_groups++] = v;
+		}
+	}
+	if (b->n_y * b->n_groups > MG_FIG_MAX_SERIES) {
+		fprintf(stderr,
+		        "maglev plot: %d columns x %d values of %s = %d curves: at most %d\n",
+		        b->n_y, b->n_groups, b->gi.name, b->n_y * b->n_groups, MG_FIG_MAX_SERIES);
+		return false;
+	}
+	return true;
+}
+
+/* the legend's name of a series: the request's labels, else the quantity and the group */
+static void series_name(struct build *b, int yi, int gi, int s)
+{
+	const char *labels = b->rq->labels;
+	for (int k = 0; labels && k < s; k++) {
+		labels = strchr(labels, ';');
+		labels = labels ? labels + 1 : NULL;
+	}
+	if (labels && *labels) {
+		snprintf(b->names[s], sizeof b->names[s], "%.*s", (int)strcspn(labels, ";"),
+		         labels);
+		return;
+	}
+	if (b->gc >= 0)
+		snprintf(b->names[s], sizeof b->names[s], "%s%s%s = %g%s%s",
+		         b->n_y > 1 ? b->yi[yi].quantity : "", b->n_y > 1 ? ", " : "",
+		         b->gi.quantity, b->groups[gi] * b->gi.scale, b->gi.unit[0] ? " " : "",
+		         b->gi.unit);
+	else
+		snprintf(b->names[s], sizeof b->names[s], "%s", b->yi[yi].quantity);
+}
+
+/* the points of (column yi, group gi) into series s; false if it has none */
+static bool fill_series(struct build *b, int yi, int gi, int s)
+{
+	const struct table *t = &b->t;
+	double *sx = b->xs + (size_t)s * t->n_rows, *sy = b->ys + (size_t)s * t->n_rows;
+	int n = 0, skipped = 0, c = b->yc[yi];
+	for (int r = 0; r < t->n_rows; r++) {
+		const double *row = t->cells + (size_t)r * t->n_cols;
+		if ((b->gc >= 0 && row[b->gc] != b->groups[gi]) || !t->completed[r])
+			continue;
+		if (!drawable(row[b->xc]) || !drawable(row[c])) {
+			skipped++; /* a cell that is not a number, or beyond any axis */
+			continue;
+		}
+		sx[n] = row[b->xc] * b->xi.scale;
+		sy[n] = (b->rq->abs_peaks ? fabs(row[c]) : row[c]) * b->yi[yi].scale;
+		n++;
+	}
+	if (n == 0) {
+		fprintf(stderr,
+		        "maglev plot: %s: column '%s' has no number to draw (%d cells are empty, "
+		        "not numbers, or beyond 1e300)\n",
+		        b->rq->csv, t->names[c], skipped);
+		return false;
+	}
+	if (skipped)
+		fprintf(
+		    stderr,
+		    "maglev plot: %s: %d of %d cells of '%s' are not numbers (or beyond 1e300): "
+		    "left out\n",
+		    b->rq->csv, skipped, n + skipped, t->names[c]);
+	series_name(b, yi, gi, s);
+	b->series[s] = (struct mg_fig_series){
+	    b->names[s], sx, sy, n, 0, b->gc >= 0 ? b->groups[gi] * b->gi.scale : 0};
+	return true;
+}
+
+/* the panel of column yi: one per display unit (one per column under a colour bar) */
+static int panel_of(struct build *b, int yi)
+{
+	struct mg_fig *f = &b->fig;
+	if (!f->colorbar)
+		for (int p = 0; p < f->n_panels; p++)
+			if (strcmp(b->units[p], b->yi[yi].unit) == 0)
+				return p;
+	if (f->n_panels == MG_FIG_MAX_PANELS)
+		return -1;
+	snprintf(b->units[f->n_panels], sizeof b->units[0], "%s", b->yi[yi].unit);
+	return f->n_panels++;
+}
+
+/* a column whose values take both signs: its sign is part of what it says */
+static bool both_signs(const struct build *b, int yi)
+{
+	bool neg = false, pos = false;
+	for (int r = 0; r < b->t.n_rows; r++) {
+		double v = b->t.cells[(size_t)r * b->t.n_cols + b->yc[yi]];
+		neg |= v < 0;
+		pos |= v > 0;
+	}
+	return neg && pos;
+}
+
+/* each panel's y label: its one quantity, or what its unit measures, and the unit */
+static void label_panels(struct build *b, const int *panel)
+{
+	struct mg_fig *f = &b->fig;
+	for (int p = 0; p < f->n_panels; p++) {
+		int first = -1, count = 0;
+		for (int yi = 0; yi < b->n_y; yi++)
+			if (panel[yi] == p) {
+				count++;
+				first = first < 0 ? yi : first;
+			}
+		const char *how = !b->t.sweep                          ? ""
+		                  : b->rq->abs_peaks                   ? ", magnitude"
+		                  : count == 1 && both_signs(b, first) ? ", signed"
+		                                                       : "";
+		const char *what = count != 1                          ? unit_quantity(b->units[p])
+		                   : b->rq->labels && b->n_groups == 1 ? b->names[first]
+		                                                       : b->yi[first].quantity;
+		if (b->units[p][0])
+			snprintf(b->ylabels[p], sizeof b->ylabels[p], "%s%s [%s]", what, how,
+			         b->units[p]);
+		else
+			snprintf(b->ylabels[p], sizeof b->ylabels[p], "%s%s", what, how);
+		f->panels[p].ylabel = b->ylabels[p];
+	}
+}
+
+static void titles(struct build *b)
+{
+	const struct mg_plot_request *rq = b->rq;
+	const struct table *t = &b->t;
+	const char *base = strrchr(rq->csv, '/');
+	base = base ? base + 1 : rq->csv;
+	if (rq->title)
+		snprintf(b->title, sizeof b->title, "%s", rq->title);
+	else if (t->sweep)
+		snprintf(b->title, sizeof b->title, "%s: peaks against %s", base, b->xi.quantity);
+	else if (strcmp(b->xi.name, "t") == 0)
+		snprintf(b->title, sizeof b->title, "%s: time history", base);
+	else
+		snprintf(b->title, sizeof b->title, "%s: against %s", base, b->xi.quantity);
+	if (b->xi.unit[0])
+		snprintf(b->xlabel, sizeof b->xlabel, "%s [%s]", b->xi.quantity, b->xi.unit);
+	else
+		snprintf(b->xlabel, sizeof b->xlabel, "%s", b->xi.quantity);
+	if (t->n_early)
+		snprintf(
+		    b->note, sizeof b->note,
+		    "%d of %d runs ended early (contact, lost levitation or diverged): left out",
+		    t->n_early, t->n_rows);
+	b->fig.title = b->title;
+	b->fig.xlabel = b->xlabel;
+	b->fig.note = t->n_early ? b->note : NULL;
 }
 
 /*
- * Columns are SI; a swept key is shown in the unit the explorer and the
- * scene files show it in ("run.speed [m/s]" as km/h): *scale converts, and
- * label gets "run.speed [km/h]".  Other columns: scale 1, the header.
+ * The reference speeds (m/s) on an x axis of speed, each labelled by its
+ * family's letter and its order ("B2": frame heave, i = 2), the families
+ * named once in the figure's subtitle, as the explorer's sweep view does.
  */
-static void display_unit(const char *header, char *label, size_t len, double *scale)
+static void reference_lines(struct build *b)
 {
-	*scale = 1.0;
-	snprintf(label, len, "%s", header);
-	const char *b = strstr(header, " [");
-	if (!b)
+	const struct table *t = &b->t;
+	if (!t->sweep || strcmp(b->xi.name, "run.speed") != 0 || t->n_refs == 0)
 		return;
-	char name[96];
-	snprintf(name, sizeof name, "%.*s", (int)(b - header), header);
-	const struct mg_param *p = mg_param_find(name);
-	struct mg_unit u;
-	if (!p || strncmp(b + 2, p->si_unit, strlen(p->si_unit)) != 0 ||
-	    b[2 + strlen(p->si_unit)] != ']' || strcmp(p->show_unit, p->si_unit) == 0 ||
-	    mg_unit_parse(p->show_unit, &u, NULL, 0) != 0)
-		return;
-	*scale = u.den / u.num;
-	snprintf(label, len, "%s [%s]", name, p->show_unit);
+	const char *kinds[26];
+	int n_kinds = 0, n = 0;
+	n += snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n, "reference speeds:");
+	for (int i = 0; i < t->n_refs; i++) {
+		int k = 0;
+		while (k < n_kinds && strcmp(kinds[k], t->ref_kind[i]) != 0)
+			k++;
+		if (k == n_kinds && n_kinds < 26) {
+			kinds[n_kinds++] = t->ref_kind[i];
+			if (n < (int)sizeof b->subtitle - 80)
+				n += snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n,
+				              "%s %c %s %.3g Hz", k ? "," : "", 'A' + k,
+				              t->ref_kind[i], t->ref_hz[i]);
+		}
+		snprintf(b->vl_text[i], sizeof b->vl_text[i], "%c%d", 'A' + (k < 26 ? k : 25),
+		         t->ref_order[i]);
+		b->vl[i] = (struct mg_fig_vline){t->ref_ms[i] * b->xi.scale, b->vl_text[i]};
+	}
+	snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n, "; v = f L/i (f d/i: magnets)");
+	b->fig.vlines = b->vl;
+	b->fig.n_vlines = t->n_refs;
+	b->fig.subtitle = b->subtitle;
 }
 
-static const char *unit_of(const char *header, char *buf, size_t n)
+/* the series, panels and labels; false after saying why */
+static bool make_figure(struct build *b)
 {
-	const char *b = strstr(header, " [");
-	if (!b) {
-		buf[0] = '\0';
-		return buf;
+	const struct table *t = &b->t;
+	if (t->sweep && t->n_early == t->n_rows) {
+		fprintf(
+		    stderr,
+		    "maglev plot: %s: no run completed (all %d ended in contact, lost levitation "
+		    "or diverged): no peaks over the route to draw\n",
+		    b->rq->csv, t->n_rows);
+		return false;
 	}
-	snprintf(buf, n, "%s", b + 2);
-	char *e = strchr(buf, ']');
-	if (e)
-		*e = '\0';
-	return buf;
+	int n = b->n_y * b->n_groups;
+	b->xs = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->xs);
+	b->ys = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->ys);
+	if (!b->xs || !b->ys) {
+		fprintf(stderr, "maglev plot: out of memory\n");
+		return false;
+	}
+	if (b->n_groups > 8) { /* many curves of one key: coloured by its value on a bar */
+		snprintf(b->colorbar, sizeof b->colorbar, "%s%s%s%s", b->gi.quantity,
+		         b->gi.unit[0] ? " [" : "", b->gi.unit, b->gi.unit[0] ? "]" : "");
+		b->fig.colorbar = b->colorbar;
+	}
+	int panel[MAX_Y];
+	for (int yi = 0; yi < b->n_y; yi++)
+		if ((panel[yi] = panel_of(b, yi)) < 0) {
+			fprintf(
+			    stderr,
+			    "maglev plot: more than %d units in --y: plot them in two figures\n",
+			    MG_FIG_MAX_PANELS);
+			return false;
+		}
+	for (int yi = 0; yi < b->n_y; yi++)
+		for (int gi = 0; gi < b->n_groups; gi++) {
+			int s = yi * b->n_groups + gi;
+			if (!fill_series(b, yi, gi, s))
+				return false;
+			b->series[s].panel = panel[yi];
+		}
+	b->n_series = n;
+	b->fig.series = b->series;
+	b->fig.n_series = n;
+	label_panels(b, panel);
+	titles(b);
+	reference_lines(b);
+	if (t->n_early)
+		fprintf(
+		    stderr,
+		    "maglev plot: %d of %d runs ended early (contact, lost or diverged) and are "
+		    "left out: their peaks are not the response over the route\n",
+		    t->n_early, t->n_rows);
+	return true;
+}
+
+/* the surface's size: --size as given (px, or pt for SVG and PDF), --dpi an 8 x 5 in figure */
+static void figure_size(const struct mg_plot_request *rq, enum mg_fig_format fmt, int *w, int *h)
+{
+	*w = rq->width;
+	*h = rq->height;
+	if (rq->dpi > 0) {
+		double k = fmt == MG_FIG_PNG ? rq->dpi : 72.0;
+		*w = (int)lround(8.0 * k);
+		*h = (int)lround(5.0 * k);
+	}
+	if (*w <= 0 || *h <= 0) {
+		*w = fmt == MG_FIG_PNG ? 1600 : 576;
+		*h = fmt == MG_FIG_PNG ? 1000 : 360;
+	}
+}
+
+static int write_figure(struct build *b, const char *path, enum mg_fig_format fmt)
+{
+	int w, h;
+	figure_size(b->rq, fmt, &w, &h);
+	char err[1024];
+	struct mg_file o;
+	if (!mg_file_open(&o, path, err, sizeof err)) {
+		fprintf(stderr, "maglev plot: %s\n", err);
+		return MG_EXIT_IO;
+	}
+	if (!mg_fig_write(&b->fig, fmt, o.f, w, h, NULL, err, sizeof err)) {
+		mg_file_abort(&o);
+		fprintf(stderr, "maglev plot: %s: %s\n", path, err);
+		return MG_EXIT_IO;
+	}
+	if (!mg_file_commit(&o, err, sizeof err)) {
+		fprintf(stderr, "maglev plot: %s\n", err);
+		return MG_EXIT_IO;
+	}
+	printf("%s: %d series in %d panel%s, %dx%d %s\n", path, b->n_series, b->fig.n_panels,
+	       b->fig.n_panels == 1 ? "" : "s", w, h, fmt == MG_FIG_PNG ? "px" : "pt");
+	return MG_EXIT_OK;
 }
 
 int mg_plot_csv(const struct mg_plot_request *rq)
 {
-	struct table t;
-	if (!table_read(rq->csv, &t))
+	char out[4096];
+	if (rq->out)
+		snprintf(out, sizeof out, "%s", rq->out);
+	else
+		default_out(rq->csv, out, sizeof out);
+	enum mg_fig_format fmt = MG_FIG_PNG; /* a name without an extension: a PNG */
+	const char *base = strrchr(out, '/');
+	if (strchr(base ? base : out, '.') && !mg_fig_format_of(out, &fmt)) {
+		fprintf(stderr,
+		        "maglev plot: --out %s: name it .png, .svg or .pdf (the format "
+		        "follows the extension)\n",
+		        out);
 		return MG_EXIT_USAGE;
+	}
+	struct build *b = calloc(1, sizeof *b);
+	if (!b) {
+		fprintf(stderr, "maglev plot: out of memory\n");
+		return MG_EXIT_IO;
+	}
+	b->rq = rq;
 	int rc = MG_EXIT_USAGE;
-	double *xs = NULL, *ys = NULL;
-	struct mg_gfx *g = NULL;
-	unsigned char *px = NULL;
-	char out_path[4096];
-	if (rq->out) {
-		snprintf(out_path, sizeof out_path, "%s", rq->out);
-	} else {
-		size_t n = strlen(rq->csv);
-		const char *dot = strrchr(rq->csv, '.');
-		if (dot && strcmp(dot, ".csv") == 0)
-			n = (size_t)(dot - rq->csv);
-		snprintf(out_path, sizeof out_path, "%.*s.png", (int)n, rq->csv);
+	if (!table_read(rq->csv, &b->t)) {
+		free(b);
+		return MG_EXIT_USAGE;
 	}
-	if (mg_file_same(out_path, rq->csv)) { /* the figure would replace its own data */
+	if (mg_file_same(out, rq->csv)) /* the figure would replace its own data */
 		fprintf(stderr,
-		        "maglev plot: --out %s: that is the CSV being read; choose another file\n",
-		        out_path);
-		goto done;
-	}
-	int xc = rq->x ? column(&t, rq->x) : t.sweep ? (t.n_swept ? 1 : -1) : column(&t, "t");
-	if (xc < 0) {
-		fprintf(stderr, "maglev plot: %s: no column '%s' for x\n", rq->csv,
-		        rq->x ? rq->x : "t");
-		goto done;
-	}
-	int yc[MAX_SERIES], n_y = 0;
-	char ylist[1024];
-	if (rq->y) {
-		snprintf(ylist, sizeof ylist, "%s", rq->y);
-	} else { /* the channels the table plots by default (channels.def: MG_CH_PLOT) */
-		ylist[0] = '\0';
-		for (int c = 0; c < MG_CH_COUNT; c++)
-			if (mg_channels[c].flags & MG_CH_PLOT)
-				snprintf(ylist + strlen(ylist), sizeof ylist - strlen(ylist),
-				         "%s%s", ylist[0] ? "," : "", mg_channels[c].name);
-	}
-	for (char *tok = strtok(ylist, ","); tok; tok = strtok(NULL, ",")) {
-		int c = column(&t, tok);
-		if (c < 0) {
-			fprintf(stderr,
-			        "maglev plot: %s: no column '%s' (the header has e.g. %s, %s)\n",
-			        rq->csv, tok, t.names[0], t.n_cols > 1 ? t.names[1] : "");
-			goto done;
-		}
-		if (n_y == MAX_SERIES) {
-			fprintf(stderr, "maglev plot: at most %d columns in --y\n", MAX_SERIES);
-			goto done;
-		}
-		yc[n_y++] = c;
-	}
-	/* a sweep over two keys: one series per value of the second */
-	double groups[64];
-	int n_groups = 1;
-	int gc = t.sweep && t.n_swept >= 2 ? 2 : -1;
-	if (gc >= 0) {
-		n_groups = 0;
-		for (int r = 0; r < t.n_rows && n_groups < 64; r++) {
-			double v = t.cells[(size_t)r * t.n_cols + gc];
-			bool seen = false;
-			for (int k = 0; k < n_groups; k++)
-				seen |= groups[k] == v;
-			if (!seen)
-				groups[n_groups++] = v;
-		}
-	}
-	int n_series = n_y * n_groups;
-	if (n_series > MAX_SERIES) {
-		fprintf(stderr, "maglev plot: %d series are too many for one figure (at most %d)\n",
-		        n_series, MAX_SERIES);
-		goto done;
-	}
-	xs = malloc((size_t)t.n_rows * (size_t)n_series * sizeof *xs);
-	ys = malloc((size_t)t.n_rows * (size_t)n_series * sizeof *ys);
-	if (!xs || !ys) {
-		fprintf(stderr, "maglev plot: out of memory\n");
-		rc = MG_EXIT_IO;
-		goto done;
-	}
-	if (t.sweep && t.n_early == t.n_rows) {
-		fprintf(stderr,
-		        "maglev plot: %s: no run completed (all %d ended in contact, lost "
-		        "levitation or diverged): no peaks over the route to draw\n",
-		        rq->csv, t.n_rows);
-		rc = MG_EXIT_USAGE;
-		goto done;
-	}
-	struct mg_plot_series series[MAX_SERIES];
-	char names[MAX_SERIES][160];
-	bool mag = t.sweep && !rq->signed_peaks;
-	char xlabel[160];
-	double xscale;
-	display_unit(t.names[xc], xlabel, sizeof xlabel, &xscale);
-	for (int yi = 0; yi < n_y; yi++)
-		for (int gi = 0; gi < n_groups; gi++) {
-			int s = yi * n_groups + gi, n = 0;
-			double *sx = xs + (size_t)s * t.n_rows, *sy = ys + (size_t)s * t.n_rows;
-			int skipped = 0;
-			for (int r = 0; r < t.n_rows; r++) {
-				const double *row = t.cells + (size_t)r * t.n_cols;
-				if ((gc >= 0 && row[gc] != groups[gi]) || !t.completed[r])
-					continue;
-				if (!drawable(row[xc]) || !drawable(row[yc[yi]])) {
-					skipped++; /* a cell that is not a number, or beyond any
-					              axis */
-					continue;
-				}
-				sx[n] = row[xc] * xscale;
-				sy[n] = mag ? fabs(row[yc[yi]]) : row[yc[yi]];
-				n++;
-			}
-			const char *h = t.names[yc[yi]];
-			if (n == 0) {
-				fprintf(
-				    stderr,
-				    "maglev plot: %s: column '%s' has no number to draw (%d cells "
-				    "are empty, not numbers, or beyond 1e300)\n",
-				    rq->csv, h, skipped);
-				goto done;
-			}
-			if (skipped)
-				fprintf(
-				    stderr,
-				    "maglev plot: %s: %d of %d cells of '%s' are not numbers (or "
-				    "beyond 1e300): left out\n",
-				    rq->csv, skipped, n + skipped, h);
-			if (gc >= 0)
-				snprintf(names[s], sizeof names[s], "%s%s, %s = %g", mag ? "|" : "",
-				         h, t.names[gc], groups[gi]);
-			else
-				snprintf(names[s], sizeof names[s], "%s%s%s", mag ? "|" : "", h,
-				         mag ? "|" : "");
-			series[s] = (struct mg_plot_series){names[s], sx, sy, n};
-		}
-	/* the y label: the unit when every series shares it */
-	char unit[64], u2[64], ylabel[128];
-	unit_of(t.names[yc[0]], unit, sizeof unit);
-	bool same = true;
-	for (int i = 1; i < n_y; i++)
-		same &= strcmp(unit_of(t.names[yc[i]], u2, sizeof u2), unit) == 0;
-	if (n_y == 1)
-		snprintf(ylabel, sizeof ylabel, "%s%s", t.names[yc[0]],
-		         mag ? " (peak magnitude)" : "");
-	else if (same && unit[0])
-		snprintf(ylabel, sizeof ylabel, "%s [%s]", mag ? "peak magnitude" : "value", unit);
-	else
-		snprintf(ylabel, sizeof ylabel, "%s", mag ? "peak magnitude" : "value");
-	/* reference speeds (m/s), in the x axis's unit */
-	bool x_is_speed = strncmp(t.names[xc], "run.speed [", 11) == 0;
-	for (int i = 0; i < t.n_refs; i++) {
-		t.refs[i].x = x_is_speed ? t.ref_ms[i] * xscale : NAN;
-		t.refs[i].label = t.ref_text[i];
-	}
-	char title[256];
-	const char *base = strrchr(rq->csv, '/');
-	base = base ? base + 1 : rq->csv;
-	if (rq->title)
-		snprintf(title, sizeof title, "%s", rq->title);
-	else if (t.n_early)
-		snprintf(title, sizeof title, "%s: peaks of the %d of %d runs that completed", base,
-		         t.n_rows - t.n_early, t.n_rows);
-	else
-		snprintf(title, sizeof title, "%s: %s", base,
-		         t.sweep ? "peaks against the swept value" : "time history");
-	if (t.n_early)
-		fprintf(stderr,
-		        "maglev plot: %d of %d runs ended early (contact, lost or diverged) and "
-		        "are left out: their peaks are not the response over the route\n",
-		        t.n_early, t.n_rows);
-	struct mg_plot plot = {
-	    title, xlabel, ylabel, series, n_series, t.refs, t.sweep ? t.n_refs : 0};
-
-	int w = rq->width, h = rq->height;
-	if (rq->dpi > 0) {
-		w = (int)lround(8.0 * rq->dpi);
-		h = (int)lround(5.0 * rq->dpi);
-	}
-	if (w <= 0 || h <= 0)
-		w = 1600, h = 1000;
-	if (w < MG_GFX_MIN_SIZE || h < MG_GFX_MIN_SIZE || w > MG_GFX_MAX_SIZE ||
-	    h > MG_GFX_MAX_SIZE) {
-		fprintf(stderr, "maglev plot: size %dx%d: each side must be %d to %d px\n", w, h,
-		        MG_GFX_MIN_SIZE, MG_GFX_MAX_SIZE);
-		goto done;
-	}
-	char err[1024];
-	struct mg_gfx_config cfg = {(enum mg_backend)rq->backend, w, h, 4, NULL};
-	g = mg_gfx_create(&cfg, err, sizeof err);
-	if (!g) {
-		fprintf(stderr, "maglev plot: %s\n", err);
-		rc = MG_EXIT_IO;
-		goto done;
-	}
-	px = malloc((size_t)w * (size_t)h * 3);
-	if (!px) {
-		fprintf(stderr, "maglev plot: out of memory\n");
-		rc = MG_EXIT_IO;
-		goto done;
-	}
-	static const float white[3] = {1, 1, 1};
-	mg_gfx_begin(g, white);
-	mg_plot_draw(g, &plot, NULL);
-	if (!mg_gfx_read(g, px, err, sizeof err) ||
-	    !mg_png_write(out_path, px, w, h, true, err, sizeof err)) {
-		fprintf(stderr, "maglev plot: %s\n", err);
-		rc = MG_EXIT_IO;
-		goto done;
-	}
-	printf("%s: %d series, %dx%d\n", out_path, n_series, w, h);
-	rc = MG_EXIT_OK;
-done:
-	free(px);
-	mg_gfx_destroy(g);
-	free(xs);
-	free(ys);
-	table_free(&t);
+		        "maglev plot: --out %s: that is the CSV being read; choose another "
+		        "file\n",
+		        out);
+	else if (pick_columns(b) && make_figure(b))
+		rc = write_figure(b, out, fmt);
+	free(b->xs);
+	free(b->ys);
+	table_free(&b->t);
+	free(b);
 	return rc;
 }
 
 static const char usage_text[] =
-    "usage: maglev plot CSV [--out FILE.png] [--y COL,COL...] [--x COL] [--title TEXT]\n"
-    "       [--size WxH | --dpi N] [--signed] [--backend osmesa|egl]\n"
+    "usage: maglev plot CSV [--out FILE.png|.svg|.pdf] [--y COL,COL...] [--x COL]\n"
+    "       [--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs]\n"
     "  CSV of maglev run (time histories; x = t) or maglev sweep (peaks against the\n"
     "  swept value, reference speeds marked); columns by name, e.g. --y body_acc,frame_acc\n";
 
 int mg_cmd_plot(int argc, char **argv)
 {
 	struct mg_plot_request rq = {0};
-	rq.backend = mg_backend_default();
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 		if (a[0] != '-') {
@@ -476,8 +459,12 @@ int mg_cmd_plot(int argc, char **argv)
 			rq.csv = a;
 			continue;
 		}
-		if (strcmp(a, "--signed") == 0) {
-			rq.signed_peaks = true;
+		if (strcmp(a, "--abs") == 0) {
+			rq.abs_peaks = true;
+			continue;
+		}
+		if (strcmp(a, "--signed") == 0) { /* the default now; kept for old scripts */
+			rq.abs_peaks = false;
 			continue;
 		}
 		if (!v) {
@@ -495,12 +482,12 @@ int mg_cmd_plot(int argc, char **argv)
 			rq.title = v;
 		} else if (strcmp(a, "--size") == 0) {
 			if (!mg_parse_size(v, &rq.width, &rq.height) ||
-			    rq.width < MG_GFX_MIN_SIZE || rq.height < MG_GFX_MIN_SIZE ||
-			    rq.width > MG_GFX_MAX_SIZE || rq.height > MG_GFX_MAX_SIZE) {
+			    rq.width < MG_FIG_MIN_SIZE || rq.height < MG_FIG_MIN_SIZE ||
+			    rq.width > MG_FIG_MAX_SIZE || rq.height > MG_FIG_MAX_SIZE) {
 				fprintf(stderr,
 				        "maglev plot: --size: must be WIDTHxHEIGHT, %d to %d px a "
 				        "side (got %s)\n",
-				        MG_GFX_MIN_SIZE, MG_GFX_MAX_SIZE, v);
+				        MG_FIG_MIN_SIZE, MG_FIG_MAX_SIZE, v);
 				return MG_EXIT_USAGE;
 			}
 		} else if (strcmp(a, "--dpi") == 0) {
@@ -511,16 +498,8 @@ int mg_cmd_plot(int argc, char **argv)
 				        v);
 				return MG_EXIT_USAGE;
 			}
-		} else if (strcmp(a, "--backend") == 0) {
-			enum mg_backend b;
-			if (!mg_backend_parse(v, &b)) {
-				fprintf(stderr,
-				        "maglev plot: --backend: unknown back end '%s' (osmesa or "
-				        "egl)\n",
-				        v);
-				return MG_EXIT_USAGE;
-			}
-			rq.backend = (int)b;
+		} else if (strcmp(a, "--labels") == 0) {
+			rq.labels = v;
 		} else {
 			fprintf(stderr, "maglev plot: unexpected argument '%s'\n%s", a, usage_text);
 			return MG_EXIT_USAGE;

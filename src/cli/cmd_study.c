@@ -10,8 +10,8 @@
 #include "pool.h"
 #include "scene_io.h"
 #include "yau2009.h"
-#if MG_HAVE_RENDER
-#include "render_module.h"
+#if MG_HAVE_FIGURES
+#include "figure_module.h"
 #endif
 
 #include <assert.h>
@@ -585,7 +585,7 @@ static void conclusions(struct study *st, FILE *rep)
 /* The paper's figures as PNG (when the renderer is built): false if one could not be drawn. */
 static bool figures(const struct study *st, FILE *rep)
 {
-#if MG_HAVE_RENDER
+#if MG_HAVE_FIGURES
 	static const struct {
 		const char *png, *csv, *x, *y, *title;
 	} fig[] = {

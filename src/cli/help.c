@@ -9,6 +9,9 @@
 #ifndef MG_HAVE_RENDER
 #define MG_HAVE_RENDER 0
 #endif
+#ifndef MG_HAVE_FIGURES
+#define MG_HAVE_FIGURES 0
+#endif
 #ifndef MG_HAVE_TUI
 #define MG_HAVE_TUI 0
 #endif
@@ -210,7 +213,7 @@ static const struct mg_help commands[] = {
       {"--csv F.csv",
        "the shapes: girder, mode, f_n [Hz], x [m], phi [1/sqrt(kg)] (mass-normalised) and "
        "phi scaled to 1, 40 points a span"},
-      {"--out F.png", "a figure of girder 1's first six shapes (needs the renderer)"}},
+      {"--out F.png", "a figure of girder 1's first six shapes (needs the figures, cairo)"}},
      {"maglev modes scenes/transrapid-train.scene",
       "maglev modes default --set guideway.continuous=2 --csv shapes.csv"},
      EX_OK | EX_IO | EX_USAGE,
@@ -240,7 +243,7 @@ static const struct mg_help commands[] = {
        "the response: f [Hz], log10 f, |L| (magnitude [1], gain_db [dB]), phase [deg] (unwrapped), "
        "Re L, Im L"},
       {"--out F.png", "figures of the gain (F.png) and the phase (F-phase.png) against log10 f "
-                      "(needs the renderer)"}},
+                      "(needs the figures, cairo)"}},
      {"maglev bode default", "maglev bode default --magnet 4 --rigid --csv loop.csv"},
      EX_OK | EX_IO | EX_USAGE,
      NULL,
@@ -322,28 +325,32 @@ static const struct mg_help commands[] = {
      MG_HAVE_RENDER},
 
     {"plot",
-     "CSV [--out FILE.png] [--y COL,COL...] [--x COL]\n"
-     "[--title TEXT] [--size WxH | --dpi N] [--signed] [--backend osmesa|egl]",
+     "CSV [--out FILE.png|.svg|.pdf] [--y COL,COL...] [--x COL]\n"
+     "[--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs]",
      "a figure from the CSV of run (time histories) or sweep (peaks against speed)",
      "Draws the CSV of maglev run (time histories) or maglev sweep (peaks against the swept "
-     "value, the reference speeds as marked lines; a second swept key gives a curve for each "
-     "of its values) as a PNG figure with axes, units, grid, legend and title. Columns are "
-     "named as in the CSV's header, without the unit.",
+     "value, the reference speeds as labelled lines; a second swept key gives a curve for each "
+     "of its values, on a colour bar when there are more than 8) as a PNG, SVG or PDF figure "
+     "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
+     "speeds in km/h) and named as the channel table names it; quantities of different "
+     "units go in panels of their own, stacked over one x axis. Columns are named as in the "
+     "CSV's header, without the unit.",
      {{"CSV", "the CSV of maglev run --csv or maglev sweep --csv"},
-      {"-o, --out FILE.png", "the figure (default: CSV with .png for .csv)"},
-      {"--y COL,COL...", "the columns to plot, at most 16 curves (default body_acc,frame_acc)"},
-      {"--x COL", "the column along x (default: t for a run, the first swept key for a sweep)"},
+      {"-o, --out FILE", "the figure, .png, .svg or .pdf (default: CSV with .png for .csv)"},
+      {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc)"},
+      {"--x COL", "the column along x (default: t for a run, the first swept key for a sweep; "
+                  "a sweep of two keys draws a curve for each value of the other)"},
       {"--title TEXT", "the title (default: the file's name and what it holds)"},
-      {"--size WxH", "figure size in px, 16 to 8192 a side (default 1600x1000)"},
+      {"--labels 'A;B'", "the legend's names, in the order of --y (default: the channels')"},
+      {"--size WxH", "PNG size in px, SVG or PDF page in pt, 16 to 8192 a side (default "
+                     "1600x1000 px, 576x360 pt)"},
       {"--dpi N", "an 8 x 5 in figure at N dots per inch, 10 to 1000, instead of --size"},
-      {"--signed", "sweep: keep the sign of the peaks (default: their magnitudes)"},
-      {"--backend osmesa|egl", "as for maglev render (default osmesa)"}},
-     {"maglev run default --csv run.csv",
-      "maglev plot run.csv --y body_acc,frame_acc --out acc.png",
-      "maglev plot sweep.csv --y body_acc --dpi 150"},
+      {"--abs", "the magnitudes of the values (a sweep's peaks are signed by default)"}},
+     {"maglev run default --csv run.csv", "maglev plot run.csv --y body_acc,gap_1 --out acc.pdf",
+      "maglev plot sweep.csv --y body_acc --abs --dpi 150"},
      EX_OK | EX_IO | EX_USAGE,
-     "the renderer",
-     MG_HAVE_RENDER},
+     "the figures (cairo)",
+     MG_HAVE_FIGURES},
 
     {"tui",
      "[SCENE] [--set ...] [--script FILE --dump FILE]\n[--size COLSxROWS] [--timing]",

@@ -5,6 +5,9 @@
 #if MG_HAVE_RENDER
 #include "render_module.h"
 #endif
+#if MG_HAVE_FIGURES
+#include "figure_module.h"
+#endif
 
 #include <errno.h>
 #include <locale.h>
@@ -45,14 +48,15 @@ static const struct command {
     {"bode", mg_cmd_bode, NULL},
 #if MG_HAVE_RENDER
     {"render", mg_cmd_render_lazy, NULL},
-    {"plot", mg_cmd_plot_lazy, NULL},
 #else
     {"render", NULL,
      "renderer (needs osmesa or egl, libpng, freetype2, cglm: meson setup "
      "-Drender=enabled)"},
-    {"plot", NULL,
-     "renderer (needs osmesa or egl, libpng, freetype2, cglm: meson setup "
-     "-Drender=enabled)"},
+#endif
+#if MG_HAVE_FIGURES
+    {"plot", mg_cmd_plot_lazy, NULL},
+#else
+    {"plot", NULL, "figures (needs cairo, libcairo2-dev: meson setup -Dfigures=enabled)"},
 #endif
 #if MG_HAVE_TUI
     {"tui", mg_cmd_tui, NULL},

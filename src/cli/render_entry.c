@@ -6,5 +6,7 @@
 #endif
 
 __attribute__((visibility("default"))) const struct mg_render_module mg_render_module = {
-    MG_RENDER_ABI, MG_VERSION, mg_cmd_render, mg_cmd_plot, mg_plot_csv,
+    MG_RENDER_ABI,
+    MG_VERSION,
+    mg_cmd_render,
 };

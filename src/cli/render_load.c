@@ -1,5 +1,10 @@
-/* Opening the renderer module on first use (render_module.h). */
+/*
+ * Opening the renderer and figure modules on first use (render_module.h,
+ * figure_module.h).  Each exports one table whose first two members are its
+ * ABI and the maglev version it was built for.
+ */
 #include "cli.h"
+#include "figure_module.h"
 #include "output.h"
 #include "render_module.h"
 
@@ -15,16 +20,26 @@
 #define MG_VERSION "unknown"
 #endif
 
-#define MODULE_FILE "maglev-render.so"
+/* what every module's table starts with */
+struct module_head {
+	int abi;
+	const char *version;
+};
+
+struct module_kind {
+	const char *file, *symbol, *what; /* "maglev-render.so", "mg_render_module", "renderer" */
+	int abi;
+	const void *table; /* once opened */
+};
 
 /* The places to look: $MAGLEV_MODULE_DIR alone if it is set, else beside the program (a
  * build folder), then MG_MODULE_DIR (installed). */
-static int candidates(char out[3][MG_PATH_MAX])
+static int candidates(const char *file, char out[3][MG_PATH_MAX])
 {
 	int n = 0;
 	const char *env = getenv("MAGLEV_MODULE_DIR");
 	if (env && *env) {
-		snprintf(out[n++], MG_PATH_MAX, "%s/" MODULE_FILE, env);
+		snprintf(out[n++], MG_PATH_MAX, "%.*s/%s", MG_PATH_MAX / 2, env, file);
 		return n;
 	}
 	char exe[MG_PATH_MAX];
@@ -32,35 +47,37 @@ static int candidates(char out[3][MG_PATH_MAX])
 	char *slash = strrchr(exe, '/');
 	if (slash) {
 		*slash = '\0';
-		snprintf(out[n++], MG_PATH_MAX, "%.*s/" MODULE_FILE,
-		         (int)(MG_PATH_MAX - sizeof "/" MODULE_FILE), exe);
+		snprintf(out[n++], MG_PATH_MAX, "%.*s/%s", MG_PATH_MAX / 2, exe, file);
 	}
 	if (*MG_MODULE_DIR)
-		snprintf(out[n++], MG_PATH_MAX, "%s/" MODULE_FILE, MG_MODULE_DIR);
+		snprintf(out[n++], MG_PATH_MAX, "%s/%s", MG_MODULE_DIR, file);
 	return n;
 }
 
 /* Why dlopen failed, in a user's words: a library the module needs, or the module itself. */
-static void explain(const char *cmd, const char *path, const char *why)
+static void explain(const char *cmd, const struct module_kind *k, const char *path, const char *why)
 {
-	fprintf(stderr, "maglev %s: cannot load the renderer %s: %s\n", cmd, path, why);
-	if (strstr(why, "libOSMesa"))
-		fprintf(stderr, "  install its library: apt-get install libosmesa6\n");
-	else if (strstr(why, "libEGL"))
-		fprintf(stderr, "  install its library: apt-get install libegl1\n");
-	else if (strstr(why, "libpng"))
-		fprintf(stderr, "  install its library: apt-get install libpng16-16\n");
-	else if (strstr(why, "libfreetype"))
-		fprintf(stderr, "  install its library: apt-get install libfreetype6\n");
+	fprintf(stderr, "maglev %s: cannot load the %s %s: %s\n", cmd, k->what, path, why);
+	static const struct {
+		const char *lib, *package;
+	} libs[] = {{"libOSMesa", "libosmesa6"},        {"libEGL", "libegl1"},
+	            {"libpng", "libpng16-16"},          {"libfreetype", "libfreetype6"},
+	            {"libcairo", "libcairo2"},          {"libpixman", "libpixman-1-0"},
+	            {"libfontconfig", "libfontconfig1"}};
+	for (size_t i = 0; i < sizeof libs / sizeof libs[0]; i++)
+		if (strstr(why, libs[i].lib)) {
+			fprintf(stderr, "  install its library: apt-get install %s\n",
+			        libs[i].package);
+			return;
+		}
 }
 
-const struct mg_render_module *mg_render_open(const char *cmd)
+static const void *module_open(struct module_kind *k, const char *cmd)
 {
-	static const struct mg_render_module *module;
-	if (module)
-		return module;
+	if (k->table)
+		return k->table;
 	char path[3][MG_PATH_MAX];
-	int n = candidates(path);
+	int n = candidates(k->file, path);
 	for (int i = 0; i < n; i++) {
 		FILE *f = fopen(path[i], "rb");
 		if (!f)
@@ -69,24 +86,23 @@ const struct mg_render_module *mg_render_open(const char *cmd)
 		void *h = dlopen(path[i], RTLD_NOW | RTLD_LOCAL);
 		if (!h) {
 			const char *why = dlerror();
-			explain(cmd, path[i], why ? why : "unknown error");
+			explain(cmd, k, path[i], why ? why : "unknown error");
 			return NULL;
 		}
-		const struct mg_render_module *m = dlsym(h, "mg_render_module");
-		if (!m || m->abi != MG_RENDER_ABI || strcmp(m->version, MG_VERSION) != 0) {
+		const struct module_head *m = dlsym(h, k->symbol);
+		if (!m || m->abi != k->abi || strcmp(m->version, MG_VERSION) != 0) {
 			fprintf(stderr,
-			        "maglev %s: %s is not the renderer of this maglev %s (%s%s): "
-			        "reinstall maglev\n",
-			        cmd, path[i], MG_VERSION, m ? "version " : "no mg_render_module",
-			        m ? m->version : "");
+			        "maglev %s: %s is not the %s of this maglev %s (%s%s): reinstall "
+			        "maglev\n",
+			        cmd, path[i], k->what, MG_VERSION, m ? "version " : "no ",
+			        m ? m->version : k->symbol);
 			dlclose(h);
 			return NULL;
 		}
-		module = m; /* kept open for the process */
-		return module;
+		k->table = m; /* kept open for the process */
+		return m;
 	}
-	fprintf(stderr, "maglev %s: the renderer module " MODULE_FILE " is missing: looked in",
-	        cmd);
+	fprintf(stderr, "maglev %s: the %s module %s is missing: looked in", cmd, k->what, k->file);
 	for (int i = 0; i < n; i++) {
 		char *slash = strrchr(path[i], '/');
 		fprintf(stderr, "%s %.*s", i ? "," : "", slash ? (int)(slash - path[i]) : 0,
@@ -96,20 +112,35 @@ const struct mg_render_module *mg_render_open(const char *cmd)
 	return NULL;
 }
 
+#if MG_HAVE_RENDER
+static struct module_kind render_kind = {"maglev-render.so", "mg_render_module", "renderer",
+                                         MG_RENDER_ABI, NULL};
+
+const struct mg_render_module *mg_render_open(const char *cmd)
+{
+	return module_open(&render_kind, cmd);
+}
+
 int mg_cmd_render_lazy(int argc, char **argv)
 {
 	const struct mg_render_module *m = mg_render_open("render");
 	return m ? m->render(argc, argv) : MG_EXIT_IO;
 }
+#endif
+
+#if MG_HAVE_FIGURES
+static struct module_kind figure_kind = {"maglev-figure.so", "mg_figure_module", "figures",
+                                         MG_FIGURE_ABI, NULL};
 
 int mg_cmd_plot_lazy(int argc, char **argv)
 {
-	const struct mg_render_module *m = mg_render_open("plot");
+	const struct mg_figure_module *m = module_open(&figure_kind, "plot");
 	return m ? m->plot(argc, argv) : MG_EXIT_IO;
 }
 
 int mg_plot_csv_lazy(const struct mg_plot_request *req)
 {
-	const struct mg_render_module *m = mg_render_open("plot");
+	const struct mg_figure_module *m = module_open(&figure_kind, "plot");
 	return m ? m->plot_csv(req) : MG_EXIT_IO;
 }
+#endif

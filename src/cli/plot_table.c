@@ -1,0 +1,318 @@
+/* Reading maglev plot's CSV and naming its columns (plot_table.h). */
+#include "plot_table.h"
+
+#include "channels.h"
+#include "cli.h"
+#include "csv_in.h"
+#include "params.h"
+#include "units.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void table_free(struct table *t)
+{
+	for (int i = 0; i < t->n_cols; i++)
+		free(t->names[i]);
+	free(t->cells);
+	free(t->completed);
+}
+
+/* Splits line at commas in place; returns the number of fields. */
+static int split(char *line, char **field, int max)
+{
+	int n = 0;
+	char *p = line;
+	for (;;) {
+		if (n < max)
+			field[n] = p;
+		n++;
+		char *c = strchr(p, ',');
+		if (!c)
+			break;
+		*c = '\0';
+		p = c + 1;
+	}
+	return n;
+}
+
+static void reference_line(struct table *t, char *line)
+{
+	/* "# reference,KIND,i,freq [Hz],speed [m/s],speed [km/h][,layout leaves]" */
+	char *f[8];
+	int nf = t->n_refs < MAX_REFS ? split(line, f, 8) : 0;
+	if (nf != 6 && nf != 7)
+		return;
+	char kind[64];
+	const char *k = strstr(f[1], "= ");
+	k = k ? k + 2 : f[1];
+	size_t n = strcspn(k, "(");
+	while (n > 0 && k[n - 1] == ' ')
+		n--;
+	snprintf(kind, sizeof kind, "%.*s", (int)n, k);
+	int r = t->n_refs++;
+	snprintf(t->ref_text[r], sizeof t->ref_text[r], "%s, i = %s", kind, f[2]);
+	snprintf(t->ref_kind[r], sizeof t->ref_kind[r], "%s", kind);
+	t->ref_order[r] = atoi(f[2]);
+	t->ref_hz[r] = strtod(f[3], NULL);
+	t->ref_ms[r] = strtod(f[4], NULL);
+	t->ref_kmh[r] = strtod(f[5], NULL);
+}
+
+bool table_read(const char *path, struct table *t)
+{
+	memset(t, 0, sizeof *t);
+	struct mg_csv_in in;
+	if (!mg_csv_open(&in, "plot", path)) /* a folder, a missing file: said */
+		return false;
+	long len;
+	int cap_rows = 0;
+	bool ok = true;
+	char *field[MAX_COLS];
+	while ((len = mg_csv_next(&in)) >= 0) {
+		char *line = in.line;
+		long lineno = in.lineno;
+		if (line[0] == '#') { /* a sweep's are after its rows */
+			if (strncmp(line, "# reference,", 12) == 0)
+				reference_line(t, line + 2);
+			continue;
+		}
+		if (!len)
+			continue;
+		int n = split(line, field, MAX_COLS);
+		if (!t->n_cols) {
+			if (n > MAX_COLS) {
+				fprintf(stderr, "maglev plot: %s:%ld: more than %d columns\n", path,
+				        lineno, MAX_COLS);
+				ok = false;
+				break;
+			}
+			t->n_cols = n;
+			for (int i = 0; i < n; i++) {
+				t->names[i] = strdup(field[i]);
+				/* a sweep's header: run, the swept keys, outcome, ... */
+				t->sweep |= i > 0 && strcmp(field[0], "run") == 0 &&
+				            strcmp(field[i], "outcome") == 0;
+			}
+			if (t->sweep)
+				for (int i = 1; i < n && strcmp(field[i], "outcome") != 0; i++)
+					t->n_swept++;
+			continue;
+		}
+		if (n != t->n_cols) {
+			fprintf(stderr, "maglev plot: %s:%ld: %d fields, the header has %d\n", path,
+			        lineno, n, t->n_cols);
+			ok = false;
+			break;
+		}
+		if (t->n_rows == cap_rows) {
+			cap_rows = cap_rows ? 2 * cap_rows : 1024;
+			double *c =
+			    realloc(t->cells, (size_t)cap_rows * (size_t)t->n_cols * sizeof *c);
+			if (!c) {
+				fprintf(stderr, "maglev plot: %s: out of memory\n", path);
+				ok = false;
+				break;
+			}
+			t->cells = c;
+			bool *done = realloc(t->completed, (size_t)cap_rows * sizeof *done);
+			if (!done) {
+				fprintf(stderr, "maglev plot: %s: out of memory\n", path);
+				ok = false;
+				break;
+			}
+			t->completed = done;
+		}
+		/* a sweep's peaks of a run that ended in contact or diverged are not
+		 * the response over the route: such rows are left out of the curves */
+		bool complete = !t->sweep || strcmp(field[t->n_swept + 1], "completed") == 0;
+		t->completed[t->n_rows] = complete;
+		t->n_early += !complete;
+		double *row = t->cells + (size_t)t->n_rows * (size_t)t->n_cols;
+		for (int i = 0; i < n; i++) {
+			const char *end;
+			double v;
+			row[i] = mg_number_parse(field[i], &end, &v) == 0 && *end == '\0' ? v : NAN;
+		}
+		t->n_rows++;
+	}
+	if (len == -2)
+		ok = false; /* said why */
+	mg_csv_close(&in);
+	if (ok && (!t->n_cols || !t->n_rows)) {
+		fprintf(stderr,
+		        "maglev plot: %s: no data rows (is it a CSV of maglev run or sweep?)\n",
+		        path);
+		ok = false;
+	}
+	if (!ok)
+		table_free(t);
+	return ok;
+}
+
+int table_column(const struct table *t, const char *name)
+{
+	size_t n = strlen(name);
+	for (int i = 0; i < t->n_cols; i++) {
+		const char *h = t->names[i];
+		if (strcmp(h, name) == 0 ||
+		    (strncmp(h, name, n) == 0 && strncmp(h + n, " [", 2) == 0))
+			return i;
+	}
+	return -1;
+}
+
+/* The sweep's peak columns (cmd_sweep.c) and bode's: their names for a reader; any: in
+ * every CSV, not only a sweep's. */
+static const struct {
+	const char *name, *quantity;
+	bool any;
+} sweep_columns[] = {
+    {"body_acc", "car body acceleration, peak", false},
+    {"frame_acc", "frame acceleration, peak", false},
+    {"deck_acc", "deck acceleration, largest span (EN 1990 band)", false},
+    {"departure_deck_acc", "deck acceleration, departure span (EN 1990 band)", false},
+    {"point_acc", "deck acceleration under the load, every mode", false},
+    {"gap_min", "smallest gap", false},
+    {"current_max", "largest current", false},
+    {"voltage_max", "largest coil voltage", false},
+    {"wk_mid", "W_k rms, car middle", false},
+    {"wk_front", "W_k rms, car front", false},
+    {"wk_rear", "W_k rms, car rear", false},
+    {"sperling_mid", "Sperling W_z, car middle", false},
+    {"sperling_front", "Sperling W_z, car front", false},
+    {"sperling_rear", "Sperling W_z, car rear", false},
+    {"t_stop", "time the run ended", false},
+    {"log10_f", "frequency, log10 (f / 1 Hz)", true},
+    {"gain_db", "gain 20 log10 |L|", true},
+    {"phase", "phase of L", true},
+};
+
+/* SI unit -> display unit, the explorer's (units.c parses both) */
+static void show_unit(const char *si, const char *show, struct column_info *c)
+{
+	struct mg_unit u;
+	snprintf(c->unit, sizeof c->unit, "%s", si);
+	c->scale = 1.0;
+	if (!show || strcmp(show, si) == 0 || mg_unit_parse(show, &u, NULL, 0) != 0)
+		return;
+	c->scale = u.den / u.num;
+	snprintf(c->unit, sizeof c->unit, "%s", show);
+}
+
+/* "gap_3" of the channel "gap_%d": the channel and 3; "car2_body_acc": body_acc, car 2 */
+static const struct mg_channel *channel_of(const char *name, int *index, int *car)
+{
+	*index = 0;
+	*car = 0;
+	if (strncmp(name, "car", 3) == 0) {
+		char *end;
+		long c = strtol(name + 3, &end, 10);
+		if (end != name + 3 && *end == '_' && c > 0 && c < 1000) {
+			*car = (int)c;
+			name = end + 1;
+		}
+	}
+	for (int i = 0; i < MG_CH_COUNT; i++) {
+		const char *cn = mg_channels[i].name, *pct = strstr(cn, "%d");
+		if (!pct && strcmp(cn, name) == 0)
+			return &mg_channels[i];
+		if (pct && strncmp(cn, name, (size_t)(pct - cn)) == 0) {
+			char *end;
+			long k = strtol(name + (pct - cn), &end, 10);
+			if (end != name + (pct - cn) && strcmp(end, pct + 2) == 0 && k > 0) {
+				*index = (int)k;
+				return &mg_channels[i];
+			}
+		}
+	}
+	return NULL;
+}
+
+static const char *per_word(enum mg_per per)
+{
+	switch (per) {
+	case MG_PER_MAGNET: return "magnet";
+	case MG_PER_SPAN: return "span";
+	case MG_PER_COUPLER: return "coupler";
+	default: return "";
+	}
+}
+
+void column_describe(const char *h, bool sweep, struct column_info *c)
+{
+	const char *b = strstr(h, " [");
+	snprintf(c->name, sizeof c->name, "%.*s", b ? (int)(b - h) : (int)strlen(h), h);
+	char si[32] = "";
+	if (b) {
+		snprintf(si, sizeof si, "%s", b + 2);
+		char *e = strchr(si, ']');
+		if (e)
+			*e = '\0';
+	}
+	snprintf(c->quantity, sizeof c->quantity, "%s", c->name);
+	if (strcmp(si, "1") == 0)
+		si[0] = '\0'; /* a pure number */
+	show_unit(si, NULL, c);
+	int index, car;
+	const struct mg_channel *ch = channel_of(c->name, &index, &car);
+	const struct mg_param *p = mg_param_find(c->name);
+	if (ch) {
+		const char *pct = strstr(ch->label, "%d"); /* "gap of magnet %d" */
+		if (index && pct)
+			snprintf(c->quantity, sizeof c->quantity, "%.*s%d%s",
+			         (int)(pct - ch->label), ch->label, index, pct + 2);
+		else if (index)
+			snprintf(c->quantity, sizeof c->quantity, "%s, %s %d", ch->label,
+			         per_word(ch->per), index);
+		else if (car)
+			snprintf(c->quantity, sizeof c->quantity, "car %d %s", car, ch->label);
+		else
+			snprintf(c->quantity, sizeof c->quantity, "%s", ch->label);
+		show_unit(si, ch->show_unit, c);
+	} else if (p) {
+		snprintf(c->quantity, sizeof c->quantity, "%s",
+		         strcmp(p->name, "run.speed") == 0 ? "speed" : p->name);
+		show_unit(si, p->show_unit, c);
+	}
+	for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
+		if (strcmp(c->name, sweep_columns[i].name) == 0 && (sweep || sweep_columns[i].any))
+			snprintf(c->quantity, sizeof c->quantity, "%s", sweep_columns[i].quantity);
+	int j;
+	char tail[8];
+	if (sweep && sscanf(c->name, "deck_acc_%d%7s", &j, tail) == 1)
+		snprintf(c->quantity, sizeof c->quantity,
+		         "deck acceleration, span %d (EN 1990 band)", j);
+	else if (sweep && sscanf(c->name, "elastic_%d%7s", &j, tail) == 1)
+		snprintf(c->quantity, sizeof c->quantity, "elastic deflection, span %d", j);
+	if (!ch && !p && strcmp(si, "m") == 0) /* gaps and deflections in mm, as the explorer */
+		show_unit(si, "mm", c);
+}
+
+const char *unit_quantity(const char *unit)
+{
+	static const struct {
+		const char *unit, *what;
+	} q[] = {{"m/s^2", "acceleration"},
+	         {"mm", "displacement"},
+	         {"m", "length"},
+	         {"A", "current"},
+	         {"V", "voltage"},
+	         {"N", "force"},
+	         {"kN", "force"},
+	         {"mrad", "rotation"},
+	         {"rad", "rotation"},
+	         {"rad/s^2", "angular acceleration"},
+	         {"A/m", "control error"},
+	         {"s", "time"},
+	         {"km/h", "speed"},
+	         {"Hz", "frequency"},
+	         {"dB", "gain"},
+	         {"deg", "phase"}};
+	for (size_t i = 0; i < sizeof q / sizeof q[0]; i++)
+		if (strcmp(q[i].unit, unit) == 0)
+			return q[i].what;
+	return "value";
+}

@@ -1,0 +1,56 @@
+/*
+ * The CSV that maglev plot reads: `maglev run --csv` (time histories) or
+ * `maglev sweep` (a row a run, the swept keys first, the reference speeds
+ * in `# reference` lines), and what each column is for a reader: the
+ * quantity's name, its display unit (the explorer's: gaps in mm, speeds in
+ * km/h) and the factor from the CSV's SI value to it.
+ */
+#ifndef MG_PLOT_TABLE_H
+#define MG_PLOT_TABLE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#define MAX_COLS 4096
+#define MAX_REFS 64
+
+struct table {
+	int n_cols, n_rows;
+	char *names[MAX_COLS]; /* header cells, "t [s]" */
+	double *cells;         /* n_rows x n_cols, NAN where not a number */
+	bool sweep;
+	int n_swept;                 /* sweep: swept columns after "run" */
+	bool *completed;             /* sweep: per row, the run reached its end (outcome) */
+	int n_early;                 /* sweep: rows whose run ended early (contact, lost, ...) */
+	char ref_text[MAX_REFS][96]; /* "span f1, i = 2" */
+	char ref_kind[MAX_REFS][64]; /* "span f1" */
+	int ref_order[MAX_REFS];     /* i */
+	double ref_hz[MAX_REFS], ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
+	int n_refs;
+};
+
+/** Reads path whole; false after saying why ("maglev plot: PATH:LINE: ..."). */
+bool table_read(const char *path, struct table *t);
+void table_free(struct table *t);
+
+/** Column index by name: the whole header cell, or its name before " [unit]"; -1 if none. */
+int table_column(const struct table *t, const char *name);
+
+/* What a column is, for an axis or a legend. */
+struct column_info {
+	char name[96];      /* the CSV's name without the unit: "gap_3" */
+	char quantity[160]; /* for a reader: "magnet 3 gap", "car body acceleration, peak" */
+	char unit[32];      /* display unit, "" for a pure number */
+	double scale;       /* display value = CSV value * scale */
+};
+/**
+ * Describes header cell h ("gap_3 [m]") from the channel and parameter
+ * tables, and with sweep, a sweep's peak columns ("body_acc" is then the
+ * run's peak, not the channel).
+ */
+void column_describe(const char *h, bool sweep, struct column_info *out);
+
+/** What a unit measures, for an axis shared by several quantities ("acceleration"). */
+const char *unit_quantity(const char *unit);
+
+#endif

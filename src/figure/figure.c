@@ -1,0 +1,827 @@
+/* Figures for reports with cairo (figure.h). */
+#include "figure.h"
+
+#include <cairo-ft.h>
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define PI 3.14159265358979323846
+#define FONT_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
+#define FONT_BOLD_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf"
+
+/* The drawing is 576 units wide (8 in at 72 pt), whatever the surface: text keeps its
+ * proportion to the figure. */
+enum { UNITS_W = 576 };
+static const double FS = 9.0, FS_TITLE = 11.0, FS_SMALL = 7.0, PAD = 6.0;
+
+bool mg_fig_format_of(const char *path, enum mg_fig_format *out)
+{
+	const char *dot = strrchr(path, '.');
+	if (!dot || strchr(dot, '/'))
+		return false;
+	static const struct {
+		const char *ext;
+		enum mg_fig_format f;
+	} ext[] = {{".png", MG_FIG_PNG}, {".svg", MG_FIG_SVG}, {".pdf", MG_FIG_PDF}};
+	for (size_t i = 0; i < sizeof ext / sizeof ext[0]; i++)
+		if (strcasecmp(dot, ext[i].ext) == 0) {
+			*out = ext[i].f;
+			return true;
+		}
+	return false;
+}
+
+/* ---- colours and styles ---- */
+
+/* matplotlib's tab10, which reads in print and for most colour vision */
+static const unsigned char palette[10][3] = {
+    {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
+    {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+
+void mg_fig_color(int i, unsigned char rgb[3])
+{
+	memcpy(rgb, palette[i % 10], 3);
+}
+
+void mg_fig_colormap(double t, unsigned char rgb[3])
+{
+	/* viridis at nine stops, linear between them */
+	static const unsigned char stop[9][3] = {{68, 1, 84},    {71, 44, 122},  {59, 81, 139},
+	                                         {44, 113, 142}, {33, 144, 141}, {39, 173, 129},
+	                                         {92, 200, 99},  {170, 220, 50}, {253, 231, 37}};
+	t = !(t > 0) ? 0 : t > 1 ? 1 : t;
+	double s = t * 8;
+	int k = s >= 8 ? 7 : (int)s;
+	double f = s - k;
+	for (int c = 0; c < 3; c++)
+		rgb[c] = (unsigned char)lround(stop[k][c] + f * (stop[k + 1][c] - stop[k][c]));
+}
+
+static void set_rgb(cairo_t *cr, const unsigned char c[3])
+{
+	cairo_set_source_rgb(cr, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+}
+
+/* dash patterns that cycle with the colours' second round (and for identical series) */
+static void set_dash(cairo_t *cr, int style, double lw)
+{
+	static const double dashed[] = {5, 2.5}, dotted[] = {1, 2}, dashdot[] = {5, 2, 1, 2};
+	switch (style % 4) {
+	case 0: cairo_set_dash(cr, NULL, 0, 0); break;
+	case 1: cairo_set_dash(cr, (double[]){dashed[0] * lw, dashed[1] * lw}, 2, 0); break;
+	case 2: cairo_set_dash(cr, (double[]){dotted[0] * lw, dotted[1] * lw}, 2, 0); break;
+	default:
+		cairo_set_dash(
+		    cr,
+		    (double[]){dashdot[0] * lw, dashdot[1] * lw, dashdot[2] * lw, dashdot[3] * lw},
+		    4, 0);
+	}
+}
+
+/* a marker: circle, square, triangle, diamond, inverted triangle; white inside */
+static void marker(cairo_t *cr, int shape, double x, double y, double r)
+{
+	cairo_new_sub_path(cr);
+	switch (shape % 5) {
+	case 0: cairo_arc(cr, x, y, r, 0, 2 * PI); break;
+	case 1: cairo_rectangle(cr, x - 0.85 * r, y - 0.85 * r, 1.7 * r, 1.7 * r); break;
+	case 2:
+		cairo_move_to(cr, x, y - 1.15 * r);
+		cairo_line_to(cr, x + r, y + 0.6 * r);
+		cairo_line_to(cr, x - r, y + 0.6 * r);
+		cairo_close_path(cr);
+		break;
+	case 3:
+		cairo_move_to(cr, x, y - 1.2 * r);
+		cairo_line_to(cr, x + r, y);
+		cairo_line_to(cr, x, y + 1.2 * r);
+		cairo_line_to(cr, x - r, y);
+		cairo_close_path(cr);
+		break;
+	default:
+		cairo_move_to(cr, x, y + 1.15 * r);
+		cairo_line_to(cr, x + r, y - 0.6 * r);
+		cairo_line_to(cr, x - r, y - 0.6 * r);
+		cairo_close_path(cr);
+	}
+}
+
+/* ---- text ---- */
+
+struct fonts {
+	FT_Library ft;
+	FT_Face face[2];
+	cairo_font_face_t *cairo[2]; /* regular, bold */
+};
+
+static bool fonts_open(struct fonts *fo, char *err, size_t errlen)
+{
+	memset(fo, 0, sizeof *fo);
+	if (FT_Init_FreeType(&fo->ft)) {
+		snprintf(err, errlen, "FreeType does not start");
+		return false;
+	}
+	const char *path[2] = {FONT_PATH, FONT_BOLD_PATH};
+	for (int i = 0; i < 2; i++) {
+		if (FT_New_Face(fo->ft, path[i], 0, &fo->face[i]) &&
+		    (i == 0 || FT_New_Face(fo->ft, path[0], 0, &fo->face[i]))) {
+			snprintf(err, errlen,
+			         "font %s is missing: install fonts-dejavu-core (apt-get install "
+			         "fonts-dejavu-core)",
+			         path[i]);
+			return false;
+		}
+		fo->cairo[i] = cairo_ft_font_face_create_for_ft_face(fo->face[i], 0);
+	}
+	return true;
+}
+
+static void fonts_close(struct fonts *fo)
+{
+	for (int i = 0; i < 2; i++) {
+		if (fo->cairo[i])
+			cairo_font_face_destroy(fo->cairo[i]);
+		if (fo->face[i])
+			FT_Done_Face(fo->face[i]);
+	}
+	if (fo->ft)
+		FT_Done_FreeType(fo->ft);
+}
+
+static void font(cairo_t *cr, const struct fonts *fo, bool bold, double size)
+{
+	cairo_set_font_face(cr, fo->cairo[bold]);
+	cairo_set_font_size(cr, size);
+}
+
+static double text_w(cairo_t *cr, const char *s)
+{
+	cairo_text_extents_t e;
+	cairo_text_extents(cr, s, &e);
+	return e.x_advance;
+}
+
+/* text with its anchor: ax 0 left, 0.5 centre, 1 right; ay 0 top, 0.5 middle, 1 baseline */
+static void text_at(cairo_t *cr, const char *s, double x, double y, double ax, double ay)
+{
+	cairo_font_extents_t fe;
+	cairo_font_extents(cr, &fe);
+	double cap = fe.ascent * 0.78; /* DejaVu's capitals are about 0.78 of its ascent */
+	cairo_move_to(cr, x - ax * text_w(cr, s), y + cap * (1 - ay));
+	cairo_show_text(cr, s);
+}
+
+/* ---- axes ---- */
+
+static double nice_step(double range, int target)
+{
+	double raw = range / target, p = pow(10.0, floor(log10(raw))), f = raw / p;
+	return (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * p;
+}
+
+static void fmt_tick(char *buf, size_t n, double v, double step)
+{
+	if (fabs(v) < 1e-9 * step)
+		v = 0.0;
+	int dec = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+	if (fabs(v) >= 1e5 || (fabs(v) > 0 && fabs(v) < 1e-4))
+		snprintf(buf, n, "%.3g", v);
+	else
+		snprintf(buf, n, "%.*f", dec, v);
+	if (strcmp(buf, "-0") == 0)
+		snprintf(buf, n, "0");
+}
+
+static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *lo, double *hi)
+{
+	*lo = INFINITY;
+	*hi = -INFINITY;
+	for (int s = 0; s < fg->n_series; s++) {
+		const struct mg_fig_series *se = &fg->series[s];
+		if (!xaxis && se->panel != panel)
+			continue;
+		for (int i = 0; i < se->n; i++) {
+			double v = xaxis ? se->x[i] : se->y[i];
+			if (isfinite(v) && isfinite(se->x[i]) && isfinite(se->y[i])) {
+				*lo = fmin(*lo, v);
+				*hi = fmax(*hi, v);
+			}
+		}
+	}
+	if (!isfinite(*lo)) {
+		*lo = 0.0;
+		*hi = 1.0;
+	}
+	if (*hi - *lo < 1e-12 * fmax(1.0, fabs(*hi))) {
+		double d = fabs(*hi) > 0 ? 0.1 * fabs(*hi) : 1.0;
+		*lo -= d;
+		*hi += d;
+	}
+}
+
+/* ---- the layout ---- */
+
+struct legend {
+	int n, entry[MG_FIG_MAX_SERIES]; /* the panel's series with a label */
+	double w, h;
+	double x, y; /* top left, once placed */
+};
+
+struct frame {
+	double W, H; /* units */
+	double lw;   /* series line width */
+	struct mg_fig_layout l;
+	struct legend legend[MG_FIG_MAX_PANELS];
+	int label_rows; /* of the reference lines' labels */
+	char same[MG_FIG_MAX_SERIES];
+};
+
+static double px_x(const struct frame *fr, double x)
+{
+	return fr->l.left + (x - fr->l.x0) / (fr->l.x1 - fr->l.x0) * (fr->l.right - fr->l.left);
+}
+
+static double px_y(const struct frame *fr, int p, double y)
+{
+	return fr->l.bottom[p] -
+	       (y - fr->l.y0[p]) / (fr->l.y1[p] - fr->l.y0[p]) * (fr->l.bottom[p] - fr->l.top[p]);
+}
+
+/* series i repeats an earlier one of its panel, point for point: same[i] = j + 1 */
+static void find_identical(const struct mg_fig *fg, char *same)
+{
+	for (int i = 0; i < fg->n_series && i < MG_FIG_MAX_SERIES; i++) {
+		same[i] = 0;
+		const struct mg_fig_series *a = &fg->series[i];
+		for (int j = 0; j < i && !same[i]; j++) {
+			const struct mg_fig_series *b = &fg->series[j];
+			if (a->panel != b->panel || a->n != b->n || a->n == 0)
+				continue;
+			double scale = 0.0;
+			for (int k = 0; k < a->n; k++)
+				scale = fmax(scale, fabs(b->y[k]));
+			bool eq = true;
+			for (int k = 0; k < a->n && eq; k++)
+				eq =
+				    a->x[k] == b->x[k] &&
+				    (a->y[k] == b->y[k] || fabs(a->y[k] - b->y[k]) <= 1e-9 * scale);
+			if (eq)
+				same[i] = (char)(j + 1);
+		}
+	}
+}
+
+static void legend_label(const struct mg_fig *fg, const char *same, int s, char *buf, size_t n)
+{
+	if (same[s])
+		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label,
+		         fg->series[same[s] - 1].label ? fg->series[same[s] - 1].label : "another");
+	else
+		snprintf(buf, n, "%s", fg->series[s].label);
+}
+
+static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                            struct frame *fr)
+{
+	font(cr, fo, false, FS_SMALL + 0.5);
+	for (int p = 0; p < fg->n_panels; p++) {
+		struct legend *lg = &fr->legend[p];
+		lg->n = 0;
+		lg->w = 0;
+		if (fg->colorbar)
+			continue;
+		for (int s = 0; s < fg->n_series; s++)
+			if (fg->series[s].panel == p && fg->series[s].label) {
+				char buf[400];
+				legend_label(fg, fr->same, s, buf, sizeof buf);
+				lg->w = fmax(lg->w, text_w(cr, buf));
+				lg->entry[lg->n++] = s;
+			}
+		lg->w += 26 + 2 * 4;
+		lg->h = lg->n * (FS_SMALL + 4) + 6;
+		if (lg->n < 2 && fg->n_panels > 1)
+			lg->n = 0; /* one curve in its own panel: the axis label says what it is */
+	}
+}
+
+/* data points of panel p inside the box: what a legend there would hide */
+static int hidden_points(const struct mg_fig *fg, const struct frame *fr, int p, double x, double y,
+                         double w, double h)
+{
+	int n = 0;
+	for (int s = 0; s < fg->n_series; s++) {
+		const struct mg_fig_series *se = &fg->series[s];
+		if (se->panel != p)
+			continue;
+		int step = se->n > 2000 ? se->n / 2000 : 1;
+		for (int i = 0; i < se->n; i += step) {
+			double X = px_x(fr, se->x[i]), Y = px_y(fr, p, se->y[i]);
+			n += X >= x - 2 && X <= x + w + 2 && Y >= y - 2 && Y <= y + h + 2;
+		}
+	}
+	return n;
+}
+
+/* a corner free of data for each legend; false if some panel has none */
+static bool place_legends_inside(const struct mg_fig *fg, struct frame *fr)
+{
+	for (int p = 0; p < fg->n_panels; p++) {
+		struct legend *lg = &fr->legend[p];
+		if (lg->n == 0)
+			continue;
+		double in = 4;
+		double cx[4] = {fr->l.right - in - lg->w, fr->l.left + in, fr->l.right - in - lg->w,
+		                fr->l.left + in};
+		double cy[4] = {fr->l.top[p] + in, fr->l.top[p] + in, fr->l.bottom[p] - in - lg->h,
+		                fr->l.bottom[p] - in - lg->h};
+		int best = -1, best_n = 0;
+		for (int c = 0; c < 4; c++) {
+			if (lg->w > fr->l.right - fr->l.left - 2 * in ||
+			    lg->h > fr->l.bottom[p] - fr->l.top[p] - 2 * in)
+				break;
+			int n = hidden_points(fg, fr, p, cx[c], cy[c], lg->w, lg->h);
+			if (best < 0 || n < best_n) {
+				best = c;
+				best_n = n;
+			}
+		}
+		if (best < 0 || best_n > 0)
+			return false;
+		lg->x = cx[best];
+		lg->y = cy[best];
+	}
+	return true;
+}
+
+static double tick_label_width(cairo_t *cr, const struct fonts *fo, double lo, double hi)
+{
+	font(cr, fo, false, FS);
+	double step = nice_step(hi - lo, 5), w = 0;
+	for (double v = ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+		char buf[64];
+		fmt_tick(buf, sizeof buf, v, step);
+		w = fmax(w, text_w(cr, buf));
+	}
+	return w;
+}
+
+/* the reference lines' labels in rows, none over another: left to right, each label takes
+ * the first row where it clears the one before */
+static int label_rows(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                      const struct frame *fr, int *row_of)
+{
+	font(cr, fo, false, FS_SMALL);
+	double right[8];
+	int rows = 0;
+	for (int i = 0; i < fg->n_vlines; i++)
+		row_of[i] = -1;
+	for (;;) { /* the leftmost line not yet placed, then the next */
+		int next = -1;
+		for (int i = 0; i < fg->n_vlines; i++) {
+			double x = fg->vlines[i].x;
+			if (row_of[i] != -1 || !isfinite(x) || x < fr->l.x0 || x > fr->l.x1 ||
+			    !fg->vlines[i].label)
+				continue;
+			if (next < 0 || x < fg->vlines[next].x)
+				next = i;
+		}
+		if (next < 0)
+			break;
+		double X = px_x(fr, fg->vlines[next].x), w = text_w(cr, fg->vlines[next].label);
+		row_of[next] = -2; /* not placed: more than eight rows */
+		for (int r = 0; r < 8; r++) {
+			if (r == rows)
+				right[rows++] = -1e9;
+			if (X - w / 2 > right[r] + 2) {
+				row_of[next] = r;
+				right[r] = X + w / 2;
+				break;
+			}
+		}
+	}
+	return rows;
+}
+
+/* the axes' box from the margins the text needs; panels stacked with a gap */
+static void layout(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
+                   double right_extra, int rows)
+{
+	double tick_w = 0;
+	for (int p = 0; p < fg->n_panels; p++)
+		tick_w = fmax(tick_w, tick_label_width(cr, fo, fr->l.y0[p], fr->l.y1[p]));
+	double top = PAD + (fg->title ? FS_TITLE + PAD : 0) + (fg->subtitle ? FS_SMALL + 5 : 0) +
+	             rows * (FS_SMALL + 2) + (rows ? 3 : 0);
+	double bottom = fr->H - PAD - FS - 4 - FS - 3 - (fg->note ? FS_SMALL + 4 : 0);
+	fr->l.left = PAD + FS + 4 + tick_w + 5;
+	fr->l.right = fr->W - PAD - right_extra - 4;
+	double gap = FS * 0.9, h = (bottom - top - gap * (fg->n_panels - 1)) / fg->n_panels;
+	for (int p = 0; p < fg->n_panels; p++) {
+		fr->l.top[p] = top + p * (h + gap);
+		fr->l.bottom[p] = fr->l.top[p] + h;
+	}
+}
+
+static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
+                 int *row_of)
+{
+	data_range(fg, 0, true, &fr->l.x0, &fr->l.x1);
+	double dx = fr->l.x1 - fr->l.x0;
+	fr->l.x0 -= 0.02 * dx; /* room for the markers at the ends */
+	fr->l.x1 += 0.02 * dx;
+	for (int p = 0; p < fg->n_panels; p++) {
+		data_range(fg, p, false, &fr->l.y0[p], &fr->l.y1[p]);
+		double dy = fr->l.y1[p] - fr->l.y0[p];
+		fr->l.y0[p] -= 0.06 * dy;
+		fr->l.y1[p] += 0.06 * dy;
+	}
+	find_identical(fg, fr->same);
+	memcpy(fr->l.same, fr->same, sizeof fr->same);
+	measure_legends(cr, fo, fg, fr);
+	double bar = fg->colorbar ? 12 + 6 + tick_label_width(cr, fo, 0, 1) + FS + 16 : 0;
+	layout(cr, fo, fg, fr, bar, 0);
+	fr->label_rows = label_rows(cr, fo, fg, fr, row_of);
+	layout(cr, fo, fg, fr, bar, fr->label_rows);
+	fr->l.legend_outside = !place_legends_inside(fg, fr);
+	if (fr->l.legend_outside) {
+		double w = 0;
+		for (int p = 0; p < fg->n_panels; p++)
+			w = fmax(w, fr->legend[p].n ? fr->legend[p].w : 0);
+		layout(cr, fo, fg, fr, w + 4, 0);
+		fr->label_rows = label_rows(cr, fo, fg, fr, row_of);
+		layout(cr, fo, fg, fr, w + 4, fr->label_rows);
+		for (int p = 0; p < fg->n_panels; p++) {
+			fr->legend[p].x = fr->l.right + 6;
+			fr->legend[p].y = fr->l.top[p];
+		}
+	}
+}
+
+/* ---- drawing ---- */
+
+static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                            const struct frame *fr, int p)
+{
+	double L = fr->l.left, R = fr->l.right, T = fr->l.top[p], B = fr->l.bottom[p];
+	double ystep = nice_step(fr->l.y1[p] - fr->l.y0[p], 5);
+	double xstep = nice_step(fr->l.x1 - fr->l.x0, 7);
+	cairo_set_line_width(cr, 0.5);
+	cairo_set_dash(cr, NULL, 0, 0);
+	cairo_set_source_rgb(cr, 0.88, 0.88, 0.90);
+	for (double v = ceil(fr->l.y0[p] / ystep - 1e-9) * ystep; v <= fr->l.y1[p]; v += ystep) {
+		cairo_move_to(cr, L, px_y(fr, p, v));
+		cairo_line_to(cr, R, px_y(fr, p, v));
+	}
+	for (double v = ceil(fr->l.x0 / xstep - 1e-9) * xstep; v <= fr->l.x1; v += xstep) {
+		cairo_move_to(cr, px_x(fr, v), T);
+		cairo_line_to(cr, px_x(fr, v), B);
+	}
+	cairo_stroke(cr);
+	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+	cairo_set_line_width(cr, 0.8);
+	cairo_rectangle(cr, L, T, R - L, B - T);
+	cairo_stroke(cr);
+	font(cr, fo, false, FS);
+	for (double v = ceil(fr->l.y0[p] / ystep - 1e-9) * ystep; v <= fr->l.y1[p]; v += ystep) {
+		char buf[64];
+		fmt_tick(buf, sizeof buf, v, ystep);
+		double y = px_y(fr, p, v);
+		cairo_move_to(cr, L - 3, y);
+		cairo_line_to(cr, L, y);
+		cairo_stroke(cr);
+		text_at(cr, buf, L - 5, y, 1.0, 0.5);
+	}
+	bool last = p == fg->n_panels - 1;
+	for (double v = ceil(fr->l.x0 / xstep - 1e-9) * xstep; v <= fr->l.x1; v += xstep) {
+		double x = px_x(fr, v);
+		cairo_move_to(cr, x, B);
+		cairo_line_to(cr, x, B + 3);
+		cairo_stroke(cr);
+		if (last) {
+			char buf[64];
+			fmt_tick(buf, sizeof buf, v, xstep);
+			text_at(cr, buf, x, B + 5, 0.5, 0.0);
+		}
+	}
+	if (fg->panels[p].ylabel) { /* rotated, centred on the panel */
+		cairo_save(cr);
+		cairo_translate(cr, PAD + FS * 0.8, (T + B) / 2);
+		cairo_rotate(cr, -PI / 2);
+		double w = text_w(cr, fg->panels[p].ylabel), room = B - T + FS;
+		font(cr, fo, false, w > room ? FS * room / w : FS);
+		text_at(cr, fg->panels[p].ylabel, 0, 0, 0.5, 1.0);
+		cairo_restore(cr);
+	}
+}
+
+/* style index of series s among its panel's: the colour, then the dash and the marker */
+static int rank_in_panel(const struct mg_fig *fg, int s)
+{
+	int r = 0;
+	for (int i = 0; i < s; i++)
+		r += fg->series[i].panel == fg->series[s].panel;
+	return r;
+}
+
+static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame *fr, int s,
+                        double vlo, double vhi)
+{
+	const struct mg_fig_series *se = &fg->series[s];
+	int p = se->panel, r = rank_in_panel(fg, s);
+	unsigned char rgb[3];
+	if (fg->colorbar)
+		mg_fig_colormap(vhi > vlo ? (se->value - vlo) / (vhi - vlo) : 0.5, rgb);
+	else
+		mg_fig_color(r, rgb);
+	cairo_save(cr);
+	cairo_rectangle(cr, fr->l.left, fr->l.top[p] - 6, fr->l.right - fr->l.left,
+	                fr->l.bottom[p] - fr->l.top[p] + 12);
+	cairo_clip(cr);
+	set_rgb(cr, rgb);
+	cairo_set_line_width(cr, fr->lw);
+	cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+	set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r / 10, fr->lw);
+	bool pen = false;
+	for (int i = 0; i < se->n; i++) {
+		if (!isfinite(se->y[i]) || !isfinite(se->x[i])) {
+			pen = false;
+			continue;
+		}
+		double X = px_x(fr, se->x[i]), Y = px_y(fr, p, se->y[i]);
+		if (pen)
+			cairo_line_to(cr, X, Y);
+		else
+			cairo_move_to(cr, X, Y);
+		pen = true;
+	}
+	cairo_stroke(cr);
+	/* markers about 12 a curve, each series offset so that coinciding curves show both */
+	if (!fg->colorbar) {
+		cairo_set_dash(cr, NULL, 0, 0);
+		int every = se->n > 12 ? se->n / 12 : 1;
+		int in_panel = 0;
+		for (int i = 0; i < fg->n_series; i++)
+			in_panel += fg->series[i].panel == p;
+		int offset = every > 1 ? r * every / (in_panel > 0 ? in_panel : 1) % every : 0;
+		double mr = 1.2 + 1.4 * fr->lw;
+		for (int i = offset; i < se->n; i += every) {
+			if (!isfinite(se->y[i]) || !isfinite(se->x[i]))
+				continue;
+			marker(cr, r, px_x(fr, se->x[i]), px_y(fr, p, se->y[i]), mr);
+			cairo_set_source_rgb(cr, 1, 1, 1);
+			cairo_fill_preserve(cr);
+			set_rgb(cr, rgb);
+			cairo_set_line_width(cr, 0.8 * fr->lw);
+			cairo_stroke(cr);
+		}
+	}
+	cairo_restore(cr);
+}
+
+static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                        const struct frame *fr, int p)
+{
+	const struct legend *lg = &fr->legend[p];
+	if (lg->n == 0)
+		return;
+	cairo_set_dash(cr, NULL, 0, 0);
+	cairo_rectangle(cr, lg->x, lg->y, lg->w, lg->h);
+	cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
+	cairo_fill_preserve(cr);
+	cairo_set_source_rgb(cr, 0.75, 0.75, 0.78);
+	cairo_set_line_width(cr, 0.5);
+	cairo_stroke(cr);
+	font(cr, fo, false, FS_SMALL + 0.5);
+	for (int e = 0; e < lg->n; e++) {
+		int s = lg->entry[e], r = rank_in_panel(fg, s);
+		double y = lg->y + 3 + (e + 0.5) * (FS_SMALL + 4), x = lg->x + 4;
+		unsigned char rgb[3];
+		mg_fig_color(r, rgb);
+		set_rgb(cr, rgb);
+		cairo_set_line_width(cr, fr->lw);
+		set_dash(cr, fr->same[s] ? 1 + r : r / 10, fr->lw);
+		cairo_move_to(cr, x, y);
+		cairo_line_to(cr, x + 22, y);
+		cairo_stroke(cr);
+		cairo_set_dash(cr, NULL, 0, 0);
+		marker(cr, r, x + 11, y, 1.2 + 1.4 * fr->lw);
+		cairo_set_source_rgb(cr, 1, 1, 1);
+		cairo_fill_preserve(cr);
+		set_rgb(cr, rgb);
+		cairo_set_line_width(cr, 0.8 * fr->lw);
+		cairo_stroke(cr);
+		char buf[400];
+		legend_label(fg, fr->same, s, buf, sizeof buf);
+		cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+		text_at(cr, buf, x + 26, y, 0.0, 0.5);
+	}
+}
+
+static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                        const struct frame *fr, const int *row_of)
+{
+	font(cr, fo, false, FS_SMALL);
+	for (int i = 0; i < fg->n_vlines; i++) {
+		double x = fg->vlines[i].x;
+		if (!isfinite(x) || x < fr->l.x0 || x > fr->l.x1)
+			continue;
+		double X = px_x(fr, x);
+		cairo_set_source_rgb(cr, 0.45, 0.45, 0.50);
+		cairo_set_line_width(cr, 0.6);
+		cairo_set_dash(cr, (double[]){3, 2}, 2, 0);
+		for (int p = 0; p < fg->n_panels; p++) {
+			cairo_move_to(cr, X, fr->l.top[p]);
+			cairo_line_to(cr, X, fr->l.bottom[p]);
+		}
+		cairo_stroke(cr);
+		cairo_set_dash(cr, NULL, 0, 0);
+		if (row_of[i] >= 0) {
+			double y =
+			    fr->l.top[0] - 3 - (fr->label_rows - 1 - row_of[i]) * (FS_SMALL + 2);
+			cairo_set_source_rgb(cr, 0.30, 0.30, 0.35);
+			text_at(cr, fg->vlines[i].label, X, y, 0.5, 1.0);
+		}
+	}
+}
+
+static void draw_colorbar(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                          const struct frame *fr, double vlo, double vhi)
+{
+	double x = fr->l.right + 12, w = 10, T = fr->l.top[0], B = fr->l.bottom[fg->n_panels - 1];
+	for (int i = 0; i < 64; i++) {
+		unsigned char rgb[3];
+		mg_fig_colormap((i + 0.5) / 64, rgb);
+		set_rgb(cr, rgb);
+		double y0 = B - (i + 1) * (B - T) / 64, y1 = B - i * (B - T) / 64;
+		cairo_rectangle(cr, x, y0, w, y1 - y0 + 0.3);
+		cairo_fill(cr);
+	}
+	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+	cairo_set_line_width(cr, 0.6);
+	cairo_rectangle(cr, x, T, w, B - T);
+	cairo_stroke(cr);
+	if (!(vhi > vlo))
+		vhi = vlo + 1;
+	double step = nice_step(vhi - vlo, 5);
+	font(cr, fo, false, FS);
+	for (double v = ceil(vlo / step - 1e-9) * step; v <= vhi + 1e-9 * step; v += step) {
+		double y = B - (v - vlo) / (vhi - vlo) * (B - T);
+		char buf[64];
+		fmt_tick(buf, sizeof buf, v, step);
+		cairo_move_to(cr, x + w, y);
+		cairo_line_to(cr, x + w + 3, y);
+		cairo_stroke(cr);
+		text_at(cr, buf, x + w + 5, y, 0.0, 0.5);
+	}
+	cairo_save(cr);
+	cairo_translate(cr, fr->W - PAD - 2, (T + B) / 2);
+	cairo_rotate(cr, -PI / 2);
+	text_at(cr, fg->colorbar, 0, 0, 0.5, 0.0);
+	cairo_restore(cr);
+}
+
+static void draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
+                 const int *row_of)
+{
+	cairo_set_source_rgb(cr, 1, 1, 1);
+	cairo_paint(cr);
+	double vlo = INFINITY, vhi = -INFINITY;
+	for (int s = 0; s < fg->n_series; s++) {
+		vlo = fmin(vlo, fg->series[s].value);
+		vhi = fmax(vhi, fg->series[s].value);
+	}
+	for (int p = 0; p < fg->n_panels; p++)
+		draw_panel_axes(cr, fo, fg, fr, p);
+	draw_vlines(cr, fo, fg, fr, row_of);
+	for (int s = 0; s < fg->n_series; s++)
+		draw_series(cr, fg, fr, s, vlo, vhi);
+	for (int p = 0; p < fg->n_panels; p++)
+		draw_legend(cr, fo, fg, fr, p);
+	if (fg->colorbar)
+		draw_colorbar(cr, fo, fg, fr, vlo, vhi);
+	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+	if (fg->title) {
+		font(cr, fo, true, FS_TITLE);
+		double w = text_w(cr, fg->title), room = fr->W - 2 * PAD;
+		if (w > room)
+			font(cr, fo, true, FS_TITLE * room / w);
+		text_at(cr, fg->title, fr->W / 2, PAD, 0.5, 0.0);
+	}
+	if (fg->subtitle) {
+		font(cr, fo, false, FS_SMALL);
+		double w = text_w(cr, fg->subtitle), room = fr->W - 2 * PAD;
+		if (w > room)
+			font(cr, fo, false, FS_SMALL * room / w);
+		text_at(cr, fg->subtitle, fr->W / 2, PAD + (fg->title ? FS_TITLE + PAD : 0), 0.5,
+		        0.0);
+	}
+	font(cr, fo, false, FS);
+	double B = fr->l.bottom[fg->n_panels - 1];
+	if (fg->xlabel)
+		text_at(cr, fg->xlabel, (fr->l.left + fr->l.right) / 2, B + 5 + FS + 4, 0.5, 0.0);
+	if (fg->note) {
+		font(cr, fo, false, FS_SMALL);
+		text_at(cr, fg->note, fr->l.left, fr->H - PAD - FS_SMALL, 0.0, 0.0);
+	}
+}
+
+static cairo_status_t to_file(void *closure, const unsigned char *data, unsigned int length)
+{
+	return fwrite(data, 1, length, closure) == length ? CAIRO_STATUS_SUCCESS
+	                                                  : CAIRO_STATUS_WRITE_ERROR;
+}
+
+static bool check(const struct mg_fig *fg, char *err, size_t errlen)
+{
+	if (fg->n_panels < 1 || fg->n_panels > MG_FIG_MAX_PANELS) {
+		snprintf(err, errlen, "%d panels: 1 to %d", fg->n_panels, MG_FIG_MAX_PANELS);
+		return false;
+	}
+	if (fg->n_series > MG_FIG_MAX_SERIES) {
+		snprintf(err, errlen, "%d series: at most %d", fg->n_series, MG_FIG_MAX_SERIES);
+		return false;
+	}
+	for (int s = 0; s < fg->n_series; s++)
+		if (fg->series[s].panel < 0 || fg->series[s].panel >= fg->n_panels) {
+			snprintf(err, errlen, "series %d: panel %d of %d", s, fg->series[s].panel,
+			         fg->n_panels);
+			return false;
+		}
+	return true;
+}
+
+/* px (PNG) or pt (SVG, PDF) of the surface over the drawing's units */
+static void scale_of(const struct frame *fr, struct mg_fig_layout *l, double k)
+{
+	l->left *= k;
+	l->right *= k;
+	for (int p = 0; p < MG_FIG_MAX_PANELS; p++) {
+		l->top[p] *= k;
+		l->bottom[p] *= k;
+	}
+	(void)fr;
+}
+
+bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, int width,
+                  int height, struct mg_fig_layout *out, char *err, size_t errlen)
+{
+	if (!check(fg, err, errlen))
+		return false;
+	struct fonts fo;
+	if (!fonts_open(&fo, err, errlen)) {
+		fonts_close(&fo);
+		return false;
+	}
+	cairo_surface_t *sf =
+	    format == MG_FIG_PNG   ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height)
+	    : format == MG_FIG_SVG ? cairo_svg_surface_create_for_stream(to_file, f, width, height)
+	                           : cairo_pdf_surface_create_for_stream(to_file, f, width, height);
+	cairo_t *cr = cairo_create(sf);
+	double k = (double)width / UNITS_W;
+	cairo_scale(cr, k, k);
+	struct frame fr;
+	memset(&fr, 0, sizeof fr);
+	fr.W = UNITS_W;
+	fr.H = height / k;
+	fr.lw = fmax(0.5, 1.4 - 0.07 * (fg->n_series - 1)); /* thinner as curves crowd */
+	int row_of[256];
+	int *rows = fg->n_vlines <= 256 ? row_of : calloc((size_t)fg->n_vlines, sizeof *rows);
+	bool ok = rows != NULL;
+	if (ok) {
+		plan(cr, &fo, fg, &fr, rows);
+		draw(cr, &fo, fg, &fr, rows);
+	}
+	cairo_show_page(cr);
+	cairo_status_t st = cairo_status(cr);
+	cairo_destroy(cr);
+	if (ok && st == CAIRO_STATUS_SUCCESS && format == MG_FIG_PNG)
+		st = cairo_surface_write_to_png_stream(sf, to_file, f);
+	cairo_surface_finish(sf);
+	if (st == CAIRO_STATUS_SUCCESS)
+		st = cairo_surface_status(sf);
+	cairo_surface_destroy(sf);
+	fonts_close(&fo);
+	if (rows != row_of)
+		free(rows);
+	if (!ok) {
+		snprintf(err, errlen, "out of memory");
+		return false;
+	}
+	if (st != CAIRO_STATUS_SUCCESS) {
+		snprintf(err, errlen, "cairo: %s", cairo_status_to_string(st));
+		return false;
+	}
+	if (out) {
+		*out = fr.l;
+		scale_of(&fr, out, k);
+	}
+	return true;
+}

@@ -1,0 +1,84 @@
+/*
+ * Figures for reports, drawn with cairo: one drawing code for PNG, SVG and
+ * PDF.  A figure is a stack of panels sharing one x axis, each panel one
+ * quantity (one unit) with its own labelled y axis, the series drawn in
+ * colours, line styles and markers that cycle, so coinciding curves stay
+ * visible; a legend placed where it hides no data (or outside the axes), or
+ * a colour bar when many curves stand for the values of one key; vertical
+ * reference lines whose labels are set in rows so that none overlaps
+ * another.  Text is DejaVu Sans through FreeType (cairo-ft), embedded in SVG
+ * and PDF.  Knows nothing of CSV files or of maglev's channels: the caller
+ * says what each series is.
+ */
+#ifndef MG_FIGURE_H
+#define MG_FIGURE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+enum { MG_FIG_MAX_PANELS = 8, MG_FIG_MAX_SERIES = 128 };
+enum { MG_FIG_MIN_SIZE = 16, MG_FIG_MAX_SIZE = 8192 }; /* px or pt a side */
+
+enum mg_fig_format { MG_FIG_PNG, MG_FIG_SVG, MG_FIG_PDF };
+
+struct mg_fig_series {
+	const char *label;   /* legend text ("MG-2, flux-gap"); NULL: no legend entry */
+	const double *x, *y; /* n points; a non-finite y breaks the line */
+	int n;
+	int panel;    /* which panel, 0 = the top one */
+	double value; /* with a colour bar: the value of the key this curve stands for */
+};
+
+struct mg_fig_panel {
+	const char *ylabel; /* quantity and unit: "car body acceleration [m/s^2]" */
+};
+
+struct mg_fig_vline {
+	double x;          /* in the x axis's unit */
+	const char *label; /* short: "span f1, i = 2" */
+};
+
+struct mg_fig {
+	const char *title, *xlabel;
+	const char
+	    *subtitle; /* a smaller line under the title (what the line labels mean), or NULL */
+	struct mg_fig_panel panels[MG_FIG_MAX_PANELS];
+	int n_panels;
+	const struct mg_fig_series *series;
+	int n_series;
+	const struct mg_fig_vline *vlines;
+	int n_vlines;
+	const char *colorbar; /* non-NULL: series coloured by value on a bar with this label */
+	const char *note;     /* one line under the axes, or NULL */
+};
+
+/* Where things went, in the surface's px (PNG) or pt (SVG, PDF) from the top left: for tests. */
+struct mg_fig_layout {
+	double x0, x1; /* the x axis's data range */
+	double y0[MG_FIG_MAX_PANELS], y1[MG_FIG_MAX_PANELS];
+	double left, right; /* the axes' box, shared by every panel */
+	double top[MG_FIG_MAX_PANELS], bottom[MG_FIG_MAX_PANELS];
+	bool legend_outside;          /* no corner was free of data */
+	char same[MG_FIG_MAX_SERIES]; /* same[i] = j + 1: series i is series j's */
+};
+
+/** The format a path's extension names (.png, .svg, .pdf, any case); false if none. */
+bool mg_fig_format_of(const char *path, enum mg_fig_format *out);
+
+/**
+ * Draws the figure and writes it to f: a PNG of width x height px, or an SVG
+ * or PDF page of width x height pt.  Sizes and fonts scale together (text
+ * is 9/576 of the width).  Returns true, or false with why in err (a series
+ * out of range of its panel, cairo's error, the font missing).  layout may
+ * be NULL.
+ */
+bool mg_fig_write(const struct mg_fig *fig, enum mg_fig_format format, FILE *f, int width,
+                  int height, struct mg_fig_layout *layout, char *err, size_t errlen);
+
+/** Series i's colour as 8-bit RGB, as drawn (series coloured by value: see mg_fig_colormap). */
+void mg_fig_color(int i, unsigned char rgb[3]);
+/** The colour bar's colour at t in [0, 1] (viridis), 8-bit RGB. */
+void mg_fig_colormap(double t, unsigned char rgb[3]);
+
+#endif
