@@ -405,6 +405,12 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 		snprintf(out, sizeof out, "%s", rq->out);
 	else
 		default_out(rq->csv, out, sizeof out);
+	if (mg_file_same(out, rq->csv)) { /* the figure would replace its own data */
+		fprintf(stderr,
+		        "maglev plot: --out %s: that is the CSV being read; choose another file\n",
+		        out);
+		return MG_EXIT_USAGE;
+	}
 	enum mg_fig_format fmt = MG_FIG_PNG; /* a name without an extension: a PNG */
 	const char *base = strrchr(out, '/');
 	if (strchr(base ? base : out, '.') && !mg_fig_format_of(out, &fmt)) {
@@ -425,12 +431,7 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 		free(b);
 		return MG_EXIT_USAGE;
 	}
-	if (mg_file_same(out, rq->csv)) /* the figure would replace its own data */
-		fprintf(stderr,
-		        "maglev plot: --out %s: that is the CSV being read; choose another "
-		        "file\n",
-		        out);
-	else if (pick_columns(b) && make_figure(b))
+	if (pick_columns(b) && make_figure(b))
 		rc = write_figure(b, out, fmt);
 	free(b->xs);
 	free(b->ys);
