@@ -237,6 +237,8 @@ static void label_panels(struct build *b, const int *panel)
 			         b->units[p]);
 		else
 			snprintf(b->ylabels[p], sizeof b->ylabels[p], "%s%s", what, how);
+		if (b->rq->ylabel && f->n_panels == 1)
+			snprintf(b->ylabels[p], sizeof b->ylabels[p], "%s", b->rq->ylabel);
 		f->panels[p].ylabel = b->ylabels[p];
 	}
 }

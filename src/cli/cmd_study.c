@@ -334,6 +334,11 @@ static double departure(const struct mg_summary *s)
 	return fabs(s->peaks.span_deck_acc[s->peaks.n_spans - 1].value);
 }
 
+static double body(const struct mg_summary *s)
+{
+	return fabs(s->peaks.body_acc.value);
+}
+
 static bool speed_csv(struct study *st, int set, const char *name)
 {
 	FILE *f = open_csv(st, name);
@@ -370,6 +375,38 @@ static bool speed_csv(struct study *st, int set, const char *name)
 	return written(st, f);
 }
 
+/*
+ * The paper's comparisons with and without settlement (Figs. 12 and 16, 13
+ * and 15) as one table each: flux-gap, both vehicles, both sets, the
+ * measure of the completed runs (empty where a run did not complete).
+ */
+static bool compare_csv(struct study *st, const char *name, const char *what,
+                        double (*measure)(const struct mg_summary *))
+{
+	FILE *f = open_csv(st, name);
+	if (!f)
+		return false;
+	fputs("run.speed [m/s]", f);
+	for (int set = 0; set < N_SET; set++)
+		for (int v = 0; v < N_VEH; v++)
+			fprintf(f, ",%s_%s_%s [m/s^2]", veh_name[v],
+			        set == FLAT ? "flat" : "settled", what);
+	fputc('\n', f);
+	for (int i = 0; i < N_SPEEDS; i++) {
+		fprintf(f, "%.15g", job(st, 0, GAP, FLAT, i)->scene.run.speed);
+		for (int set = 0; set < N_SET; set++)
+			for (int v = 0; v < N_VEH; v++) {
+				const struct mg_summary *s = &job(st, v, GAP, set, i)->sum;
+				if (s->event.status == MG_OK)
+					fprintf(f, ",%.6g", measure(s));
+				else
+					fputc(',', f);
+			}
+		fputc('\n', f);
+	}
+	return written(st, f);
+}
+
 /* Mean over speeds of a measure, for one configuration; NAN if any run did not complete. */
 static double mean_of(struct study *st, int v, int l, int set,
                       double (*measure)(const struct mg_summary *), int from, int to)
@@ -396,11 +433,6 @@ static double min_gap(struct study *st, int v, int set)
 	for (int i = 0; i < N_SPEEDS; i++)
 		h = fmin(h, job(st, v, GAP, set, i)->sum.peaks.gap_min.value);
 	return h;
-}
-
-static double body(const struct mg_summary *s)
-{
-	return fabs(s->peaks.body_acc.value);
 }
 
 static int contacts(struct study *st, int v, int l, int set, double *t_min, double *t_max)
@@ -582,28 +614,30 @@ static void conclusions(struct study *st, FILE *rep)
 	        "under point loads).\n\n");
 }
 
-/* The paper's figures as PNG (when the renderer is built): false if one could not be drawn. */
+/* The paper's figures as PNG (when the figures are built): false if one could not be drawn. */
 static bool figures(const struct study *st, FILE *rep)
 {
 #if MG_HAVE_FIGURES
+	static const char *const compared =
+	    "MG-1, flux-gap, no settlement;MG-2, flux-gap, no settlement;"
+	    "MG-1, flux-gap, 0.1 m settlement bowl;MG-2, flux-gap, 0.1 m settlement bowl";
 	static const struct {
-		const char *png, *csv, *x, *y, *title;
+		const char *png, *csv, *x, *y, *labels, *ylabel, *title;
 	} fig[] = {
 	    {"fig06_tr06_deflection.png", "sec61_tr06_flux-gap.csv", "t", "mid_deflection",
-	     "Fig. 6: TR06 mid-span deflection, flux-gap (m, down)"},
+	     "mid-span deflection, down", NULL, "Fig. 6: TR06 mid-span deflection (flux-gap)"},
 	    {"fig07_tr06_body_acc.png", "sec61_tr06_flux-gap.csv", "t", "body_acc",
-	     "Fig. 7: TR06 car-body acceleration, flux-gap (m/s^2)"},
-	    {"fig12_av_max.png", "sec63_speed.csv", "run.speed", "MG-1_gap_av_max,MG-2_gap_av_max",
-	     "Fig. 12: car-body peak acceleration a_v,max against speed (flux-gap)"},
-	    {"fig13_a_max.png", "sec63_speed.csv", "run.speed",
-	     "MG-1_gap_amax_departure,MG-2_gap_amax_departure",
-	     "Fig. 13: departure span peak deck acceleration a_max (EN band, flux-gap)"},
-	    {"fig15_a_max_settled.png", "sec64_settlement.csv", "run.speed",
-	     "MG-1_gap_amax_departure,MG-2_gap_amax_departure",
-	     "Fig. 15: a_max with the 0.1 m settlement bowl (flux-gap)"},
-	    {"fig16_av_max_settled.png", "sec64_settlement.csv", "run.speed",
-	     "MG-1_gap_av_max,MG-2_gap_av_max",
-	     "Fig. 16: a_v,max with the 0.1 m settlement bowl (flux-gap)"},
+	     "car body acceleration", NULL, "Fig. 7: TR06 car-body acceleration (flux-gap)"},
+	    {"fig12_16_av_max.png", "fig12_16_av_max.csv", "run.speed",
+	     "MG-1_flat_av_max,MG-2_flat_av_max,MG-1_settled_av_max,MG-2_settled_av_max", compared,
+	     "car body peak acceleration a_v,max [m/s^2]",
+	     "Figs. 12 and 16: car-body peak acceleration a_v,max, with and without settlement"},
+	    {"fig13_15_a_max.png", "fig13_15_a_max.csv", "run.speed",
+	     "MG-1_flat_amax_departure,MG-2_flat_amax_departure,MG-1_settled_amax_departure,"
+	     "MG-2_settled_amax_departure",
+	     compared, "departure span peak deck acceleration a_max [m/s^2]",
+	     "Figs. 13 and 15: departure-span peak deck acceleration a_max (EN band), with and "
+	     "without settlement"},
 	};
 	fprintf(rep, "## Figures\n\n");
 	for (size_t i = 0; i < sizeof fig / sizeof fig[0] && !mg_interrupted; i++) {
@@ -615,17 +649,20 @@ static bool figures(const struct study *st, FILE *rep)
 		                              .title = fig[i].title,
 		                              .x = fig[i].x,
 		                              .y = fig[i].y,
+		                              .labels = fig[i].labels,
+		                              .ylabel = fig[i].ylabel,
 		                              .width = 1200,
 		                              .height = 750};
 		if (mg_plot_csv_lazy(&req) != 0) /* it said why */
 			return false;
-		fprintf(rep, "![%s](%s)\n\n", fig[i].title, fig[i].png);
+		fprintf(rep, "![%s](%s)\n\n*%s; its data: [%s](%s).*\n\n", fig[i].title, fig[i].png,
+		        fig[i].title, fig[i].csv, fig[i].csv);
 	}
 	return !mg_interrupted;
 #else
 	(void)st;
-	fprintf(rep,
-	        "(Figures: this maglev was built without the renderer; plot the CSV files.)\n\n");
+	fprintf(rep, "(Figures: this maglev was built without the figures (cairo); plot the CSV "
+	             "files.)\n\n");
 	return true;
 #endif
 }
@@ -718,7 +755,9 @@ int mg_cmd_study(int argc, char **argv)
 		st.threads = mg_pool_run(st.jobs, NULL, n, jobs, &mg_interrupted,
 		                         isatty(STDERR_FILENO) ? bar_tick : NULL, NULL);
 	ok = ok && !mg_interrupted && speed_csv(&st, FLAT, "sec63_speed.csv") &&
-	     speed_csv(&st, SETTLED, "sec64_settlement.csv");
+	     speed_csv(&st, SETTLED, "sec64_settlement.csv") &&
+	     compare_csv(&st, "fig12_16_av_max.csv", "av_max", body) &&
+	     compare_csv(&st, "fig13_15_a_max.csv", "amax_departure", departure);
 	if (ok) {
 		speed_section(&st, r, FLAT);
 		speed_section(&st, r, SETTLED);

@@ -17,9 +17,10 @@ int mg_cmd_plot(int argc, char **argv);
  */
 struct mg_plot_request {
 	const char *csv, *out, *title, *x, *y, *labels;
-	int width, height; /* px (PNG) or pt (SVG, PDF); 0 = from dpi (or 8 x 5 in) */
-	double dpi;        /* 0 = unused; with it, the figure is 8 x 5 in */
-	bool abs_peaks;    /* the magnitudes of the values (default: as signed as the CSV) */
+	const char *ylabel; /* one panel's y label, quantity and unit (NULL: from the columns) */
+	int width, height;  /* px (PNG) or pt (SVG, PDF); 0 = from dpi (or 8 x 5 in) */
+	double dpi;         /* 0 = unused; with it, the figure is 8 x 5 in */
+	bool abs_peaks;     /* the magnitudes of the values (default: as signed as the CSV) */
 };
 int mg_plot_csv(const struct mg_plot_request *req);
 

@@ -266,14 +266,18 @@ static void find_identical(const struct mg_fig *fg, char *same)
 			const struct mg_fig_series *b = &fg->series[j];
 			if (a->panel != b->panel || a->n != b->n || a->n == 0)
 				continue;
-			double scale = 0.0;
-			for (int k = 0; k < a->n; k++)
-				scale = fmax(scale, fabs(b->y[k]));
+			/* identical as drawn: within 1e-4 of the panel's range, under a pixel of
+			 * the largest figure (8192 px) */
+			double lo = INFINITY, hi = -INFINITY;
+			for (int k = 0; k < a->n; k++) {
+				lo = fmin(lo, fmin(a->y[k], b->y[k]));
+				hi = fmax(hi, fmax(a->y[k], b->y[k]));
+			}
+			double tol = 1e-4 * (hi > lo ? hi - lo : fmax(fabs(hi), 1e-300));
 			bool eq = true;
 			for (int k = 0; k < a->n && eq; k++)
-				eq =
-				    a->x[k] == b->x[k] &&
-				    (a->y[k] == b->y[k] || fabs(a->y[k] - b->y[k]) <= 1e-9 * scale);
+				eq = a->x[k] == b->x[k] &&
+				     (a->y[k] == b->y[k] || fabs(a->y[k] - b->y[k]) <= tol);
 			if (eq)
 				same[i] = (char)(j + 1);
 		}
@@ -283,7 +287,8 @@ static void find_identical(const struct mg_fig *fg, char *same)
 static void legend_label(const struct mg_fig *fg, const char *same, int s, char *buf, size_t n)
 {
 	if (same[s])
-		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label,
+		snprintf(buf, n, "%s (identical to %s, to 0.01 %% of the axis)",
+		         fg->series[s].label,
 		         fg->series[same[s] - 1].label ? fg->series[same[s] - 1].label : "another");
 	else
 		snprintf(buf, n, "%s", fg->series[s].label);
