@@ -3,10 +3,12 @@
 
     core -> scene -> render -> cli
                   \\-> tui ----/
+    figure (cairo, no maglev header) -> cli
 
 A file may include the headers of its own layer and of the layers below it,
 never above or beside: the core nothing but the core, the explorer (tui) never
-the command line, the renderer never tui or cli; the core's private headers
+the command line, the renderer never tui or cli, the figures (src/figure)
+nothing of maglev's, only cairo; the core's private headers
 (src/LAYER/private/) only that layer; and no include climbs out of its folder
 ("../").  Prints every violation, "FILE:LINE: includes HEADER (LAYER) ...",
 and exits 1, which fails the build; else writes the stamp file.
@@ -23,7 +25,8 @@ ALLOWED = {
     'scene': {'core', 'scene'},
     'render': {'core', 'scene', 'render'},
     'tui': {'core', 'scene', 'tui'},
-    'cli': {'core', 'scene', 'render', 'cli', 'tui'},
+    'figure': {'figure'},
+    'cli': {'core', 'scene', 'render', 'figure', 'cli', 'tui'},
 }
 # headers of a layer the command line may not reach into: only the public ones
 PUBLIC = {'tui': {'tui.h'}}

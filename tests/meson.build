@@ -86,6 +86,15 @@ if have_render
     workdir : meson.project_source_root(), timeout : 300)
 endif
 
+# ---- the figures (maglev plot), only when they are built ----
+if have_figures
+  test_figure = executable('test_figure', 'test_figure.c',
+    link_with : harness, dependencies : [scene_dep, figure_dep, dependency('libpng')])
+  test('figure', test_figure, suite : 'unit', workdir : meson.project_source_root(), timeout : 60)
+  test('figure_cli', bash, args : [files('test_figure_cli.sh'), maglev],
+    suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+endif
+
 # ---- test setups: `meson test --setup NAME` ----
 # asan: for a build with -Db_sanitize=address,undefined; every UBSan report
 # fails the test, LeakSanitizer ignores Mesa's own allocations (lsan.supp).

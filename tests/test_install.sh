@@ -83,6 +83,7 @@ if [ -n "$module" ]; then
 		env MAGLEV_DATA="$data" MAGLEV_MODULE_DIR="$mods" LD_DEBUG=files $bin $c \
 			>/dev/null 2>"$tmp/ld.log"
 		check "maglev $c maps no GL library" bash -c "! grep -qE 'file=lib(OSMesa|EGL|GL|LLVM)' '$tmp/ld.log'"
+		check "maglev $c maps no cairo library" bash -c "! grep -qE 'file=lib(cairo|pixman)' '$tmp/ld.log'"
 	done
 	env MAGLEV_DATA="$data" MAGLEV_MODULE_DIR="$mods" LD_DEBUG=files "$bin" render default \
 		--out "$tmp/frames" --frames 1:1 --size 64x36 >/dev/null 2>"$tmp/ld.log"
@@ -90,6 +91,24 @@ if [ -n "$module" ]; then
 		grep -qE 'file=lib(OSMesa|EGL)[^ ]* .*needed by .*maglev-render.so' "$tmp/ld.log"
 else
 	skip "renderer module (this build has no renderer)"
+fi
+# the figures: their own module, cairo mapped by plot alone and never the GL libraries
+fmodule=$(installed maglev-figure.so)
+if [ -n "$fmodule" ]; then
+	check "figure module installed to LIBDIR/maglev: ${fmodule#$dest}" \
+		bash -c "[[ '$fmodule' == */maglev/maglev-figure.so ]] && test -s '$fmodule'"
+	fmods=$(dirname "$fmodule")
+	env MAGLEV_DATA="$data" "$bin" run default --quiet --csv "$tmp/fig.csv"
+	env MAGLEV_DATA="$data" MAGLEV_MODULE_DIR="$fmods" LD_DEBUG=files "$bin" plot "$tmp/fig.csv" \
+		--out "$tmp/fig.svg" >/dev/null 2>"$tmp/ld.log"
+	check "installed plot writes its figure through the module" test -s "$tmp/fig.svg"
+	check "maglev plot maps cairo through the figure module" \
+		grep -qE 'file=libcairo[^ ]* .*needed by .*maglev-figure.so' "$tmp/ld.log"
+	check "maglev plot maps no GL library" bash -c "! grep -qE 'file=lib(OSMesa|EGL|GL|LLVM)' '$tmp/ld.log'"
+	check "a missing figure module: says which file and where it looked" bash -c \
+		"env MAGLEV_MODULE_DIR='$tmp/nowhere' '$bin' plot '$tmp/fig.csv' 2>&1 | grep -qF 'maglev-figure.so is missing: looked in $tmp/nowhere'"
+else
+	skip "figure module (this build has no figures)"
 fi
 
 # help: per command, exit codes, version

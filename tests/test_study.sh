@@ -33,14 +33,24 @@ check "flux-gap completes every run" test "$(grep -c 'all 61 complete' "$tmp/stu
 check "conclusion (3) says MG-2 / MG-1 once when it is 1.000 at every speed" \
 	grep -q "MG-2 / MG-1 = 1.000 at every speed" "$tmp/study/report.md"
 check "TR06 with the published gains ends in contact" grep -q "^- flux-pi.*touches the rail" "$tmp/study/report.md"
-# with the renderer built, the six figures the report names are there; without it, said
+# with the figures built, the four figures the report names are there, each with its CSV
+# named; the paper's comparisons with and without settlement in one figure each
 pngs=$(grep -o '([a-z0-9_]*\.png)' "$tmp/study/report.md" | tr -d '()')
-if grep -q "built without the renderer" "$tmp/study/report.md"; then
-	skip "the study's figures (this maglev was built without the renderer)"
+if grep -q "built without the figures" "$tmp/study/report.md"; then
+	skip "the study's figures (this maglev was built without the figures, cairo)"
 else
-	check "the report names the six figures" test "$(echo "$pngs" | wc -w)" -eq 6
+	check "the report names the four figures" test "$(echo "$pngs" | wc -w)" -eq 4
 	for png in $pngs; do
 		check "figure $png drawn" test -s "$tmp/study/$png"
+		csv=$(grep -A2 "($png)" "$tmp/study/report.md" | grep -o 'its data: \[[a-z0-9_.-]*\.csv\]' |
+			sed 's/.*\[//; s/\]//')
+		check "figure $png: the report names its CSV ($csv), which is there" \
+			test -n "$csv" -a -s "$tmp/study/$csv"
 	done
+	check "Figs. 12 and 16 are one figure, with and without settlement" \
+		grep -q "fig12_16_av_max.png" "$tmp/study/report.md"
+	check "its CSV holds both vehicles with and without settlement" \
+		grep -q "^run.speed \[m/s\],MG-1_flat_av_max \[m/s^2\],MG-2_flat_av_max \[m/s^2\],MG-1_settled_av_max \[m/s^2\],MG-2_settled_av_max \[m/s^2\]$" \
+		"$tmp/study/fig12_16_av_max.csv"
 fi
 finish

@@ -225,10 +225,13 @@ static void label_panels(struct build *b, const int *panel)
 				count++;
 				first = first < 0 ? yi : first;
 			}
-		const char *how = !b->t.sweep                          ? ""
-		                  : b->rq->abs_peaks                   ? ", magnitude"
-		                  : count == 1 && both_signs(b, first) ? ", signed"
-		                                                       : "";
+		bool signs = false;
+		for (int yi = 0; yi < b->n_y; yi++)
+			signs |= panel[yi] == p && both_signs(b, yi);
+		const char *how = !b->t.sweep        ? ""
+		                  : b->rq->abs_peaks ? ", magnitude"
+		                  : signs            ? ", signed"
+		                                     : "";
 		const char *what = count != 1                          ? unit_quantity(b->units[p])
 		                   : b->rq->labels && b->n_groups == 1 ? b->names[first]
 		                                                       : b->yi[first].quantity;
@@ -376,6 +379,36 @@ static void figure_size(const struct mg_plot_request *rq, enum mg_fig_format fmt
 	}
 }
 
+/* What went where, for the reader of the terminal and for tests: title, each panel's label
+ * and curves (as the legend names them), the colour bar, the reference lines. */
+static void describe(const struct build *b, const struct mg_fig_layout *l)
+{
+	const struct mg_fig *f = &b->fig;
+	printf("  title: %s\n  x: %s\n", f->title, f->xlabel);
+	for (int p = 0; p < f->n_panels; p++) {
+		printf("  panel %d: %s:", p + 1, f->panels[p].ylabel);
+		int n = 0;
+		for (int s = 0; s < f->n_series && n < 8; s++)
+			if (f->series[s].panel == p) {
+				printf("%s %s", n++ ? ";" : "", f->series[s].label);
+				if (l->same[s])
+					printf(" (identical to %s)",
+					       f->series[l->same[s] - 1].label);
+			}
+		int more = 0;
+		for (int s = 0; s < f->n_series; s++)
+			more += f->series[s].panel == p;
+		printf("%s\n", more > n ? "; ..." : "");
+	}
+	if (f->colorbar)
+		printf("  colour bar: %s\n", f->colorbar);
+	if (f->n_vlines)
+		printf("  reference lines: %d (%d labelled, none over another); %s\n", f->n_vlines,
+		       l->n_labels, f->subtitle ? f->subtitle : "");
+	if (f->note)
+		printf("  note: %s\n", f->note);
+}
+
 static int write_figure(struct build *b, const char *path, enum mg_fig_format fmt)
 {
 	int w, h;
@@ -386,7 +419,8 @@ static int write_figure(struct build *b, const char *path, enum mg_fig_format fm
 		fprintf(stderr, "maglev plot: %s\n", err);
 		return MG_EXIT_IO;
 	}
-	if (!mg_fig_write(&b->fig, fmt, o.f, w, h, NULL, err, sizeof err)) {
+	struct mg_fig_layout l;
+	if (!mg_fig_write(&b->fig, fmt, o.f, w, h, &l, err, sizeof err)) {
 		mg_file_abort(&o);
 		fprintf(stderr, "maglev plot: %s: %s\n", path, err);
 		return MG_EXIT_IO;
@@ -397,6 +431,7 @@ static int write_figure(struct build *b, const char *path, enum mg_fig_format fm
 	}
 	printf("%s: %d series in %d panel%s, %dx%d %s\n", path, b->n_series, b->fig.n_panels,
 	       b->fig.n_panels == 1 ? "" : "s", w, h, fmt == MG_FIG_PNG ? "px" : "pt");
+	describe(b, &l);
 	return MG_EXIT_OK;
 }
 

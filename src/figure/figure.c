@@ -577,16 +577,15 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 			in_panel += fg->series[i].panel == p;
 		int offset = every > 1 ? r * every / (in_panel > 0 ? in_panel : 1) % every : 0;
 		double mr = 1.2 + 1.4 * fr->lw;
-		for (int i = offset; i < se->n; i += every) {
-			if (!isfinite(se->y[i]) || !isfinite(se->x[i]))
-				continue;
-			marker(cr, r, px_x(fr, se->x[i]), px_y(fr, p, se->y[i]), mr);
-			cairo_set_source_rgb(cr, 1, 1, 1);
-			cairo_fill_preserve(cr);
-			set_rgb(cr, rgb);
-			cairo_set_line_width(cr, 0.8 * fr->lw);
-			cairo_stroke(cr);
-		}
+		cairo_new_path(cr); /* every marker of the series one path */
+		for (int i = offset; i < se->n; i += every)
+			if (isfinite(se->y[i]) && isfinite(se->x[i]))
+				marker(cr, r, px_x(fr, se->x[i]), px_y(fr, p, se->y[i]), mr);
+		cairo_set_source_rgb(cr, 1, 1, 1);
+		cairo_fill_preserve(cr);
+		set_rgb(cr, rgb);
+		cairo_set_line_width(cr, 0.8 * fr->lw);
+		cairo_stroke(cr);
 	}
 	cairo_restore(cr);
 }
@@ -631,7 +630,7 @@ static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 }
 
 static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
-                        const struct frame *fr, const int *row_of)
+                        struct frame *fr, const int *row_of)
 {
 	font(cr, fo, false, FS_SMALL);
 	for (int i = 0; i < fg->n_vlines; i++) {
@@ -653,6 +652,14 @@ static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 			    fr->l.top[0] - 3 - (fr->label_rows - 1 - row_of[i]) * (FS_SMALL + 2);
 			cairo_set_source_rgb(cr, 0.30, 0.30, 0.35);
 			text_at(cr, fg->vlines[i].label, X, y, 0.5, 1.0);
+			if (fr->l.n_labels < 64) {
+				double w = text_w(cr, fg->vlines[i].label);
+				double *b = fr->l.label[fr->l.n_labels++];
+				b[0] = X - w / 2;
+				b[1] = y - FS_SMALL * 0.75;
+				b[2] = w;
+				b[3] = FS_SMALL * 0.75;
+			}
 		}
 	}
 }
@@ -764,15 +771,20 @@ static bool check(const struct mg_fig *fg, char *err, size_t errlen)
 }
 
 /* px (PNG) or pt (SVG, PDF) of the surface over the drawing's units */
-static void scale_of(const struct frame *fr, struct mg_fig_layout *l, double k)
+static void scale_of(struct mg_fig_layout *l, double k)
 {
 	l->left *= k;
 	l->right *= k;
+	l->lw *= k;
 	for (int p = 0; p < MG_FIG_MAX_PANELS; p++) {
 		l->top[p] *= k;
 		l->bottom[p] *= k;
+		for (int c = 0; c < 4; c++)
+			l->legend[p][c] *= k;
 	}
-	(void)fr;
+	for (int i = 0; i < l->n_labels; i++)
+		for (int c = 0; c < 4; c++)
+			l->label[i][c] *= k;
 }
 
 bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, int width,
@@ -825,8 +837,14 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 		return false;
 	}
 	if (out) {
+		fr.l.lw = fr.lw;
+		for (int p = 0; p < fg->n_panels; p++) {
+			const struct legend *lg = &fr.legend[p];
+			double box[4] = {lg->x, lg->y, lg->n ? lg->w : 0, lg->h};
+			memcpy(fr.l.legend[p], box, sizeof box);
+		}
 		*out = fr.l;
-		scale_of(&fr, out, k);
+		scale_of(out, k);
 	}
 	return true;
 }

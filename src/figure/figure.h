@@ -61,6 +61,10 @@ struct mg_fig_layout {
 	double top[MG_FIG_MAX_PANELS], bottom[MG_FIG_MAX_PANELS];
 	bool legend_outside;          /* no corner was free of data */
 	char same[MG_FIG_MAX_SERIES]; /* same[i] = j + 1: series i is series j's */
+	double lw;                    /* the series' line width */
+	double legend[MG_FIG_MAX_PANELS][4]; /* x, y, w, h of each panel's legend (w 0: none) */
+	int n_labels;                         /* reference lines' labels drawn */
+	double label[64][4];                  /* their boxes: x, y, w, h */
 };
 
 /** The format a path's extension names (.png, .svg, .pdf, any case); false if none. */

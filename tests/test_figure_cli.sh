@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# maglev plot as an author meets it (issue 15): each figure's structure read back from what
+# the program says it drew and from the file itself (the SVG as XML, one path per curve;
+# the PDF's page), against the CSV's data.  usage: test_figure_cli.sh MAGLEV (project root)
+set -u
+maglev=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib.sh"
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
+
+"$maglev" run scenes/default.scene --csv "$tmp/run.csv" -q
+"$maglev" sweep scenes/default.scene --speed 100:700:50 -q --csv "$tmp/sweep.csv"
+"$maglev" sweep scenes/default.scene --over run.speed=100:700:20km/h --over vehicle.gap=10:14:2mm \
+	-q --csv "$tmp/two.csv"
+
+# mixed units never share an axis: one panel per unit, each labelled with quantity and unit
+check "run: acceleration and a gap: two panels" exit_code 0 \
+	"$maglev" plot "$tmp/run.csv" --y body_acc,frame_acc,gap_1 --out "$tmp/mixed.png"
+cp "$tmp/out" "$tmp/mixed.txt"
+check "  said: 3 series in 2 panels" grep -q "3 series in 2 panels" "$tmp/mixed.txt"
+check "  panel 1: both accelerations, in m/s^2, named as the channel table names them" \
+	grep -q "panel 1: acceleration \[m/s^2\]: car body acceleration; frame acceleration$" "$tmp/mixed.txt"
+check "  panel 2: the gap in mm (the explorer's unit), never 'value'" \
+	grep -q "panel 2: gap of magnet 1 \[mm\]: gap of magnet 1$" "$tmp/mixed.txt"
+check "  no axis labelled 'value'" bash -c "! grep -q 'value' '$tmp/mixed.txt'"
+
+# the title follows --x
+"$maglev" plot "$tmp/run.csv" --x x_front --y body_acc --out "$tmp/x.png" >"$tmp/x.txt"
+check "--x x_front: the title says against the position, not time history" \
+	grep -q "title: run.csv: against train front position" "$tmp/x.txt"
+check "--x x_front: x labelled with its quantity and unit" grep -q "x: train front position \[m\]" "$tmp/x.txt"
+
+# SVG: parses as XML; one path per curve, whose points are the CSV's rows
+"$maglev" plot "$tmp/run.csv" --y body_acc,frame_acc --out "$tmp/f.svg" >/dev/null
+rows=$(($(grep -cv '^#' "$tmp/run.csv") - 1))
+if "$py" -c 'import xml.etree.ElementTree' 2>/dev/null; then
+	curves=$("$py" - "$tmp/f.svg" "$rows" <<'PY'
+import re, sys, xml.etree.ElementTree as ET
+root = ET.parse(sys.argv[1]).getroot()
+rows = int(sys.argv[2])
+# a curve: one stroked path through the rows (M, then a segment a row; cairo drops the
+# points that fall on the segment before, so at least half of them); markers and the
+# legend's samples are short paths.  Each curve its own colour.
+colours = set()
+n = 0
+for e in root.iter():
+    if e.tag.endswith('path'):
+        d, style = e.get('d', ''), e.get('style', '')
+        if d.count('M') == 1 and rows // 2 <= d.count('L') <= rows - 1 and 'fill:none' in style:
+            n += 1
+            colours.add(re.search(r'stroke:(rgb\([^)]*\))', style).group(1))
+print(n if len(colours) == n else -1)
+PY
+)
+	check "SVG: valid XML with one path per curve (2 curves of $rows points: $curves)" test "$curves" = 2
+else
+	skip "SVG read as XML (no python3)"
+fi
+# PDF: the page asked
+check "PDF: --size 720x450 is a 720 x 450 pt page" bash -c \
+	"'$maglev' plot '$tmp/run.csv' --out '$tmp/f.pdf' --size 720x450 >/dev/null && head -c 5 '$tmp/f.pdf' | grep -q '%PDF-' && grep -aq '/MediaBox \[ 0 0 720 450 \]' '$tmp/f.pdf'"
+check "an unknown extension: refused, exit 2, says the formats" bash -c \
+	"'$maglev' plot '$tmp/run.csv' --out '$tmp/f.jpg' 2>'$tmp/err'; [ \$? -eq 2 ] && grep -q '.png, .svg or .pdf' '$tmp/err' && [ ! -e '$tmp/f.jpg' ]"
+
+# a sweep: speeds in km/h, reference lines lettered, signed where the sign means something
+"$maglev" plot "$tmp/sweep.csv" --y body_acc,deck_acc --out "$tmp/s.png" >"$tmp/s.txt"
+check "sweep: x is the speed in km/h" grep -q "x: speed \[km/h\]" "$tmp/s.txt"
+check "sweep: the deck's signed peaks said signed on the axis" \
+	grep -q "panel 1: acceleration, signed \[m/s^2\]" "$tmp/s.txt"
+check "sweep: names a reader knows, no CSV names, no stray |" \
+	bash -c "grep -q 'deck acceleration, largest span (EN 1990 band)' '$tmp/s.txt' && ! grep -q '|' '$tmp/s.txt'"
+check "sweep: every reference line labelled, none over another" \
+	grep -Eq "reference lines: ([0-9]+) \(\1 labelled, none over another\); reference speeds: A span f1 6.48 Hz" "$tmp/s.txt"
+"$maglev" plot "$tmp/sweep.csv" --y deck_acc --abs --out "$tmp/abs.png" >"$tmp/abs.txt"
+check "--abs: the magnitudes, said on the axis" \
+	grep -q "panel 1: deck acceleration, largest span (EN 1990 band), magnitude \[m/s^2\]" "$tmp/abs.txt"
+
+# a sweep of two keys plots without re-running: 4 gaps x speeds
+check "two keys: drawn (one curve per gap)" exit_code 0 "$maglev" plot "$tmp/two.csv" --y body_acc --out "$tmp/two.png"
+check "  3 curves, named by the gap in mm" grep -q "1 panel" "$tmp/out"
+check "  legend: vehicle.gap = 10 mm; 12 mm; 14 mm" \
+	grep -q "vehicle.gap = 10 mm; vehicle.gap = 12 mm; vehicle.gap = 14 mm" "$tmp/out"
+check "two keys, --x the gap: one curve per speed, on a colour bar (31 speeds)" exit_code 0 \
+	"$maglev" plot "$tmp/two.csv" --x vehicle.gap --y body_acc,gap_min --out "$tmp/two2.png"
+check "  62 series in 2 panels, a colour bar of the speed" \
+	bash -c "grep -q '62 series in 2 panels' '$tmp/out' && grep -q 'colour bar: speed \[km/h\]' '$tmp/out'"
+
+# identical curves are said so (the legend and the summary)
+awk -F, 'BEGIN { OFS = "," } NR == 1 { print $0, "copy [m/s^2]"; next } /^#/ { print; next } { print $0, $5 }' \
+	"$tmp/run.csv" >"$tmp/copy.csv"
+"$maglev" plot "$tmp/copy.csv" --y body_acc,copy --labels "MG-1, flux-gap;MG-2, flux-gap" \
+	--out "$tmp/copy.png" >"$tmp/copy.txt"
+check "identical curves: the second said identical to the first" \
+	grep -q "MG-1, flux-gap; MG-2, flux-gap (identical to MG-1, flux-gap)" "$tmp/copy.txt"
+finish
