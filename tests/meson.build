@@ -93,6 +93,8 @@ if have_figures
   test('figure', test_figure, suite : 'unit', workdir : meson.project_source_root(), timeout : 60)
   test('figure_cli', bash, args : [files('test_figure_cli.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+  benchmark('plot', bash, args : [files('bench_plot.sh'), maglev],
+    workdir : meson.project_source_root(), timeout : 300)
 endif
 
 # ---- test setups: `meson test --setup NAME` ----
