@@ -35,7 +35,7 @@ struct build {
 	char names[MG_FIG_MAX_SERIES][420];
 	int n_series;
 	struct mg_fig fig;
-	char ylabels[MG_FIG_MAX_PANELS][240], units[MG_FIG_MAX_PANELS][32];
+	char ylabels[MG_FIG_MAX_PANELS][480], units[MG_FIG_MAX_PANELS][32];
 	struct mg_fig_vline vl[MAX_REFS];
 	char vl_text[MAX_REFS][8], subtitle[600];
 	char title[300], xlabel[200], colorbar[200], note[200];
