@@ -313,8 +313,11 @@ static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg
 			}
 		lg->w += 26 + 2 * 4;
 		lg->h = lg->n * (FS_SMALL + 4) + 6;
-		if (lg->n < 2 && fg->n_panels > 1)
-			lg->n = 0; /* one curve in its own panel: the axis label says what it is */
+		const char *yl = fg->panels[p].ylabel;
+		if (lg->n == 1 && (fg->n_panels > 1 ||
+		                   (yl && strncmp(yl, fg->series[lg->entry[0]].label,
+		                                  strlen(fg->series[lg->entry[0]].label)) == 0)))
+			lg->n = 0; /* one curve, named by its axis: no legend */
 	}
 }
 
