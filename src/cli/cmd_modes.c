@@ -190,7 +190,8 @@ static int draw_shapes(const char *png, const struct mg_girder *g)
 		                             .out = png,
 		                             .title = "girder 1: mode shapes, each scaled to 1",
 		                             .x = "x",
-		                             .y = ylist};
+		                             .y = ylist,
+		                             .ylabel = "mode shape, each scaled to 1"};
 		rc = mg_plot_csv_lazy(&rq);
 	}
 	unlink(tmp);

@@ -287,7 +287,10 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 		         "deck acceleration, span %d (EN 1990 band)", j);
 	else if (sweep && sscanf(c->name, "elastic_%d%7s", &j, tail) == 1)
 		snprintf(c->quantity, sizeof c->quantity, "elastic deflection, span %d", j);
-	if (!ch && !p && strcmp(si, "m") == 0) /* gaps and deflections in mm, as the explorer */
+	/* gaps and deflections in mm, as the explorer shows them; lengths along the route in m */
+	if (!ch && !p && strcmp(si, "m") == 0 &&
+	    (strstr(c->name, "gap") || strstr(c->name, "deflection") || strstr(c->name, "heave") ||
+	     strstr(c->name, "elastic")))
 		show_unit(si, "mm", c);
 }
 
