@@ -178,13 +178,15 @@ render_c_args = ['-DMG_HAVE_RENDER=@0@'.format(have_render ? 1 : 0)]
 # FreeType (cairo-ft); like the renderer, a module opened on first use
 # (src/cli/figure_module.h), so no other command maps cairo's libraries
 cairo_dep = dependency('cairo', required : get_option('figures'))
+png_dep = dependency('libpng', required : get_option('figures'))
 cairo_ft_dep = dependency('cairo-ft', required : get_option('figures'))
 freetype_dep = dependency('freetype2', required : get_option('figures'))
-have_figures = cairo_dep.found() and cairo_ft_dep.found() and freetype_dep.found()
+have_figures = cairo_dep.found() and cairo_ft_dep.found() and freetype_dep.found() and png_dep.found()
 if have_figures
-  figure_lib = static_library('mgfigure', 'src/figure/figure.c',
+  figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_text.c',
+    'src/figure/figure_png.c',
     include_directories : include_directories('src/figure'),
-    dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, m_dep])
+    dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, png_dep, m_dep])
   figure_dep = declare_dependency(link_with : figure_lib,
     include_directories : include_directories('src/figure'),
     dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, m_dep])

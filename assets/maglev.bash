@@ -17,7 +17,7 @@ _maglev_options()
 	tune) echo --set --method --write ;;
 	study) echo --out --jobs --grid ;;
 	render) echo --out --set --fps --size --view --exaggerate --slowmo --frames --backend --overwrite ;;
-	plot) echo --out --y --x --title --labels --size --dpi --abs ;;
+	plot) echo --out --y --x --title --labels --size --dpi --abs --signed --logx ;;
 	tui) echo --set --script --dump --size --timing ;;
 	esac
 	echo --help

@@ -97,7 +97,7 @@ int main(void)
 	char err[512];
 	struct mg_fig_layout l;
 	FILE *f = tmpfile();
-	bool ok = f && mg_fig_write(&fig, MG_FIG_PNG, f, 960, 600, &l, err, sizeof err);
+	bool ok = f && mg_fig_write(&fig, MG_FIG_PNG, f, 960, 600, 120, &l, err, sizeof err);
 	if (!mg_check(ok, "a PNG of two panels: %s", ok ? "written" : err))
 		return mg_check_done();
 	int w = 0, h = 0;
@@ -110,7 +110,7 @@ int main(void)
 		char path[600];
 		snprintf(path, sizeof path, "%s/test_figure.png", getenv("MG_TEST_DUMP"));
 		FILE *d = fopen(path, "wb");
-		if (d && mg_fig_write(&fig, MG_FIG_PNG, d, 960, 600, NULL, err, sizeof err))
+		if (d && mg_fig_write(&fig, MG_FIG_PNG, d, 960, 600, 120, NULL, err, sizeof err))
 			fclose(d);
 	}
 
@@ -183,7 +183,7 @@ int main(void)
 	struct mg_fig crowded = {
 	    .xlabel = "x", .panels = {{"y"}}, .n_panels = 1, .series = fs, .n_series = 2};
 	f = tmpfile();
-	ok = f && mg_fig_write(&crowded, MG_FIG_PNG, f, 640, 400, &l, err, sizeof err);
+	ok = f && mg_fig_write(&crowded, MG_FIG_PNG, f, 640, 400, 80, &l, err, sizeof err);
 	mg_check(ok && l.legend_outside && l.legend[0][0] > l.right,
 	         "data in every corner: the legend outside, right of the axes (x %.0f > %.0f)",
 	         l.legend[0][0], l.right);
@@ -201,7 +201,7 @@ int main(void)
 	                      .n_series = 12,
 	                      .colorbar = "key [1]"};
 	f = tmpfile();
-	ok = f && mg_fig_write(&lots, MG_FIG_PNG, f, 640, 400, &l, err, sizeof err);
+	ok = f && mg_fig_write(&lots, MG_FIG_PNG, f, 640, 400, 80, &l, err, sizeof err);
 	mg_check(ok && l.lw < lw2, "12 curves are drawn thinner than 2 (%.2f < %.2f px)", l.lw,
 	         lw2);
 	if (f)
@@ -209,7 +209,7 @@ int main(void)
 
 	/* a PDF: its header and the page size asked (pt) */
 	f = tmpfile();
-	ok = f && mg_fig_write(&fig, MG_FIG_PDF, f, 576, 360, NULL, err, sizeof err);
+	ok = f && mg_fig_write(&fig, MG_FIG_PDF, f, 576, 360, 0, NULL, err, sizeof err);
 	char buf[1 << 16] = "";
 	if (f) {
 		rewind(f);

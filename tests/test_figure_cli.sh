@@ -67,15 +67,21 @@ check "an unknown extension: refused, exit 2, says the formats" bash -c \
 # a sweep: speeds in km/h, reference lines lettered, signed where the sign means something
 "$maglev" plot "$tmp/sweep.csv" --y body_acc,deck_acc --out "$tmp/s.png" >"$tmp/s.txt"
 check "sweep: x is the speed in km/h" grep -q "x: speed \[km/h\]" "$tmp/s.txt"
-check "sweep: the deck's signed peaks said signed on the axis" \
-	grep -q "panel 1: acceleration, signed \[m/s^2\]" "$tmp/s.txt"
+check "sweep: peaks taken by magnitude drawn as magnitudes, said on the axis" \
+	grep -q "panel 1: acceleration, magnitude \[m/s^2\]" "$tmp/s.txt"
+"$maglev" plot "$tmp/sweep.csv" --y deck_acc --signed --out "$tmp/signed.png" >"$tmp/signed.txt"
+check "--signed: the deck's peaks with their signs, said on the axis" \
+	grep -q "panel 1: deck acceleration, largest span (EN 1990 band), signed \[m/s^2\]" "$tmp/signed.txt"
 check "sweep: names a reader knows, no CSV names, no stray |" \
 	bash -c "grep -q 'deck acceleration, largest span (EN 1990 band)' '$tmp/s.txt' && ! grep -q '|' '$tmp/s.txt'"
 check "sweep: every reference line labelled, none over another" \
-	grep -Eq "reference lines: ([0-9]+) \(\1 labelled, none over another\); reference speeds: A span f1 6.48 Hz" "$tmp/s.txt"
-"$maglev" plot "$tmp/sweep.csv" --y deck_acc --abs --out "$tmp/abs.png" >"$tmp/abs.txt"
-check "--abs: the magnitudes, said on the axis" \
-	grep -q "panel 1: deck acceleration, largest span (EN 1990 band), magnitude \[m/s^2\]" "$tmp/abs.txt"
+	grep -Eq "reference lines: ([0-9]+) \(\1 labelled, none over another\); reference speeds: S span f1 6.48 Hz, FH frame heave 4.96 Hz, FP frame pitch 5.19 Hz" "$tmp/s.txt"
+"$maglev" plot "$tmp/run.csv" --y body_acc --abs --out "$tmp/abs.png" >"$tmp/abs.txt"
+check "--abs on a run: the magnitudes, said on the axis" \
+	grep -q "panel 1: car body acceleration, magnitude \[m/s^2\]" "$tmp/abs.txt"
+"$maglev" plot "$tmp/sweep.csv" --y gap_min --abs --out "$tmp/absgap.png" >"$tmp/absgap.txt"
+check "--abs where nothing is negative: not said (the smallest gap)" \
+	grep -q "panel 1: smallest gap \[mm\]" "$tmp/absgap.txt"
 
 # a sweep of two keys plots without re-running: 4 gaps x speeds
 check "two keys: drawn (one curve per gap)" exit_code 0 "$maglev" plot "$tmp/two.csv" --y body_acc --out "$tmp/two.png"
@@ -94,4 +100,64 @@ awk -F, 'BEGIN { OFS = "," } NR == 1 { print $0, "copy [m/s^2]"; next } /^#/ { p
 	--out "$tmp/copy.png" >"$tmp/copy.txt"
 check "identical curves: the second said identical to the first" \
 	grep -q "MG-1, flux-gap; MG-2, flux-gap (identical to MG-1, flux-gap)" "$tmp/copy.txt"
+
+# a cell that is not a number leaves a gap in its curve, not a straight line over it
+awk -F, 'BEGIN { OFS = "," } NR > 1 && NR <= 21 && !/^#/ { $5 = "" } { print }' "$tmp/run.csv" >"$tmp/hole.csv"
+"$maglev" plot "$tmp/hole.csv" --y body_acc --out "$tmp/hole.svg" >/dev/null 2>"$tmp/hole.err"
+check "empty cells: said how many were left out" grep -q "20 of 2926 cells of 'body_acc" "$tmp/hole.err"
+if "$py" -c 'import xml.etree.ElementTree' 2>/dev/null; then
+	check "empty cells: the curve starts after them (one path, not joined over the hole)" \
+		"$py" -c "
+import sys, xml.etree.ElementTree as ET
+ps = [e.get('d', '') for e in ET.parse('$tmp/hole.svg').getroot().iter() if e.tag.endswith('path') and e.get('d', '').count('L') > 1000]
+sys.exit(0 if len(ps) == 1 else 1)"
+fi
+mid=$((rows / 2))
+awk -F, -v m=$mid 'BEGIN { OFS = "," } NR >= m && NR < m + 20 && !/^#/ { $5 = "" } { print }' "$tmp/run.csv" >"$tmp/hole2.csv"
+"$maglev" plot "$tmp/hole2.csv" --y body_acc --out "$tmp/hole2.svg" >/dev/null 2>&1
+if "$py" -c 'import xml.etree.ElementTree' 2>/dev/null; then
+	check "a hole mid-curve: the curve in two pieces (two M in its path)" \
+		"$py" -c "
+import sys, xml.etree.ElementTree as ET
+ps = [e.get('d', '') for e in ET.parse('$tmp/hole2.svg').getroot().iter() if e.tag.endswith('path') and e.get('d', '').count('L') > 1000]
+sys.exit(0 if len(ps) == 1 and ps[0].count('M') == 2 else 1)"
+fi
+
+# --labels: one name for each --y column; on a two-key sweep it heads each column's curves
+check "--labels: three names for one column: refused, exit 2" bash -c \
+	"'$maglev' plot '$tmp/run.csv' --y body_acc --labels 'a;b;c' --out '$tmp/l.png' 2>'$tmp/err'; [ \$? -eq 2 ] && grep -q '3 names for 1 column' '$tmp/err'"
+"$maglev" plot "$tmp/two.csv" --y gap_min,body_acc --labels "min gap;acc" --out "$tmp/tl.png" >"$tmp/tl.txt"
+check "--labels on two keys: each column's name before each gap" \
+	bash -c "grep -q 'panel 1: smallest gap \[mm\]: min gap, vehicle.gap = 10 mm; min gap, vehicle.gap = 12 mm' '$tmp/tl.txt' && grep -q 'panel 2: .*: acc, vehicle.gap = 10 mm' '$tmp/tl.txt'"
+# --y: spaces around names, every missing column named, a hint
+check "--y with spaces around the names: read" exit_code 0 \
+	"$maglev" plot "$tmp/run.csv" --y "body_acc, gap_1" --out "$tmp/sp.png"
+check "--y with two missing columns: both named, with a hint" bash -c \
+	"! '$maglev' plot '$tmp/run.csv' --y gap_99,Body_Acc,gap1 --out '$tmp/m.png' 2>'$tmp/err' && grep -q \"no column 'gap_99'\" '$tmp/err' && grep -q \"no column 'Body_Acc' (did you mean body_acc\" '$tmp/err' && grep -q \"no column 'gap1'\" '$tmp/err'"
+check "--y '?': the columns listed" bash -c "'$maglev' plot '$tmp/run.csv' --y '?' | grep -q '^  gap_1 \[m\]$'"
+# a train's run: the default curves are the first car's
+"$maglev" run scenes/default.scene --set train.cars=3 -q --csv "$tmp/train.csv"
+check "a train's run plots by default (the first car's accelerations)" exit_code 0 \
+	"$maglev" plot "$tmp/train.csv" --out "$tmp/train.png"
+check "  named car 1" grep -q "car 1 car body acceleration; car 1 frame acceleration" "$tmp/out"
+# a peak's companions: where and when, in m and s, never a gap in mm
+"$maglev" plot "$tmp/sweep.csv" --y gap_min_x,body_acc_x --out "$tmp/cx.png" >"$tmp/cx.txt"
+check "sweep: where the smallest gap was, in m with the other positions (one panel)" \
+	grep -q "panel 1: length \[m\]: train front at the smallest gap; train front at the car body acceleration, peak" "$tmp/cx.txt"
+# any CSV with a header: x is its first column unless told
+printf 'speed [m/s],a [m/s^2],b [m/s^2]\n10,1,2\n20,2,3\n30,3,5\n' >"$tmp/any.csv"
+check "a CSV of another kind: x its first column" bash -c \
+	"'$maglev' plot '$tmp/any.csv' --out '$tmp/any.png' --y a,b | grep -q 'x: speed \[m/s\]'"
+# the PNG says its resolution: --dpi 300 is 2400x1500 at 300 dpi (pHYs 11811 px/m)
+"$maglev" plot "$tmp/run.csv" --dpi 300 --out "$tmp/d.png" >/dev/null
+check "--dpi 300: the PNG records 300 dpi" "$py" -c "
+import struct, sys
+d = open('$tmp/d.png', 'rb').read()
+i = d.find(b'pHYs')
+x, y, u = struct.unpack('>IIB', d[i + 4:i + 13])
+w, h = struct.unpack('>II', d[16:24])
+sys.exit(0 if (w, h, x, y, u) == (2400, 1500, 11811, 11811, 1) else 1)"
+# bode: gain over phase against f on a log axis
+check "bode --out: one figure, frequency in Hz on decades" bash -c \
+	"'$maglev' bode scenes/default.scene --out '$tmp/bode.png' | grep -q 'x: frequency \[Hz\]' && test -s '$tmp/bode.png'"
 finish

@@ -95,9 +95,10 @@ static int draw(const char *csv, const char *out, const struct mg_loop *lp)
 	struct mg_plot_request rq = {.csv = csv,
 	                             .out = out,
 	                             .title = title,
-	                             .x = "log10_f",
+	                             .x = "f",
 	                             .y = "gain_db,phase",
-	                             .labels = "gain;phase"};
+	                             .labels = "gain;phase",
+	                             .logx = true};
 	int rc = mg_plot_csv_lazy(&rq);
 	if (rc == MG_EXIT_OK)
 		printf("figure: %s (gain over phase)\n", out);

@@ -6,6 +6,7 @@
  * unit the explorer shows it in, and quantities of different units in
  * panels of their own, stacked over one x axis.
  */
+#define _GNU_SOURCE /* strcasestr */
 #include "atomic_file.h"
 #include "channels.h"
 #include "cli.h"
@@ -37,7 +38,7 @@ struct build {
 	struct mg_fig fig;
 	char ylabels[MG_FIG_MAX_PANELS][480], units[MG_FIG_MAX_PANELS][32];
 	struct mg_fig_vline vl[MAX_REFS];
-	char vl_text[MAX_REFS][8], subtitle[600];
+	char vl_text[MAX_REFS][16], subtitle[600];
 	char title[300], xlabel[200], colorbar[200], note[200];
 };
 
@@ -56,17 +57,105 @@ static void default_out(const char *csv, char *out, size_t n)
 	snprintf(out, n, "%.*s.png", (int)len, csv);
 }
 
+/* The column a name in --y means: as written, or for a train's run the first car's
+ * ("body_acc" -> "car1_body_acc"); -1 if neither. */
+static int y_column(const struct table *t, const char *name)
+{
+	int c = table_column(t, name);
+	if (c < 0) {
+		char car[128];
+		snprintf(car, sizeof car, "car1_%s", name);
+		c = table_column(t, car);
+	}
+	return c;
+}
+
+/* The header's names that contain what was typed (any case), as a hint; "" if none. */
+static void similar_columns(const struct table *t, const char *typed, char *out, size_t n)
+{
+	out[0] = '\0';
+	int found = 0;
+	for (int i = 0; i < t->n_cols && found < 4; i++) {
+		char name[128];
+		snprintf(name, sizeof name, "%.*s", (int)strcspn(t->names[i], " "), t->names[i]);
+		if (strcasestr(name, typed) || (strlen(name) > 3 && strcasestr(typed, name))) {
+			size_t len = strlen(out);
+			snprintf(out + len, n - len, "%s%s", found++ ? ", " : " (did you mean ",
+			         name);
+		}
+	}
+	if (found)
+		snprintf(out + strlen(out), n - strlen(out), "?)");
+}
+
+/* --y's names, spaces around them dropped, each one a column; false after naming every one
+ * that is not */
+static bool pick_y(struct build *b, char *list)
+{
+	const struct table *t = &b->t;
+	bool ok = true;
+	for (char *p = list, *end; p; p = end) {
+		end = strchr(p, ',');
+		if (end)
+			*end++ = '\0';
+		while (*p == ' ')
+			p++;
+		size_t len = strlen(p);
+		while (len > 0 && p[len - 1] == ' ')
+			p[--len] = '\0';
+		if (!*p) {
+			fprintf(stderr, "maglev plot: --y: an empty name between commas\n");
+			ok = false;
+			continue;
+		}
+		int c = y_column(t, p);
+		if (c < 0) {
+			char hint[400];
+			similar_columns(t, p, hint, sizeof hint);
+			fprintf(stderr, "maglev plot: %s: no column '%s'%s\n", b->rq->csv, p,
+			        hint[0] ? hint
+			                : " (maglev plot lists a CSV's columns with --y '?')");
+			ok = false;
+			continue;
+		}
+		if (b->n_y == MAX_Y) {
+			fprintf(stderr, "maglev plot: at most %d columns in --y\n", MAX_Y);
+			return false;
+		}
+		column_describe(t->names[c], t->sweep, &b->yi[b->n_y]);
+		b->yc[b->n_y++] = c;
+	}
+	return ok;
+}
+
+/* the header's columns, for --y '?' */
+static void list_columns(const struct table *t)
+{
+	printf("the columns of this CSV (--y takes them without the unit):\n");
+	for (int i = 0; i < t->n_cols; i++)
+		printf("  %s\n", t->names[i]);
+}
+
 /* --x, --y: the columns; false after saying why */
 static bool pick_columns(struct build *b)
 {
 	const struct mg_plot_request *rq = b->rq;
 	const struct table *t = &b->t;
+	if (rq->y && strcmp(rq->y, "?") == 0) {
+		list_columns(t);
+		return false;
+	}
+	/* x: as asked, else a run's time, a sweep's first key, or any CSV's first column */
 	b->xc = rq->x      ? table_column(t, rq->x)
 	        : t->sweep ? (t->n_swept ? 1 : -1)
 	                   : table_column(t, "t");
+	if (!rq->x && !t->sweep && b->xc < 0)
+		b->xc = 0;
 	if (b->xc < 0) {
-		fprintf(stderr, "maglev plot: %s: no column '%s' for x\n", rq->csv,
-		        rq->x ? rq->x : "t");
+		char hint[400];
+		similar_columns(t, rq->x ? rq->x : "t", hint, sizeof hint);
+		fprintf(stderr, "maglev plot: %s: no column '%s' for x%s\n", rq->csv,
+		        rq->x ? rq->x : "t", hint);
 		return false;
 	}
 	char list[1024] = "";
@@ -77,22 +166,8 @@ static bool pick_columns(struct build *b)
 			if (mg_channels[c].flags & MG_CH_PLOT)
 				snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s",
 				         list[0] ? "," : "", mg_channels[c].name);
-	char *save = NULL;
-	for (char *tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-		int c = table_column(t, tok);
-		if (c < 0) {
-			fprintf(stderr,
-			        "maglev plot: %s: no column '%s' (the header has e.g. %s, %s)\n",
-			        rq->csv, tok, t->names[0], t->n_cols > 1 ? t->names[1] : "");
-			return false;
-		}
-		if (b->n_y == MAX_Y) {
-			fprintf(stderr, "maglev plot: at most %d columns in --y\n", MAX_Y);
-			return false;
-		}
-		column_describe(t->names[c], t->sweep, &b->yi[b->n_y]);
-		b->yc[b->n_y++] = c;
-	}
+	if (!pick_y(b, list))
+		return false;
 	column_describe(t->names[b->xc], t->sweep, &b->xi);
 	/* a sweep of two keys: a curve for each value of the key that is not along x */
 	b->gc = -1;
@@ -129,26 +204,67 @@ static bool pick_columns(struct build *b)
 	return true;
 }
 
-/* the legend's name of a series: the request's labels, else the quantity and the group */
-static void series_name(struct build *b, int yi, int gi, int s)
+/* The k-th of the request's ';'-separated labels, or NULL. */
+static const char *label_k(const char *labels, int k, int *len)
 {
-	const char *labels = b->rq->labels;
-	for (int k = 0; labels && k < s; k++) {
+	for (int i = 0; labels && i < k; i++) {
 		labels = strchr(labels, ';');
 		labels = labels ? labels + 1 : NULL;
 	}
-	if (labels && *labels) {
-		snprintf(b->names[s], sizeof b->names[s], "%.*s", (int)strcspn(labels, ";"),
-		         labels);
-		return;
-	}
+	if (!labels || !*labels)
+		return NULL;
+	*len = (int)strcspn(labels, ";");
+	return labels;
+}
+
+/* the legend's name of a series: the request's label of its column (with the group's value
+ * after it), else the group's value (its panel names the quantity), else the quantity */
+static void series_name(struct build *b, int yi, int gi, int s)
+{
+	int len;
+	const char *lab = label_k(b->rq->labels, yi, &len);
+	char group[320] = "";
 	if (b->gc >= 0)
-		snprintf(b->names[s], sizeof b->names[s], "%s%s%s = %g%s%s",
-		         b->n_y > 1 ? b->yi[yi].quantity : "", b->n_y > 1 ? ", " : "",
-		         b->gi.quantity, b->groups[gi] * b->gi.scale, b->gi.unit[0] ? " " : "",
-		         b->gi.unit);
+		snprintf(group, sizeof group, "%s = %g%s%s", b->gi.quantity,
+		         b->groups[gi] * b->gi.scale, b->gi.unit[0] ? " " : "", b->gi.unit);
+	if (lab)
+		snprintf(b->names[s], sizeof b->names[s], "%.*s%s%s", len, lab,
+		         group[0] ? ", " : "", group);
+	else if (group[0])
+		snprintf(b->names[s], sizeof b->names[s], "%s", group);
 	else
 		snprintf(b->names[s], sizeof b->names[s], "%s", b->yi[yi].quantity);
+}
+
+/* --labels: one for each column of --y; false after saying so */
+static bool labels_match(const struct build *b)
+{
+	const char *l = b->rq->labels;
+	if (!l)
+		return true;
+	int n = 1;
+	for (const char *p = l; *p; p++)
+		n += *p == ';';
+	if (n != b->n_y) {
+		fprintf(stderr,
+		        "maglev plot: --labels: %d name%s for %d column%s of --y (one each, ';' "
+		        "between them)\n",
+		        n, n == 1 ? "" : "s", b->n_y, b->n_y == 1 ? "" : "s");
+		return false;
+	}
+	return true;
+}
+
+/* a sweep's peak taken by magnitude (channels.def MG_PEAK_ABS; sweep_columns): its sign
+ * says only which way the largest excursion went, and flips between neighbouring runs */
+static bool magnitude_default(const struct build *b, int yi)
+{
+	return b->t.sweep && b->yi[yi].by_magnitude;
+}
+
+static bool take_abs(const struct build *b, int yi)
+{
+	return b->rq->abs_peaks || (!b->rq->signed_peaks && magnitude_default(b, yi));
 }
 
 /* the points of (column yi, group gi) into series s; false if it has none */
@@ -156,18 +272,27 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 {
 	const struct table *t = &b->t;
 	double *sx = b->xs + (size_t)s * t->n_rows, *sy = b->ys + (size_t)s * t->n_rows;
-	int n = 0, skipped = 0, c = b->yc[yi];
+	int n = 0, skipped = 0, breaks = 0, c = b->yc[yi];
 	for (int r = 0; r < t->n_rows; r++) {
 		const double *row = t->cells + (size_t)r * t->n_cols;
 		if ((b->gc >= 0 && row[b->gc] != b->groups[gi]) || !t->completed[r])
 			continue;
 		if (!drawable(row[b->xc]) || !drawable(row[c])) {
-			skipped++; /* a cell that is not a number, or beyond any axis */
+			skipped++; /* a cell that is not a number, or beyond any axis: a gap */
+			if (drawable(row[b->xc]) && n > 0 && isfinite(sy[n - 1])) {
+				sx[n] = row[b->xc] * b->xi.scale;
+				sy[n++] = NAN;
+				breaks++;
+			}
 			continue;
 		}
 		sx[n] = row[b->xc] * b->xi.scale;
-		sy[n] = (b->rq->abs_peaks ? fabs(row[c]) : row[c]) * b->yi[yi].scale;
+		sy[n] = (take_abs(b, yi) ? fabs(row[c]) : row[c]) * b->yi[yi].scale;
 		n++;
+	}
+	while (n > 0 && !isfinite(sy[n - 1])) {
+		n--; /* no gap at the end */
+		breaks--;
 	}
 	if (n == 0) {
 		fprintf(stderr,
@@ -181,7 +306,7 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 		    stderr,
 		    "maglev plot: %s: %d of %d cells of '%s' are not numbers (or beyond 1e300): "
 		    "left out\n",
-		    b->rq->csv, skipped, n + skipped, t->names[c]);
+		    b->rq->csv, skipped, n - breaks + skipped, t->names[c]);
 	series_name(b, yi, gi, s);
 	b->series[s] = (struct mg_fig_series){
 	    b->names[s], sx, sy, n, 0, b->gc >= 0 ? b->groups[gi] * b->gi.scale : 0};
@@ -192,7 +317,7 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 static int panel_of(struct build *b, int yi)
 {
 	struct mg_fig *f = &b->fig;
-	if (!f->colorbar)
+	if (b->gc < 0) /* with groups, a panel a column: the legend names the groups */
 		for (int p = 0; p < f->n_panels; p++)
 			if (strcmp(b->units[p], b->yi[yi].unit) == 0)
 				return p;
@@ -200,6 +325,15 @@ static int panel_of(struct build *b, int yi)
 		return -1;
 	snprintf(b->units[f->n_panels], sizeof b->units[0], "%s", b->yi[yi].unit);
 	return f->n_panels++;
+}
+
+/* a column with values below zero */
+static bool has_negative(const struct build *b, int yi)
+{
+	for (int r = 0; r < b->t.n_rows; r++)
+		if (b->t.cells[(size_t)r * b->t.n_cols + b->yc[yi]] < 0)
+			return true;
+	return false;
 }
 
 /* a column whose values take both signs: its sign is part of what it says */
@@ -225,14 +359,24 @@ static void label_panels(struct build *b, const int *panel)
 				count++;
 				first = first < 0 ? yi : first;
 			}
-		bool signs = false;
+		bool signs = false, absd = false, negative = false;
 		for (int yi = 0; yi < b->n_y; yi++)
-			signs |= panel[yi] == p && both_signs(b, yi);
-		const char *how = !b->t.sweep        ? ""
-		                  : b->rq->abs_peaks ? ", magnitude"
-		                  : signs            ? ", signed"
-		                                     : "";
-		const char *what = count != 1                          ? unit_quantity(b->units[p])
+			if (panel[yi] == p) {
+				signs |= both_signs(b, yi);
+				absd |= take_abs(b, yi);
+				negative |= has_negative(b, yi);
+			}
+		/* said where it changes what is drawn: magnitudes of a column with negative values,
+		 * signs of a column that has both */
+		const char *how = absd && negative               ? ", magnitude"
+		                  : !absd && signs && b->t.sweep ? ", signed"
+		                                                 : "";
+		const char *family = count > 1 ? b->yi[first].family : "";
+		for (int yi = 0; yi < b->n_y && family[0]; yi++)
+			if (panel[yi] == p && strcmp(b->yi[yi].family, family) != 0)
+				family = "";
+		const char *what = count != 1 && family[0]             ? family
+		                   : count != 1                        ? unit_quantity(b->units[p])
 		                   : b->rq->labels && b->n_groups == 1 ? b->names[first]
 		                                                       : b->yi[first].quantity;
 		if (b->units[p][0])
@@ -252,9 +396,12 @@ static void titles(struct build *b)
 	const struct table *t = &b->t;
 	const char *base = strrchr(rq->csv, '/');
 	base = base ? base + 1 : rq->csv;
-	if (rq->title)
+	if (rq->title) {
 		snprintf(b->title, sizeof b->title, "%s", rq->title);
-	else if (t->sweep)
+		for (char *c = b->title; *c; c++)
+			if ((unsigned char)*c < 0x20)
+				*c = ' '; /* a newline is not a glyph */
+	} else if (t->sweep)
 		snprintf(b->title, sizeof b->title, "%s: peaks against %s", base, b->xi.quantity);
 	else if (strcmp(b->xi.name, "t") == 0)
 		snprintf(b->title, sizeof b->title, "%s: time history", base);
@@ -269,40 +416,37 @@ static void titles(struct build *b)
 		    b->note, sizeof b->note,
 		    "%d of %d runs ended early (contact, lost levitation or diverged): left out",
 		    t->n_early, t->n_rows);
-	b->fig.title = b->title;
+	b->fig.title = b->title[0] ? b->title : NULL;
+	b->fig.xlog = b->rq->logx;
 	b->fig.xlabel = b->xlabel;
 	b->fig.note = t->n_early ? b->note : NULL;
 }
 
 /*
  * The reference speeds (m/s) on an x axis of speed, each labelled by its
- * family's letter and its order ("B2": frame heave, i = 2), the families
- * named once in the figure's subtitle, as the explorer's sweep view does.
+ * family's code and its order ("FH2": frame heave, i = 2; the codes are the
+ * same in every figure), the families named once in the figure's subtitle.
  */
 static void reference_lines(struct build *b)
 {
 	const struct table *t = &b->t;
 	if (!t->sweep || strcmp(b->xi.name, "run.speed") != 0 || t->n_refs == 0)
 		return;
-	const char *kinds[26];
-	int n_kinds = 0, n = 0;
-	n += snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n, "reference speeds:");
+	int n = snprintf(b->subtitle, sizeof b->subtitle, "reference speeds:");
 	for (int i = 0; i < t->n_refs; i++) {
-		int k = 0;
-		while (k < n_kinds && strcmp(kinds[k], t->ref_kind[i]) != 0)
-			k++;
-		if (k == n_kinds && n_kinds < 26) {
-			kinds[n_kinds++] = t->ref_kind[i];
-			if (n < (int)sizeof b->subtitle - 80)
-				n += snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n,
-				              "%s %c %s %.3g Hz", k ? "," : "", 'A' + k,
-				              t->ref_kind[i], t->ref_hz[i]);
-		}
-		snprintf(b->vl_text[i], sizeof b->vl_text[i], "%c%d", 'A' + (k < 26 ? k : 25),
+		bool named = false;
+		for (int j = 0; j < i && !named; j++)
+			named = strcmp(t->ref_kind[j], t->ref_kind[i]) == 0;
+		if (!named && n < (int)sizeof b->subtitle - 80)
+			n += snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n,
+			              "%s %s %s %.3g Hz", i ? "," : "", t->ref_code[i],
+			              t->ref_kind[i], t->ref_hz[i]);
+		snprintf(b->vl_text[i], sizeof b->vl_text[i], "%s%d", t->ref_code[i],
 		         t->ref_order[i]);
 		b->vl[i] = (struct mg_fig_vline){t->ref_ms[i] * b->xi.scale, b->vl_text[i]};
 	}
-	snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n, "; v = f L/i (f d/i: magnets)");
+	snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n,
+	         "; v = f L/i, the magnets' f d/i");
 	b->fig.vlines = b->vl;
 	b->fig.n_vlines = t->n_refs;
 	b->fig.subtitle = b->subtitle;
@@ -312,6 +456,8 @@ static void reference_lines(struct build *b)
 static bool make_figure(struct build *b)
 {
 	const struct table *t = &b->t;
+	if (!labels_match(b))
+		return false;
 	if (t->sweep && t->n_early == t->n_rows) {
 		fprintf(
 		    stderr,
@@ -363,19 +509,23 @@ static bool make_figure(struct build *b)
 	return true;
 }
 
-/* the surface's size: --size as given (px, or pt for SVG and PDF), --dpi an 8 x 5 in figure */
-static void figure_size(const struct mg_plot_request *rq, enum mg_fig_format fmt, int *w, int *h)
+/*
+ * The surface's size and resolution: --size as given (px at 100 dpi, as
+ * matplotlib saves, or pt for SVG and PDF), --dpi N an 8 x 5 in figure at N
+ * dpi, else 8 x 5 in at 200 dpi (1600 x 1000 px, 576 x 360 pt).
+ */
+static void figure_size(const struct mg_plot_request *rq, enum mg_fig_format fmt, int *w, int *h,
+                        double *dpi)
 {
+	bool png = fmt == MG_FIG_PNG;
 	*w = rq->width;
 	*h = rq->height;
-	if (rq->dpi > 0) {
-		double k = fmt == MG_FIG_PNG ? rq->dpi : 72.0;
+	*dpi = 100.0;
+	if (rq->dpi > 0 || *w <= 0 || *h <= 0) {
+		*dpi = rq->dpi > 0 ? rq->dpi : 200.0;
+		double k = png ? *dpi : 72.0;
 		*w = (int)lround(8.0 * k);
 		*h = (int)lround(5.0 * k);
-	}
-	if (*w <= 0 || *h <= 0) {
-		*w = fmt == MG_FIG_PNG ? 1600 : 576;
-		*h = fmt == MG_FIG_PNG ? 1000 : 360;
 	}
 }
 
@@ -412,7 +562,8 @@ static void describe(const struct build *b, const struct mg_fig_layout *l)
 static int write_figure(struct build *b, const char *path, enum mg_fig_format fmt)
 {
 	int w, h;
-	figure_size(b->rq, fmt, &w, &h);
+	double dpi;
+	figure_size(b->rq, fmt, &w, &h, &dpi);
 	char err[1024];
 	struct mg_file o;
 	if (!mg_file_open(&o, path, err, sizeof err)) {
@@ -420,7 +571,7 @@ static int write_figure(struct build *b, const char *path, enum mg_fig_format fm
 		return MG_EXIT_IO;
 	}
 	struct mg_fig_layout l;
-	if (!mg_fig_write(&b->fig, fmt, o.f, w, h, &l, err, sizeof err)) {
+	if (!mg_fig_write(&b->fig, fmt, o.f, w, h, dpi, &l, err, sizeof err)) {
 		mg_file_abort(&o);
 		fprintf(stderr, "maglev plot: %s: %s\n", path, err);
 		return MG_EXIT_IO;
@@ -479,7 +630,8 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 
 static const char usage_text[] =
     "usage: maglev plot CSV [--out FILE.png|.svg|.pdf] [--y COL,COL...] [--x COL]\n"
-    "       [--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs]\n"
+    "       [--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs | --signed]\n"
+    "       [--logx]\n"
     "  CSV of maglev run (time histories; x = t) or maglev sweep (peaks against the\n"
     "  swept value, reference speeds marked); columns by name, e.g. --y body_acc,frame_acc\n";
 
@@ -501,8 +653,12 @@ int mg_cmd_plot(int argc, char **argv)
 			rq.abs_peaks = true;
 			continue;
 		}
-		if (strcmp(a, "--signed") == 0) { /* the default now; kept for old scripts */
-			rq.abs_peaks = false;
+		if (strcmp(a, "--signed") == 0) {
+			rq.signed_peaks = true;
+			continue;
+		}
+		if (strcmp(a, "--logx") == 0) {
+			rq.logx = true;
 			continue;
 		}
 		if (!v) {
@@ -545,6 +701,10 @@ int mg_cmd_plot(int argc, char **argv)
 	}
 	if (!rq.csv) {
 		fprintf(stderr, "maglev plot: which CSV?\n%s", usage_text);
+		return MG_EXIT_USAGE;
+	}
+	if (rq.abs_peaks && rq.signed_peaks) {
+		fprintf(stderr, "maglev plot: --abs and --signed say opposite things: give one\n");
 		return MG_EXIT_USAGE;
 	}
 	if (rq.width && rq.dpi > 0) {

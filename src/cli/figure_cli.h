@@ -20,7 +20,10 @@ struct mg_plot_request {
 	const char *ylabel; /* one panel's y label, quantity and unit (NULL: from the columns) */
 	int width, height;  /* px (PNG) or pt (SVG, PDF); 0 = from dpi (or 8 x 5 in) */
 	double dpi;         /* 0 = unused; with it, the figure is 8 x 5 in */
-	bool abs_peaks;     /* the magnitudes of the values (default: as signed as the CSV) */
+	bool abs_peaks;     /* the magnitudes of every column */
+	bool signed_peaks;  /* every column as signed as the CSV (default: a sweep's peaks taken by
+	                       magnitude as magnitudes, the others as they are) */
+	bool logx;          /* the x axis in decades */
 };
 int mg_plot_csv(const struct mg_plot_request *req);
 

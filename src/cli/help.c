@@ -242,8 +242,8 @@ static const struct mg_help commands[] = {
       {"--csv F.csv",
        "the response: f [Hz], log10 f, |L| (magnitude [1], gain_db [dB]), phase [deg] (unwrapped), "
        "Re L, Im L"},
-      {"--out F.png", "figures of the gain (F.png) and the phase (F-phase.png) against log10 f "
-                      "(needs the figures, cairo)"}},
+      {"--out F.png", "one figure, .png, .svg or .pdf: the gain over the phase against f on a "
+                      "log axis (needs the figures, cairo)"}},
      {"maglev bode default", "maglev bode default --magnet 4 --rigid --csv loop.csv"},
      EX_OK | EX_IO | EX_USAGE,
      NULL,
@@ -326,7 +326,8 @@ static const struct mg_help commands[] = {
 
     {"plot",
      "CSV [--out FILE.png|.svg|.pdf] [--y COL,COL...] [--x COL]\n"
-     "[--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs]",
+     "[--title TEXT] [--labels 'A;B'] [--size WxH | --dpi N] [--abs | --signed]\n"
+     "[--logx]",
      "a figure from the CSV of run (time histories) or sweep (peaks against speed)",
      "Draws the CSV of maglev run (time histories) or maglev sweep (peaks against the swept "
      "value, the reference speeds as labelled lines; a second swept key gives a curve for each "
@@ -337,15 +338,20 @@ static const struct mg_help commands[] = {
      "CSV's header, without the unit.",
      {{"CSV", "the CSV of maglev run --csv or maglev sweep --csv"},
       {"-o, --out FILE", "the figure, .png, .svg or .pdf (default: CSV with .png for .csv)"},
-      {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc)"},
+      {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc); "
+                         "--y '?' lists the CSV's columns"},
       {"--x COL", "the column along x (default: t for a run, the first swept key for a sweep; "
                   "a sweep of two keys draws a curve for each value of the other)"},
       {"--title TEXT", "the title (default: the file's name and what it holds)"},
       {"--labels 'A;B'", "the legend's names, in the order of --y (default: the channels')"},
-      {"--size WxH", "PNG size in px, SVG or PDF page in pt, 16 to 8192 a side (default "
-                     "1600x1000 px, 576x360 pt)"},
+      {"--size WxH", "PNG size in px (at 100 dpi, text 9 pt), SVG or PDF page in pt, 16 to "
+                     "8192 a side (default 8 x 5 in: 1600x1000 px at 200 dpi, 576x360 pt)"},
       {"--dpi N", "an 8 x 5 in figure at N dots per inch, 10 to 1000, instead of --size"},
-      {"--abs", "the magnitudes of the values (a sweep's peaks are signed by default)"}},
+      {"--abs", "the magnitude of every value"},
+      {"--signed", "a sweep's peaks with their signs (by default those taken by magnitude, "
+                   "as the accelerations, are drawn as magnitudes: their sign flips between "
+                   "runs)"},
+      {"--logx", "the x axis in decades"}},
      {"maglev run default --csv run.csv", "maglev plot run.csv --y body_acc,gap_1 --out acc.pdf",
       "maglev plot sweep.csv --y body_acc --abs --dpi 150"},
      EX_OK | EX_IO | EX_USAGE,

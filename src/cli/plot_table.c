@@ -52,7 +52,19 @@ static void reference_line(struct table *t, char *line)
 	while (n > 0 && k[n - 1] == ' ')
 		n--;
 	snprintf(kind, sizeof kind, "%.*s", (int)n, k);
+	if (strncmp(f[1], "magnet passing", 14) == 0)
+		snprintf(kind, sizeof kind, "magnets f1"); /* not the span-passing family */
 	int r = t->n_refs++;
+	/* a code that is the family's in every figure: M magnets, S span, FH frame heave... */
+	if (strcmp(kind, "magnets f1") == 0 || strcmp(kind, "span f1") == 0) {
+		snprintf(t->ref_code[r], sizeof t->ref_code[r], "%c", kind[0] == 'm' ? 'M' : 'S');
+	} else {
+		int c = 0;
+		for (const char *w = kind; *w && c < 3; w++)
+			if (w == kind || w[-1] == ' ')
+				t->ref_code[r][c++] = (char)(*w >= 'a' && *w <= 'z' ? *w - 32 : *w);
+		t->ref_code[r][c] = '\0';
+	}
 	snprintf(t->ref_text[r], sizeof t->ref_text[r], "%s, i = %s", kind, f[2]);
 	snprintf(t->ref_kind[r], sizeof t->ref_kind[r], "%s", kind);
 	t->ref_order[r] = atoi(f[2]);
@@ -165,29 +177,43 @@ int table_column(const struct table *t, const char *name)
 }
 
 /* The sweep's peak columns (cmd_sweep.c) and bode's: their names for a reader; any: in
- * every CSV, not only a sweep's. */
+ * every CSV, not only a sweep's; magnitude: a peak taken by magnitude (MG_PEAK_ABS), whose
+ * sign only says which way the largest excursion went. */
 static const struct {
 	const char *name, *quantity;
-	bool any;
+	bool any, magnitude;
 } sweep_columns[] = {
-    {"body_acc", "car body acceleration, peak", false},
-    {"frame_acc", "frame acceleration, peak", false},
-    {"deck_acc", "deck acceleration, largest span (EN 1990 band)", false},
-    {"departure_deck_acc", "deck acceleration, departure span (EN 1990 band)", false},
-    {"point_acc", "deck acceleration under the load, every mode", false},
-    {"gap_min", "smallest gap", false},
-    {"current_max", "largest current", false},
-    {"voltage_max", "largest coil voltage", false},
-    {"wk_mid", "W_k rms, car middle", false},
-    {"wk_front", "W_k rms, car front", false},
-    {"wk_rear", "W_k rms, car rear", false},
-    {"sperling_mid", "Sperling W_z, car middle", false},
-    {"sperling_front", "Sperling W_z, car front", false},
-    {"sperling_rear", "Sperling W_z, car rear", false},
-    {"t_stop", "time the run ended", false},
-    {"log10_f", "frequency, log10 (f / 1 Hz)", true},
-    {"gain_db", "gain 20 log10 |L|", true},
-    {"phase", "phase of L", true},
+    {"body_acc", "car body acceleration, peak", false, true},
+    {"frame_acc", "frame acceleration, peak", false, true},
+    {"deck_acc", "deck acceleration, largest span (EN 1990 band)", false, true},
+    {"departure_deck_acc", "deck acceleration, departure span (EN 1990 band)", false, true},
+    {"point_acc", "deck acceleration under the load, every mode", false, true},
+    {"gap_min", "smallest gap", false, false},
+    {"current_max", "largest current", false, false},
+    {"voltage_max", "largest coil voltage", false, false},
+    {"wk_mid", "W_k rms, car middle", false, false},
+    {"wk_front", "W_k rms, car front", false, false},
+    {"wk_rear", "W_k rms, car rear", false, false},
+    {"sperling_mid", "Sperling W_z, car middle", false, false},
+    {"sperling_front", "Sperling W_z, car front", false, false},
+    {"sperling_rear", "Sperling W_z, car rear", false, false},
+    {"t_stop", "time the run ended", false, false},
+    {"f", "frequency", true, false},
+    {"log10_f", "frequency, log10 (f / 1 Hz)", true, false},
+    {"gain_db", "gain 20 log10 |L|", true, false},
+    {"phase", "phase of L", true, false},
+};
+
+/* What a peak's companion column says about it ("body_acc_x": where it was). */
+static const struct {
+	const char *suffix, *what, *unit;
+} companions[] = {
+    {"_t", "time of the %s", "s"},
+    {"_x", "train front at the %s", "m"},
+    {"_gap_min", "smallest gap at the %s", "mm"},
+    {"_current_max", "largest current at the %s", "A"},
+    {"_span", "span of the %s", ""},
+    {"_magnet", "magnet of the %s", ""},
 };
 
 /* SI unit -> display unit, the explorer's (units.c parses both) */
@@ -241,8 +267,60 @@ static const char *per_word(enum mg_per per)
 	}
 }
 
+/* the channel's label without which magnet, span or car: "gap", "mid-span deflection" */
+static void family_of(const char *label, char *out, size_t n)
+{
+	const char *of = strstr(label, " of ");
+	snprintf(out, n, "%.*s", of ? (int)(of - label) : (int)strlen(label), label);
+}
+
+/* a sweep's own columns: the peaks, their companions, the per-span ones */
+static bool sweep_column(struct column_info *c, const char *si, bool sweep)
+{
+	for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
+		if (strcmp(c->name, sweep_columns[i].name) == 0 &&
+		    (sweep || sweep_columns[i].any)) {
+			snprintf(c->quantity, sizeof c->quantity, "%s", sweep_columns[i].quantity);
+			c->by_magnitude = sweep && sweep_columns[i].magnitude;
+			if (strcmp(si, "m") == 0)
+				show_unit(si, "mm", c); /* the smallest gap */
+			return true;
+		}
+	if (!sweep)
+		return false;
+	int j;
+	char tail[8];
+	if (sscanf(c->name, "deck_acc_%d%7s", &j, tail) == 1) {
+		snprintf(c->quantity, sizeof c->quantity,
+		         "deck acceleration, span %d (EN 1990 band)", j);
+		c->by_magnitude = true;
+		return true;
+	}
+	if (sscanf(c->name, "elastic_%d%7s", &j, tail) == 1) {
+		snprintf(c->quantity, sizeof c->quantity, "elastic deflection, span %d", j);
+		show_unit(si, "mm", c);
+		return true;
+	}
+	for (size_t k = 0; k < sizeof companions / sizeof companions[0]; k++) {
+		size_t nl = strlen(c->name), sl = strlen(companions[k].suffix);
+		if (nl <= sl || strcmp(c->name + nl - sl, companions[k].suffix) != 0)
+			continue;
+		char base[96];
+		snprintf(base, sizeof base, "%.*s", (int)(nl - sl), c->name);
+		for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
+			if (strcmp(base, sweep_columns[i].name) == 0) {
+				snprintf(c->quantity, sizeof c->quantity, companions[k].what,
+				         sweep_columns[i].quantity);
+				show_unit(si, companions[k].unit[0] ? companions[k].unit : NULL, c);
+				return true;
+			}
+	}
+	return false;
+}
+
 void column_describe(const char *h, bool sweep, struct column_info *c)
 {
+	memset(c, 0, sizeof *c);
 	const char *b = strstr(h, " [");
 	snprintf(c->name, sizeof c->name, "%.*s", b ? (int)(b - h) : (int)strlen(h), h);
 	char si[32] = "";
@@ -259,7 +337,9 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 	int index, car;
 	const struct mg_channel *ch = channel_of(c->name, &index, &car);
 	const struct mg_param *p = mg_param_find(c->name);
-	if (ch) {
+	if (sweep_column(c, si, sweep)) {
+		/* named */
+	} else if (ch) {
 		const char *pct = strstr(ch->label, "%d"); /* "gap of magnet %d" */
 		if (index && pct)
 			snprintf(c->quantity, sizeof c->quantity, "%.*s%d%s",
@@ -271,27 +351,18 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 			snprintf(c->quantity, sizeof c->quantity, "car %d %s", car, ch->label);
 		else
 			snprintf(c->quantity, sizeof c->quantity, "%s", ch->label);
+		family_of(ch->label, c->family, sizeof c->family);
 		show_unit(si, ch->show_unit, c);
 	} else if (p) {
 		snprintf(c->quantity, sizeof c->quantity, "%s",
 		         strcmp(p->name, "run.speed") == 0 ? "speed" : p->name);
 		show_unit(si, p->show_unit, c);
+	} else if (strcmp(si, "m") == 0 &&
+	           (strstr(c->name, "deflection") || strstr(c->name, "heave"))) {
+		show_unit(si, "mm", c); /* as the explorer shows them */
 	}
-	for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
-		if (strcmp(c->name, sweep_columns[i].name) == 0 && (sweep || sweep_columns[i].any))
-			snprintf(c->quantity, sizeof c->quantity, "%s", sweep_columns[i].quantity);
-	int j;
-	char tail[8];
-	if (sweep && sscanf(c->name, "deck_acc_%d%7s", &j, tail) == 1)
-		snprintf(c->quantity, sizeof c->quantity,
-		         "deck acceleration, span %d (EN 1990 band)", j);
-	else if (sweep && sscanf(c->name, "elastic_%d%7s", &j, tail) == 1)
-		snprintf(c->quantity, sizeof c->quantity, "elastic deflection, span %d", j);
-	/* gaps and deflections in mm, as the explorer shows them; lengths along the route in m */
-	if (!ch && !p && strcmp(si, "m") == 0 &&
-	    (strstr(c->name, "gap") || strstr(c->name, "deflection") || strstr(c->name, "heave") ||
-	     strstr(c->name, "elastic")))
-		show_unit(si, "mm", c);
+	if (!c->family[0])
+		snprintf(c->family, sizeof c->family, "%s", c->quantity);
 }
 
 const char *unit_quantity(const char *unit)

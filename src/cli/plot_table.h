@@ -23,7 +23,8 @@ struct table {
 	bool *completed;             /* sweep: per row, the run reached its end (outcome) */
 	int n_early;                 /* sweep: rows whose run ended early (contact, lost, ...) */
 	char ref_text[MAX_REFS][96]; /* "span f1, i = 2" */
-	char ref_kind[MAX_REFS][64]; /* "span f1" */
+	char ref_kind[MAX_REFS][64]; /* "span f1", "magnets f1", "frame heave" */
+	char ref_code[MAX_REFS][4];  /* "S", "M", "FH": the same family the same in every figure */
 	int ref_order[MAX_REFS];     /* i */
 	double ref_hz[MAX_REFS], ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
 	int n_refs;
@@ -39,7 +40,9 @@ int table_column(const struct table *t, const char *name);
 /* What a column is, for an axis or a legend. */
 struct column_info {
 	char name[96];      /* the CSV's name without the unit: "gap_3" */
-	char quantity[160]; /* for a reader: "magnet 3 gap", "car body acceleration, peak" */
+	char quantity[160]; /* for a reader: "gap of magnet 3", "car body acceleration, peak" */
+	char family[160];   /* the same without which one: "gap" (a panel of all gaps) */
+	bool by_magnitude;  /* a sweep's peak taken by magnitude: shown as one by default */
 	char unit[32];      /* display unit, "" for a pure number */
 	double scale;       /* display value = CSV value * scale */
 };

@@ -1,12 +1,10 @@
 /* Figures for reports with cairo (figure.h). */
 #include "figure.h"
+#include "figure_impl.h"
 
-#include <cairo-ft.h>
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <ft2build.h>
-#include FT_FREETYPE_H
 
 #include <math.h>
 #include <stdio.h>
@@ -15,8 +13,6 @@
 #include <strings.h>
 
 #define PI 3.14159265358979323846
-#define FONT_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-#define FONT_BOLD_PATH "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf"
 
 /* The drawing is 576 units wide (8 in at 72 pt), whatever the surface: text keeps its
  * proportion to the figure. */
@@ -115,91 +111,7 @@ static void marker(cairo_t *cr, int shape, double x, double y, double r)
 	}
 }
 
-/* ---- text ---- */
-
-struct fonts {
-	FT_Library ft;
-	FT_Face face[2];
-	cairo_font_face_t *cairo[2]; /* regular, bold */
-};
-
-static bool fonts_open(struct fonts *fo, char *err, size_t errlen)
-{
-	memset(fo, 0, sizeof *fo);
-	if (FT_Init_FreeType(&fo->ft)) {
-		snprintf(err, errlen, "FreeType does not start");
-		return false;
-	}
-	const char *path[2] = {FONT_PATH, FONT_BOLD_PATH};
-	for (int i = 0; i < 2; i++) {
-		if (FT_New_Face(fo->ft, path[i], 0, &fo->face[i]) &&
-		    (i == 0 || FT_New_Face(fo->ft, path[0], 0, &fo->face[i]))) {
-			snprintf(err, errlen,
-			         "font %s is missing: install fonts-dejavu-core (apt-get install "
-			         "fonts-dejavu-core)",
-			         path[i]);
-			return false;
-		}
-		fo->cairo[i] = cairo_ft_font_face_create_for_ft_face(fo->face[i], 0);
-	}
-	return true;
-}
-
-static void fonts_close(struct fonts *fo)
-{
-	for (int i = 0; i < 2; i++) {
-		if (fo->cairo[i])
-			cairo_font_face_destroy(fo->cairo[i]);
-		if (fo->face[i])
-			FT_Done_Face(fo->face[i]);
-	}
-	if (fo->ft)
-		FT_Done_FreeType(fo->ft);
-}
-
-static void font(cairo_t *cr, const struct fonts *fo, bool bold, double size)
-{
-	cairo_set_font_face(cr, fo->cairo[bold]);
-	cairo_set_font_size(cr, size);
-}
-
-static double text_w(cairo_t *cr, const char *s)
-{
-	cairo_text_extents_t e;
-	cairo_text_extents(cr, s, &e);
-	return e.x_advance;
-}
-
-/* text with its anchor: ax 0 left, 0.5 centre, 1 right; ay 0 top, 0.5 middle, 1 baseline */
-static void text_at(cairo_t *cr, const char *s, double x, double y, double ax, double ay)
-{
-	cairo_font_extents_t fe;
-	cairo_font_extents(cr, &fe);
-	double cap = fe.ascent * 0.78; /* DejaVu's capitals are about 0.78 of its ascent */
-	cairo_move_to(cr, x - ax * text_w(cr, s), y + cap * (1 - ay));
-	cairo_show_text(cr, s);
-}
-
 /* ---- axes ---- */
-
-static double nice_step(double range, int target)
-{
-	double raw = range / target, p = pow(10.0, floor(log10(raw))), f = raw / p;
-	return (f < 1.5 ? 1.0 : f < 3.0 ? 2.0 : f < 7.0 ? 5.0 : 10.0) * p;
-}
-
-static void fmt_tick(char *buf, size_t n, double v, double step)
-{
-	if (fabs(v) < 1e-9 * step)
-		v = 0.0;
-	int dec = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
-	if (fabs(v) >= 1e5 || (fabs(v) > 0 && fabs(v) < 1e-4))
-		snprintf(buf, n, "%.3g", v);
-	else
-		snprintf(buf, n, "%.*f", dec, v);
-	if (strcmp(buf, "-0") == 0)
-		snprintf(buf, n, "0");
-}
 
 static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *lo, double *hi)
 {
@@ -211,7 +123,8 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 			continue;
 		for (int i = 0; i < se->n; i++) {
 			double v = xaxis ? se->x[i] : se->y[i];
-			if (isfinite(v) && isfinite(se->x[i]) && isfinite(se->y[i])) {
+			if (isfinite(v) && isfinite(se->x[i]) && isfinite(se->y[i]) &&
+			    !(xaxis && fg->xlog && !(v > 0))) {
 				*lo = fmin(*lo, v);
 				*hi = fmax(*hi, v);
 			}
@@ -237,17 +150,26 @@ struct legend {
 };
 
 struct frame {
-	double W, H; /* units */
-	double lw;   /* series line width */
+	double W, H;                         /* units */
+	double lw;                           /* series line width */
+	bool xlog;                           /* the x axis logarithmic */
+	double ylabel_fs;                    /* one size for every panel's y label */
+	char ylabel[MG_FIG_MAX_PANELS][400]; /* each as drawn: cut to its panel if need be */
 	struct mg_fig_layout l;
 	struct legend legend[MG_FIG_MAX_PANELS];
 	int label_rows; /* of the reference lines' labels */
 	char same[MG_FIG_MAX_SERIES];
 };
 
+static double axis_x(const struct frame *fr, double x)
+{
+	return fr->xlog ? log10(x) : x;
+}
+
 static double px_x(const struct frame *fr, double x)
 {
-	return fr->l.left + (x - fr->l.x0) / (fr->l.x1 - fr->l.x0) * (fr->l.right - fr->l.left);
+	double a = axis_x(fr, fr->l.x0), b = axis_x(fr, fr->l.x1);
+	return fr->l.left + (axis_x(fr, x) - a) / (b - a) * (fr->l.right - fr->l.left);
 }
 
 static double px_y(const struct frame *fr, int p, double y)
@@ -273,7 +195,7 @@ static void find_identical(const struct mg_fig *fg, char *same)
 				lo = fmin(lo, fmin(a->y[k], b->y[k]));
 				hi = fmax(hi, fmax(a->y[k], b->y[k]));
 			}
-			double tol = 1e-4 * (hi > lo ? hi - lo : fmax(fabs(hi), 1e-300));
+			double tol = 1e-6 * (hi > lo ? hi - lo : fmax(fabs(hi), 1e-300));
 			bool eq = true;
 			for (int k = 0; k < a->n && eq; k++)
 				eq = a->x[k] == b->x[k] &&
@@ -287,8 +209,7 @@ static void find_identical(const struct mg_fig *fg, char *same)
 static void legend_label(const struct mg_fig *fg, const char *same, int s, char *buf, size_t n)
 {
 	if (same[s])
-		snprintf(buf, n, "%s (identical to %s, to 0.01 %% of the axis)",
-		         fg->series[s].label,
+		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label,
 		         fg->series[same[s] - 1].label ? fg->series[same[s] - 1].label : "another");
 	else
 		snprintf(buf, n, "%s", fg->series[s].label);
@@ -311,7 +232,7 @@ static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg
 				lg->w = fmax(lg->w, text_w(cr, buf));
 				lg->entry[lg->n++] = s;
 			}
-		lg->w += 26 + 2 * 4;
+		lg->w = fmin(lg->w, 0.32 * fr->W - 34) + 34; /* longer labels are cut */
 		lg->h = lg->n * (FS_SMALL + 4) + 6;
 		const char *yl = fg->panels[p].ylabel;
 		if (lg->n == 1 && (fg->n_panels > 1 ||
@@ -373,12 +294,11 @@ static bool place_legends_inside(const struct mg_fig *fg, struct frame *fr)
 static double tick_label_width(cairo_t *cr, const struct fonts *fo, double lo, double hi)
 {
 	font(cr, fo, false, FS);
-	double step = nice_step(hi - lo, 5), w = 0;
-	for (double v = ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
-		char buf[64];
-		fmt_tick(buf, sizeof buf, v, step);
-		w = fmax(w, text_w(cr, buf));
-	}
+	struct ticks t;
+	axis_ticks(lo, hi, false, 5, &t);
+	double w = 0;
+	for (int i = 0; i < t.n; i++)
+		w = fmax(w, text_w(cr, t.label[i]));
 	return w;
 }
 
@@ -438,13 +358,51 @@ static void layout(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
 	}
 }
 
+/* every panel's y label at one size that fits the shortest panel, down to 6.5 pt; what still
+ * does not fit is cut with an ellipsis */
+static void fit_ylabels(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                        struct frame *fr)
+{
+	double fs = FS;
+	font(cr, fo, false, FS);
+	for (int p = 0; p < fg->n_panels; p++) {
+		const char *yl = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
+		double room = fr->l.bottom[p] - fr->l.top[p] + 4, w = text_w(cr, yl);
+		if (w > room)
+			fs = fmin(fs, FS * room / w);
+	}
+	fr->ylabel_fs = fmax(fs, 6.5);
+	font(cr, fo, false, fr->ylabel_fs);
+	for (int p = 0; p < fg->n_panels; p++) { /* cut the quantity, keep its " [unit]" */
+		const char *yl = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
+		const char *unit = strrchr(yl, '[');
+		double room = fr->l.bottom[p] - fr->l.top[p] + 4;
+		if (unit && unit > yl && text_w(cr, yl) > room) {
+			char name[400];
+			snprintf(name, sizeof name, "%.*s", (int)(unit - yl), yl);
+			text_fit(cr, name, fmax(0.0, room - text_w(cr, unit)), fr->ylabel[p],
+			         sizeof fr->ylabel[p]);
+			size_t len = strlen(fr->ylabel[p]);
+			snprintf(fr->ylabel[p] + len, sizeof fr->ylabel[p] - len, "%s", unit);
+		} else {
+			text_fit(cr, yl, room, fr->ylabel[p], sizeof fr->ylabel[p]);
+		}
+	}
+}
+
 static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
                  int *row_of)
 {
 	data_range(fg, 0, true, &fr->l.x0, &fr->l.x1);
-	double dx = fr->l.x1 - fr->l.x0;
-	fr->l.x0 -= 0.02 * dx; /* room for the markers at the ends */
-	fr->l.x1 += 0.02 * dx;
+	if (fr->xlog) { /* room for the markers at the ends, in decades */
+		double d = log10(fr->l.x1 / fr->l.x0);
+		fr->l.x0 /= pow(10.0, 0.02 * d);
+		fr->l.x1 *= pow(10.0, 0.02 * d);
+	} else {
+		double dx = fr->l.x1 - fr->l.x0;
+		fr->l.x0 -= 0.02 * dx;
+		fr->l.x1 += 0.02 * dx;
+	}
 	for (int p = 0; p < fg->n_panels; p++) {
 		data_range(fg, p, false, &fr->l.y0[p], &fr->l.y1[p]);
 		double dy = fr->l.y1[p] - fr->l.y0[p];
@@ -471,6 +429,7 @@ static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 			fr->legend[p].y = fr->l.top[p];
 		}
 	}
+	fit_ylabels(cr, fo, fg, fr);
 }
 
 /* ---- drawing ---- */
@@ -479,18 +438,19 @@ static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg
                             const struct frame *fr, int p)
 {
 	double L = fr->l.left, R = fr->l.right, T = fr->l.top[p], B = fr->l.bottom[p];
-	double ystep = nice_step(fr->l.y1[p] - fr->l.y0[p], 5);
-	double xstep = nice_step(fr->l.x1 - fr->l.x0, 7);
+	struct ticks yt, xt;
+	axis_ticks(fr->l.y0[p], fr->l.y1[p], false, 5, &yt);
+	axis_ticks(fr->l.x0, fr->l.x1, fr->xlog, 7, &xt);
 	cairo_set_line_width(cr, 0.5);
 	cairo_set_dash(cr, NULL, 0, 0);
 	cairo_set_source_rgb(cr, 0.88, 0.88, 0.90);
-	for (double v = ceil(fr->l.y0[p] / ystep - 1e-9) * ystep; v <= fr->l.y1[p]; v += ystep) {
-		cairo_move_to(cr, L, px_y(fr, p, v));
-		cairo_line_to(cr, R, px_y(fr, p, v));
+	for (int i = 0; i < yt.n; i++) {
+		cairo_move_to(cr, L, px_y(fr, p, yt.v[i]));
+		cairo_line_to(cr, R, px_y(fr, p, yt.v[i]));
 	}
-	for (double v = ceil(fr->l.x0 / xstep - 1e-9) * xstep; v <= fr->l.x1; v += xstep) {
-		cairo_move_to(cr, px_x(fr, v), T);
-		cairo_line_to(cr, px_x(fr, v), B);
+	for (int i = 0; i < xt.n; i++) {
+		cairo_move_to(cr, px_x(fr, xt.v[i]), T);
+		cairo_line_to(cr, px_x(fr, xt.v[i]), B);
 	}
 	cairo_stroke(cr);
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
@@ -498,34 +458,28 @@ static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg
 	cairo_rectangle(cr, L, T, R - L, B - T);
 	cairo_stroke(cr);
 	font(cr, fo, false, FS);
-	for (double v = ceil(fr->l.y0[p] / ystep - 1e-9) * ystep; v <= fr->l.y1[p]; v += ystep) {
-		char buf[64];
-		fmt_tick(buf, sizeof buf, v, ystep);
-		double y = px_y(fr, p, v);
+	for (int i = 0; i < yt.n; i++) {
+		double y = px_y(fr, p, yt.v[i]);
 		cairo_move_to(cr, L - 3, y);
 		cairo_line_to(cr, L, y);
 		cairo_stroke(cr);
-		text_at(cr, buf, L - 5, y, 1.0, 0.5);
+		text_at(cr, yt.label[i], L - 5, y, 1.0, 0.5);
 	}
 	bool last = p == fg->n_panels - 1;
-	for (double v = ceil(fr->l.x0 / xstep - 1e-9) * xstep; v <= fr->l.x1; v += xstep) {
-		double x = px_x(fr, v);
+	for (int i = 0; i < xt.n; i++) {
+		double x = px_x(fr, xt.v[i]);
 		cairo_move_to(cr, x, B);
 		cairo_line_to(cr, x, B + 3);
 		cairo_stroke(cr);
-		if (last) {
-			char buf[64];
-			fmt_tick(buf, sizeof buf, v, xstep);
-			text_at(cr, buf, x, B + 5, 0.5, 0.0);
-		}
+		if (last)
+			text_at(cr, xt.label[i], x, B + 5, 0.5, 0.0);
 	}
-	if (fg->panels[p].ylabel) { /* rotated, centred on the panel */
+	if (fr->ylabel[p][0]) { /* rotated, centred on the panel, one size for all panels */
 		cairo_save(cr);
 		cairo_translate(cr, PAD + FS * 0.8, (T + B) / 2);
 		cairo_rotate(cr, -PI / 2);
-		double w = text_w(cr, fg->panels[p].ylabel), room = B - T + FS;
-		font(cr, fo, false, w > room ? FS * room / w : FS);
-		text_at(cr, fg->panels[p].ylabel, 0, 0, 0.5, 1.0);
+		font(cr, fo, false, fr->ylabel_fs);
+		text_at(cr, fr->ylabel[p], 0, 0, 0.5, 1.0);
 		cairo_restore(cr);
 	}
 }
@@ -556,7 +510,7 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 	set_rgb(cr, rgb);
 	cairo_set_line_width(cr, fr->lw);
 	cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-	set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r / 10, fr->lw);
+	set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r, fr->lw);
 	bool pen = false;
 	for (int i = 0; i < se->n; i++) {
 		if (!isfinite(se->y[i]) || !isfinite(se->x[i])) {
@@ -572,12 +526,12 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 	}
 	cairo_stroke(cr);
 	/* markers about 12 a curve, each series offset so that coinciding curves show both */
-	if (!fg->colorbar) {
+	int in_panel = 0;
+	for (int i = 0; i < fg->n_series; i++)
+		in_panel += fg->series[i].panel == p;
+	if (!fg->colorbar && in_panel > 1) { /* a lone curve needs no marker to be told apart */
 		cairo_set_dash(cr, NULL, 0, 0);
 		int every = se->n > 12 ? se->n / 12 : 1;
-		int in_panel = 0;
-		for (int i = 0; i < fg->n_series; i++)
-			in_panel += fg->series[i].panel == p;
 		int offset = every > 1 ? r * every / (in_panel > 0 ? in_panel : 1) % every : 0;
 		double mr = 1.2 + 1.4 * fr->lw;
 		cairo_new_path(cr); /* every marker of the series one path */
@@ -614,7 +568,7 @@ static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 		mg_fig_color(r, rgb);
 		set_rgb(cr, rgb);
 		cairo_set_line_width(cr, fr->lw);
-		set_dash(cr, fr->same[s] ? 1 + r : r / 10, fr->lw);
+		set_dash(cr, fr->same[s] ? 1 + r : r, fr->lw);
 		cairo_move_to(cr, x, y);
 		cairo_line_to(cr, x + 22, y);
 		cairo_stroke(cr);
@@ -625,10 +579,11 @@ static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 		set_rgb(cr, rgb);
 		cairo_set_line_width(cr, 0.8 * fr->lw);
 		cairo_stroke(cr);
-		char buf[400];
+		char buf[400], cut[400];
 		legend_label(fg, fr->same, s, buf, sizeof buf);
+		text_fit(cr, buf, lg->w - 34, cut, sizeof cut);
 		cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-		text_at(cr, buf, x + 26, y, 0.0, 0.5);
+		text_at(cr, cut, x + 26, y, 0.0, 0.5);
 	}
 }
 
@@ -685,16 +640,15 @@ static void draw_colorbar(cairo_t *cr, const struct fonts *fo, const struct mg_f
 	cairo_stroke(cr);
 	if (!(vhi > vlo))
 		vhi = vlo + 1;
-	double step = nice_step(vhi - vlo, 5);
+	struct ticks t;
+	axis_ticks(vlo, vhi, false, 5, &t);
 	font(cr, fo, false, FS);
-	for (double v = ceil(vlo / step - 1e-9) * step; v <= vhi + 1e-9 * step; v += step) {
-		double y = B - (v - vlo) / (vhi - vlo) * (B - T);
-		char buf[64];
-		fmt_tick(buf, sizeof buf, v, step);
+	for (int i = 0; i < t.n; i++) {
+		double y = B - (t.v[i] - vlo) / (vhi - vlo) * (B - T);
 		cairo_move_to(cr, x + w, y);
 		cairo_line_to(cr, x + w + 3, y);
 		cairo_stroke(cr);
-		text_at(cr, buf, x + w + 5, y, 0.0, 0.5);
+		text_at(cr, t.label[i], x + w + 5, y, 0.0, 0.5);
 	}
 	cairo_save(cr);
 	cairo_translate(cr, fr->W - PAD - 2, (T + B) / 2);
@@ -728,7 +682,11 @@ static void draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 		double w = text_w(cr, fg->title), room = fr->W - 2 * PAD;
 		if (w > room)
 			font(cr, fo, true, FS_TITLE * room / w);
-		text_at(cr, fg->title, fr->W / 2, PAD, 0.5, 0.0);
+		w = fmin(w, room);
+		text_at(
+		    cr, fg->title,
+		    fmin(fmax((fr->l.left + fr->l.right) / 2, PAD + w / 2), fr->W - PAD - w / 2),
+		    PAD, 0.5, 0.0);
 	}
 	if (fg->subtitle) {
 		font(cr, fo, false, FS_SMALL);
@@ -791,7 +749,7 @@ static void scale_of(struct mg_fig_layout *l, double k)
 }
 
 bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, int width,
-                  int height, struct mg_fig_layout *out, char *err, size_t errlen)
+                  int height, double dpi, struct mg_fig_layout *out, char *err, size_t errlen)
 {
 	if (!check(fg, err, errlen))
 		return false;
@@ -805,12 +763,14 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 	    : format == MG_FIG_SVG ? cairo_svg_surface_create_for_stream(to_file, f, width, height)
 	                           : cairo_pdf_surface_create_for_stream(to_file, f, width, height);
 	cairo_t *cr = cairo_create(sf);
-	double k = (double)width / UNITS_W;
+	/* drawn in pt: a PNG's px are dpi / 72 of them, SVG's and PDF's are pt */
+	double k = format == MG_FIG_PNG ? (dpi > 0 ? dpi : 100.0) / 72.0 : 1.0;
 	cairo_scale(cr, k, k);
 	struct frame fr;
 	memset(&fr, 0, sizeof fr);
-	fr.W = UNITS_W;
+	fr.W = width / k;
 	fr.H = height / k;
+	fr.xlog = fg->xlog;
 	fr.lw = fmax(0.5, 1.4 - 0.07 * (fg->n_series - 1)); /* thinner as curves crowd */
 	int row_of[256];
 	int *rows = fg->n_vlines <= 256 ? row_of : calloc((size_t)fg->n_vlines, sizeof *rows);
@@ -822,8 +782,9 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 	cairo_show_page(cr);
 	cairo_status_t st = cairo_status(cr);
 	cairo_destroy(cr);
+	bool written = true;
 	if (ok && st == CAIRO_STATUS_SUCCESS && format == MG_FIG_PNG)
-		st = cairo_surface_write_to_png_stream(sf, to_file, f);
+		written = png_write_surface(sf, dpi > 0 ? dpi : 100.0, f, err, errlen);
 	cairo_surface_finish(sf);
 	if (st == CAIRO_STATUS_SUCCESS)
 		st = cairo_surface_status(sf);
@@ -835,6 +796,8 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 		snprintf(err, errlen, "out of memory");
 		return false;
 	}
+	if (!written)
+		return false;
 	if (st != CAIRO_STATUS_SUCCESS) {
 		snprintf(err, errlen, "cairo: %s", cairo_status_to_string(st));
 		return false;

@@ -50,6 +50,7 @@ struct mg_fig {
 	const struct mg_fig_vline *vlines;
 	int n_vlines;
 	const char *colorbar; /* non-NULL: series coloured by value on a bar with this label */
+	bool xlog;            /* the x axis in decades (points at x <= 0 are left out) */
 	const char *note;     /* one line under the axes, or NULL */
 };
 
@@ -59,26 +60,28 @@ struct mg_fig_layout {
 	double y0[MG_FIG_MAX_PANELS], y1[MG_FIG_MAX_PANELS];
 	double left, right; /* the axes' box, shared by every panel */
 	double top[MG_FIG_MAX_PANELS], bottom[MG_FIG_MAX_PANELS];
-	bool legend_outside;          /* no corner was free of data */
-	char same[MG_FIG_MAX_SERIES]; /* same[i] = j + 1: series i is series j's */
-	double lw;                    /* the series' line width */
+	bool legend_outside;                 /* no corner was free of data */
+	char same[MG_FIG_MAX_SERIES];        /* same[i] = j + 1: series i is series j's */
+	double lw;                           /* the series' line width */
 	double legend[MG_FIG_MAX_PANELS][4]; /* x, y, w, h of each panel's legend (w 0: none) */
-	int n_labels;                         /* reference lines' labels drawn */
-	double label[64][4];                  /* their boxes: x, y, w, h */
+	int n_labels;                        /* reference lines' labels drawn */
+	double label[64][4];                 /* their boxes: x, y, w, h */
 };
 
 /** The format a path's extension names (.png, .svg, .pdf, any case); false if none. */
 bool mg_fig_format_of(const char *path, enum mg_fig_format *out);
 
 /**
- * Draws the figure and writes it to f: a PNG of width x height px, or an SVG
- * or PDF page of width x height pt.  Sizes and fonts scale together (text
- * is 9/576 of the width).  Returns true, or false with why in err (a series
- * out of range of its panel, cairo's error, the font missing).  layout may
- * be NULL.
+ * Draws the figure and writes it to f: a PNG of width x height px at dpi
+ * (<= 0: 100; written into the file, and the text's size in pt at that
+ * resolution), or an SVG or PDF page of width x height pt.  Text is 9 pt
+ * (the title 11) whatever the size, as in matplotlib: a small figure has
+ * less room for its data, not smaller letters.  Returns true, or false with
+ * why in err (cairo's error, the font missing, the disk).  layout may be
+ * NULL.
  */
 bool mg_fig_write(const struct mg_fig *fig, enum mg_fig_format format, FILE *f, int width,
-                  int height, struct mg_fig_layout *layout, char *err, size_t errlen);
+                  int height, double dpi, struct mg_fig_layout *layout, char *err, size_t errlen);
 
 /** Series i's colour as 8-bit RGB, as drawn (series coloured by value: see mg_fig_colormap). */
 void mg_fig_color(int i, unsigned char rgb[3]);
