@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 /* The frequency grid: log-spaced from..to Hz. */
@@ -118,7 +119,7 @@ static int parse(int argc, char **argv, struct mg_scene_args *args, struct mg_lo
 	    {.name = "--to", .what = "a frequency in Hz", .value = &to},
 	    {.name = "--points", .what = "a number", .value = &points},
 	    {.name = "--csv", .what = "a file name", .value = csv},
-	    {.name = "--out", .what = "a PNG file name", .value = out},
+	    {.name = "--out", .what = "a figure's file name (.png, .svg, .pdf)", .value = out},
 	    MG_OPT_END};
 	if (mg_scan("bode", argc, argv, args, opts, NULL, 0, NULL))
 		return MG_EXIT_USAGE;
@@ -168,6 +169,16 @@ int mg_cmd_bode(int argc, char **argv)
 		return MG_EXIT_USAGE;
 	}
 #endif
+	const char *ext = out ? strrchr(out, '.') : NULL;
+	if (out &&
+	    (!ext || strchr(ext, '/') ||
+	     (strcasecmp(ext, ".png") && strcasecmp(ext, ".svg") && strcasecmp(ext, ".pdf")))) {
+		fprintf(stderr,
+		        "maglev bode: --out %s: name it .png, .svg or .pdf (the format "
+		        "follows the extension)\n",
+		        out);
+		return MG_EXIT_USAGE;
+	}
 	struct mg_scene sc;
 	rc = mg_load_scene(&args, &sc);
 	if (rc)

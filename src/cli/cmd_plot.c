@@ -703,6 +703,10 @@ int mg_cmd_plot(int argc, char **argv)
 		fprintf(stderr, "maglev plot: which CSV?\n%s", usage_text);
 		return MG_EXIT_USAGE;
 	}
+	if (rq.out && !*rq.out) {
+		fprintf(stderr, "maglev plot: --out needs a file name (.png, .svg or .pdf)\n");
+		return MG_EXIT_USAGE;
+	}
 	if (rq.abs_peaks && rq.signed_peaks) {
 		fprintf(stderr, "maglev plot: --abs and --signed say opposite things: give one\n");
 		return MG_EXIT_USAGE;

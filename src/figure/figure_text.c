@@ -49,10 +49,43 @@ void font(cairo_t *cr, const struct fonts *fo, bool bold, double size)
 	cairo_set_font_size(cr, size);
 }
 
+/*
+ * Text as it is set: "^2", "^3" and "^-1" as superscripts, and inside a
+ * unit's brackets "*" as a middle dot ("[kN*s/m^2]" -> "[kN·s/m²]"): the
+ * CSV's ASCII units, typeset.
+ */
+static void typeset(const char *s, char *out, size_t n)
+{
+	static const struct {
+		const char *from, *to;
+	} sub[] = {{"^-1", "\u207b\u00b9"}, {"^2", "\u00b2"}, {"^3", "\u00b3"}};
+	size_t o = 0;
+	bool unit = false;
+	while (*s && o + 8 < n) {
+		unit = *s == '[' ? true : *s == ']' ? false : unit;
+		size_t k = 0;
+		while (k < sizeof sub / sizeof sub[0] &&
+		       strncmp(s, sub[k].from, strlen(sub[k].from)))
+			k++;
+		if (k < sizeof sub / sizeof sub[0]) {
+			o += (size_t)snprintf(out + o, n - o, "%s", sub[k].to);
+			s += strlen(sub[k].from);
+		} else if (unit && *s == '*') {
+			o += (size_t)snprintf(out + o, n - o, "\u00b7");
+			s++;
+		} else {
+			out[o++] = *s++;
+		}
+	}
+	out[o] = '\0';
+}
+
 double text_w(cairo_t *cr, const char *s)
 {
+	char set[1024];
+	typeset(s, set, sizeof set);
 	cairo_text_extents_t e;
-	cairo_text_extents(cr, s, &e);
+	cairo_text_extents(cr, set, &e);
 	return e.x_advance;
 }
 
@@ -62,8 +95,10 @@ void text_at(cairo_t *cr, const char *s, double x, double y, double ax, double a
 	cairo_font_extents_t fe;
 	cairo_font_extents(cr, &fe);
 	double cap = fe.ascent * 0.78; /* DejaVu's capitals are about 0.78 of its ascent */
+	char set[1024];
+	typeset(s, set, sizeof set);
 	cairo_move_to(cr, x - ax * text_w(cr, s), y + cap * (1 - ay));
-	cairo_show_text(cr, s);
+	cairo_show_text(cr, set);
 }
 
 void text_fit(cairo_t *cr, const char *s, double w, char *buf, size_t n)
