@@ -8,6 +8,7 @@
 #include "harness.h"
 #include "movie.h"
 #include "png_ring.h"
+#include "render_util.h"
 #include "scene_io.h"
 #include "world.h"
 
@@ -19,103 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static char err[1024];
-
-struct image {
-	int w, h;
-	unsigned char *px; /* rows bottom-up, as read back */
-};
-
-static const unsigned char *at(const struct image *im, int x, int y_top)
-{
-	if (x < 0)
-		x = 0;
-	if (x >= im->w)
-		x = im->w - 1;
-	if (y_top < 0)
-		y_top = 0;
-	if (y_top >= im->h)
-		y_top = im->h - 1;
-	return im->px + ((size_t)(im->h - 1 - y_top) * im->w + x) * 3;
-}
-
-static bool is_sky(const unsigned char *p)
-{
-	return p[2] > p[0] + 12 && p[2] > 150; /* blue over red: sky only */
-}
-
-static bool is_ground(const unsigned char *p)
-{
-	return p[1] > p[2] + 15 && p[1] > p[0]; /* green */
-}
-
-static bool is_body(const unsigned char *p)
-{
-	int mn = p[0] < p[1] ? p[0] : p[1], mx = p[0] > p[1] ? p[0] : p[1];
-	mn = mn < p[2] ? mn : p[2];
-	mx = mx > p[2] ? mx : p[2];
-	return mn > 195 && mx - mn < 20;
-}
-
-/* A view state of the sim now, its guideway profiled for w. */
-static void state_of(const struct mg_world *w, const struct mg_sim *sim, struct mg_view_state *vs)
-{
-	const struct mg_frame *f = mg_sim_frame(sim);
-	memset(vs, 0, sizeof *vs);
-	vs->t = f->t;
-	vs->x_front = f->x_front;
-	vs->cars = f->cars;
-	for (int c = 0; c < f->cars; c++) {
-		vs->car[c].frame_heave = f->car[c].frame[0];
-		vs->car[c].frame_pitch = f->car[c].frame_pitch[0];
-		vs->car[c].body_heave = f->car[c].body[0];
-		vs->car[c].body_pitch = f->car[c].body_pitch[0];
-	}
-	for (int k = 0; k < mg_sim_magnets(sim); k++)
-		vs->gap[k] = f->gap[k];
-	static float profile[MG_MAX_SPANS * (MG_WORLD_NX + 1) * 2];
-	if (mg_world_profile_size(w) > sizeof profile / sizeof profile[0])
-		abort();
-	mg_world_profile(w, sim, profile);
-	vs->profile = profile;
-}
-
-static void run_to(struct mg_sim *sim, double x_front)
-{
-	while (mg_sim_frame(sim)->x_front < x_front && mg_sim_step(sim) == MG_OK)
-		;
-}
-
-static void draw(struct mg_gfx *g, struct mg_world *w, enum mg_view view,
-                 const struct mg_view_state *vs, struct image *im)
-{
-	static const float sky[3] = {0.8f, 0.87f, 0.93f};
-	mg_gfx_begin(g, sky);
-	mg_world_draw(w, view, vs);
-	bool read = mg_gfx_read(g, im->px, err, sizeof err); /* before err is printed */
-	mg_check(read, "frame reads back%s%s", read ? "" : ": ", read ? "" : err);
-	const char *dump = getenv("MG_TEST_DUMP"); /* a folder: look at what the checks see */
-	if (dump) {
-		static int n;
-		char path[512];
-		snprintf(path, sizeof path, "%s/test_render_%d.png", dump, n++);
-		mg_png_write(path, im->px, im->w, im->h, true, err, sizeof err);
-	}
-}
-
-static struct mg_gfx *gfx(int w, int h, struct image *im)
-{
-	struct mg_gfx_config cfg = {mg_backend_default(), w, h, 4, NULL};
-	struct mg_gfx *g = mg_gfx_create(&cfg, err, sizeof err);
-	if (!g) {
-		mg_check(false, "OSMesa context %dx%d: %s", w, h, err);
-		return NULL;
-	}
-	im->w = w;
-	im->h = h;
-	im->px = malloc((size_t)w * h * 3);
-	return g;
-}
+#define err render_err
 
 static void test_startup(void)
 {
@@ -356,32 +261,6 @@ static void test_gap_colour(void)
 	mg_world_destroy(w);
 	free(im.px);
 	mg_gfx_destroy(g);
-}
-
-static bool read_png(const char *path, int *w, int *h, int *type, unsigned char **rgb)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return false;
-	png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
-	png_infop info = png_create_info_struct(png);
-	if (setjmp(png_jmpbuf(png))) {
-		png_destroy_read_struct(&png, &info, NULL);
-		fclose(f);
-		return false;
-	}
-	png_init_io(png, f);
-	png_read_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
-	*w = (int)png_get_image_width(png, info);
-	*h = (int)png_get_image_height(png, info);
-	*type = png_get_color_type(png, info);
-	png_bytepp rows = png_get_rows(png, info);
-	*rgb = malloc((size_t)*w * *h * 3);
-	for (int y = 0; y < *h; y++)
-		memcpy(*rgb + (size_t)y * *w * 3, rows[y], (size_t)*w * 3);
-	png_destroy_read_struct(&png, &info, NULL);
-	fclose(f);
-	return true;
 }
 
 static unsigned char *slurp(const char *path, long *n)

@@ -34,8 +34,12 @@ check "they are frame_00005..7" test -f "$tmp/out1/frame_00005.png" -a -f "$tmp/
 check "the ffmpeg command is printed" grep -q "ffmpeg -framerate 30 -start_number 5 -i '$tmp/out1/frame_%05d.png'.*libx264" "$tmp/out"
 check "frames are whole PNGs" whole_pngs "$tmp/out1" 3
 
-check "missing out dir: exit 1" exit_code 1 "$maglev" render $scene --out "$tmp/none" "${small[@]}"
-check "missing out dir: says so" grep -q "none: No such file or directory" "$tmp/err"
+check "a missing out dir is made: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/made" "${small[@]}" --frames 0:1
+check "a missing out dir is made: the frames are in it" whole_pngs "$tmp/made" 2
+check "a bad scene makes no folder" exit_code 2 "$maglev" render $scene --out "$tmp/unmade" --set vehicle.gpa=1
+check "a bad scene makes no folder: none made" test ! -e "$tmp/unmade"
+check "out dir and its parent missing: exit 1" exit_code 1 "$maglev" render $scene --out "$tmp/none/deeper" "${small[@]}"
+check "out dir and its parent missing: says so" grep -q "none/deeper: No such file or directory, nor its parent .*none" "$tmp/err"
 touch "$tmp/file"
 check "out is a file: exit 1" exit_code 1 "$maglev" render $scene --out "$tmp/file" "${small[@]}"
 check "out is a file: says so" grep -q "not a folder" "$tmp/err"
@@ -51,12 +55,58 @@ check "size 0x0: says the range" grep -q "each side must be 16 to 8192 px" "$tmp
 check "size 100000x100000: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --size 100000x100000
 check "size garbage: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --size big
 check "unknown view: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --view top
-check "unknown view: names the views" grep -q "unknown view 'top' (side, follow or span)" "$tmp/err"
+check "unknown view: names the views" grep -q "unknown view 'top' (side, follow, span or overview)" "$tmp/err"
+check "overview view: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/ov" "${small[@]}" --view overview --frames 3:3
+check "overview view: said in the summary" grep -q "^1 frames (3 to 3) of 160x90, overview view" "$tmp/out"
+check "span 4: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/sp" "${small[@]}" --span 4 --frames 3:3
+check "span 4: the span view" grep -q "span view" "$tmp/out"
+check "span 13 of 12: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/sp" "${small[@]}" --span 13 --overwrite
+check "span 13 of 12: names the range" grep -q -- "--span 13: the scene has spans 1 to 12" "$tmp/err"
+check "span with the side view: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/sp" --view side --span 2
+check "span with the side view: says why" grep -q -- "it goes with --view span" "$tmp/err"
 check "unknown back end: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --backend vulkan
 check "unknown back end: names them" grep -q "unknown back end 'vulkan' (osmesa or egl)" "$tmp/err"
 check "frames beyond the run: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" "${small[@]}" --frames 5000:5001
 check "bad frames: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --frames 7:5
 check "bad scene key: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out1" --set vehicle.gpa=1
+
+# the summary: the chart's one scale, and a short video's way to be longer
+check "whole default run: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/whole" "${small[@]}"
+check "whole default run: the chart's scale is stated" grep -q "the acceleration chart spans +-0.6 m/s^2 in every frame (the run's peak 0.49)" "$tmp/out"
+check "whole default run: 2.93 s of video, --slowmo 2 suggested" grep -q "the video lasts 2.93 s: --slowmo 2 makes it 5.87 s" "$tmp/out"
+check "slow motion x2: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/slow" "${small[@]}" --slowmo 2
+check "slow motion x2: 5.87 s, nothing suggested" test "$(grep -c -- '--slowmo' "$tmp/out")" = 0
+
+# the printed ffmpeg command is one line of shell: quoted for a folder with a space and
+# a quote in its name, padded to even sides for an odd size
+odd="$tmp/it's a dir"
+check "odd size into a quoted folder: exit 0" exit_code 0 "$maglev" render $scene --out "$odd" --size 161x91 --frames 0:29
+cmd=$(sed -n 's/^video: //p' "$tmp/out")
+check "the command pads an odd size, quoted" grep -qF -- "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2'" "$tmp/out"
+check "the command quotes the folder" grep -qF -- "-i '$tmp/it'\''s a dir/frame_%05d.png'" "$tmp/out"
+check "the command is one line that bash reads" bash -n -c "$cmd"
+frames_of() { ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 "$1"; }
+if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
+	check "the command runs in bash" bash -c "$cmd </dev/null"
+	n=$(frames_of "$odd/maglev.mp4")
+	check "its video has the 30 frames stated (ffprobe: $n)" test "$n" = 30
+	check "--video: exit 0" exit_code 0 "$maglev" render $scene --video "$tmp/piped.mp4" "${small[@]}" --frames 0:44 --view follow
+	check "--video: says where the video is" grep -q "^video: $tmp/piped.mp4 written by ffmpeg (45 frames, 1.50 s at 30 fps)" "$tmp/out"
+	n=$(frames_of "$tmp/piped.mp4")
+	check "--video: the video has the 45 frames stated (ffprobe: $n)" test "$n" = 45
+	check "--video: no temporary file is left" test -z "$(ls -A "$tmp" | grep part)"
+	check "--video onto an existing file: exit 2" exit_code 2 "$maglev" render $scene --video "$tmp/piped.mp4" "${small[@]}"
+	check "--video onto an existing file: says so" grep -q "piped.mp4 exists" "$tmp/err"
+	check "--video and --out: exit 0" exit_code 0 "$maglev" render $scene --video "$tmp/both.mp4" --out "$tmp/both" --size 161x91 --frames 0:9
+	n=$(frames_of "$tmp/both.mp4")
+	check "--video and --out: 10 frames each ($n in the video)" test "$n" = 10 -a "$(ls "$tmp/both" | wc -l)" = 10
+else
+	skip "the ffmpeg command runs in bash and --video (ffmpeg is not installed: apt-get install ffmpeg)"
+fi
+check "--video without ffmpeg: exit 1" exit_code 1 env PATH=/nonexistent "$maglev" render $scene --video "$tmp/none.mp4" "${small[@]}"
+check "--video without ffmpeg: says how to get it" grep -q "needs ffmpeg, which is not on PATH: install it (apt-get install ffmpeg)" "$tmp/err"
+check "--video without an extension: exit 1" exit_code 1 "$maglev" render $scene --video "$tmp/noext" "${small[@]}" --frames 0:0
+check "neither --out nor --video: exit 2" exit_code 2 "$maglev" render $scene
 
 # Ctrl-C in the middle: exit 130, the frames written are whole and kept
 mkdir -p "$tmp/int"

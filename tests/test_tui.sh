@@ -524,12 +524,12 @@ check_showing "a paste of 1500 digits: refused with the reason in sight" "$tmp/p
 # --- render: started in the background, or the build says it has none
 tui render scenes/tr06.scene --set controller.law=flux-gap <<EOF
 key R C-u
-type $tmp/frames follow
+type $tmp/frames overview
 key Enter
 wait render
 EOF
 check_showing "render: the status line reports it" "$tmp/render.txt" \
-	hasre "$tmp/render.txt" '^render (done: [1-9][0-9]* frames \(follow view\),|failed \(exit [0-9]+\): |: this maglev was built without the renderer)'
+	hasre "$tmp/render.txt" '^render (done: [1-9][0-9]* frames \(overview view\),|failed \(exit [0-9]+\): |: this maglev was built without the renderer)'
 if grep -q '^render done' "$tmp/render.txt"; then
 	check_showing "render: it names where the video command is" "$tmp/render.txt" has "$tmp/render.txt" "video command in ffmpeg.txt of"
 	check "render: ffmpeg.txt holds the renderer's ffmpeg command for those frames" \

@@ -1,8 +1,9 @@
-/* maglev render: a run as a PNG frame sequence for a video (src/render/movie.h). */
+/* maglev render: a run as a PNG frame sequence or a video (src/render/movie.h). */
 #include "cli.h"
 #include "movie.h"
 #include "output.h"
 #include "render_cli.h"
+#include "render_video.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -22,9 +23,9 @@ static bool stop_asked(void *user, double done)
 }
 
 static const char usage_text[] =
-    "usage: maglev render SCENE --out DIR [--set section.key=value ...] [--fps 30]\n"
-    "       [--size 1280x720] [--view side|follow|span] [--exaggerate 50] [--slowmo 1]\n"
-    "       [--frames A:B] [--backend osmesa|egl] [--overwrite]\n"
+    "usage: maglev render SCENE (--out DIR | --video FILE.mp4) [--set section.key=value ...]\n"
+    "       [--fps 30] [--size 1280x720] [--view side|follow|span|overview] [--span K]\n"
+    "       [--exaggerate 50] [--slowmo 1] [--frames A:B] [--backend osmesa|egl] [--overwrite]\n"
     "  --overwrite           remove the frame_*.png of an earlier render in DIR first\n";
 
 bool mg_check_out_dir(const char *cmd, const char *dir)
@@ -117,154 +118,322 @@ static bool parse_frames(const char *v, int *first, int *last)
 	return true;
 }
 
-int mg_cmd_render(int argc, char **argv)
+/* What the command line asked for. */
+struct request {
+	struct mg_scene_args args;
+	struct mg_movie_config cfg;
+	bool overwrite;
+	const char *video; /* --video FILE, or NULL */
+	int span;          /* --span K, 0 if not given */
+};
+
+/* Reads the options into rq; MG_EXIT_OK or the exit code of a usage error (said). */
+static int read_request(int argc, char **argv, struct request *rq)
 {
-	struct mg_scene_args args = {0};
-	struct mg_movie_config cfg = mg_movie_config_default();
-	cfg.out_dir = NULL;
-	bool overwrite = false;
+	rq->cfg = mg_movie_config_default();
+	rq->cfg.out_dir = NULL;
 	const char *fps = NULL, *size = NULL, *view = NULL, *backend = NULL, *exag = NULL,
-	           *slowmo = NULL, *frames = NULL;
+	           *slowmo = NULL, *frames = NULL, *span = NULL;
 	const struct mg_opt opts[] = {
-	    {.name = "--out", .what = "a folder", .value = &cfg.out_dir},
+	    {.name = "--out", .what = "a folder", .value = &rq->cfg.out_dir},
+	    {.name = "--video", .what = "a file (.mp4)", .value = &rq->video},
 	    {.name = "--fps", .what = "a number", .value = &fps},
 	    {.name = "--size", .what = "WIDTHxHEIGHT", .value = &size},
-	    {.name = "--view", .what = "side, follow or span", .value = &view},
+	    {.name = "--view", .what = "side, follow, span or overview", .value = &view},
+	    {.name = "--span", .what = "a span number", .value = &span},
 	    {.name = "--backend", .what = "osmesa or egl", .value = &backend},
 	    {.name = "--exaggerate", .what = "a number", .value = &exag},
 	    {.name = "--slowmo", .what = "a number", .value = &slowmo},
 	    {.name = "--frames", .what = "A:B", .value = &frames},
-	    {.name = "--overwrite", .flag = &overwrite},
+	    {.name = "--overwrite", .flag = &rq->overwrite},
 	    MG_OPT_END};
-	if (mg_scan("render", argc, argv, &args, opts, NULL, 0, NULL))
+	struct mg_movie_config *cfg = &rq->cfg;
+	if (mg_scan("render", argc, argv, &rq->args, opts, NULL, 0, NULL))
 		return MG_EXIT_USAGE;
-	if (fps && (!mg_parse_real(fps, &cfg.fps) || !(cfg.fps >= 0.01 && cfg.fps <= 1000))) {
+	if (fps && (!mg_parse_real(fps, &cfg->fps) || !(cfg->fps >= 0.01 && cfg->fps <= 1000))) {
 		fprintf(stderr, "maglev render: --fps: must be a number in [0.01, 1000] (got %s)\n",
 		        fps);
 		return MG_EXIT_USAGE;
 	}
-	if (size && !mg_parse_size(size, &cfg.width, &cfg.height)) {
+	if (size && !mg_parse_size(size, &cfg->width, &cfg->height)) {
 		fprintf(
 		    stderr,
 		    "maglev render: --size: must be WIDTHxHEIGHT in px, e.g. 1280x720 (got %s)\n",
 		    size);
 		return MG_EXIT_USAGE;
 	}
-	if (view && !mg_view_parse(view, &cfg.view)) {
-		fprintf(stderr, "maglev render: --view: unknown view '%s' (side, follow or span)\n",
-		        view);
+	if (view && !mg_view_parse(view, &cfg->view)) {
+		fprintf(
+		    stderr,
+		    "maglev render: --view: unknown view '%s' (side, follow, span or overview)\n",
+		    view);
 		return MG_EXIT_USAGE;
 	}
-	if (backend && !mg_backend_parse(backend, &cfg.backend)) {
+	if (span) {
+		char *end;
+		long k = strtol(span, &end, 10);
+		if (end == span || *end || k < 1 || k > MG_MAX_SPANS) {
+			fprintf(stderr,
+			        "maglev render: --span: must be a span number, 1 to the "
+			        "scene's spans (got %s)\n",
+			        span);
+			return MG_EXIT_USAGE;
+		}
+		if (view && cfg->view != MG_VIEW_SPAN) {
+			fprintf(stderr,
+			        "maglev render: --span %s frames one span: it goes with --view "
+			        "span (or alone), not --view %s\n",
+			        span, view);
+			return MG_EXIT_USAGE;
+		}
+		rq->span = (int)k;
+		cfg->view = MG_VIEW_SPAN;
+	}
+	if (backend && !mg_backend_parse(backend, &cfg->backend)) {
 		fprintf(stderr, "maglev render: --backend: unknown back end '%s' (osmesa or egl)\n",
 		        backend);
 		return MG_EXIT_USAGE;
 	}
-	if (exag && (!mg_parse_real(exag, &cfg.exaggerate) ||
-	             !(cfg.exaggerate >= 1 && cfg.exaggerate <= 1e5))) {
+	if (exag && (!mg_parse_real(exag, &cfg->exaggerate) ||
+	             !(cfg->exaggerate >= 1 && cfg->exaggerate <= 1e5))) {
 		fprintf(stderr,
 		        "maglev render: --exaggerate: must be a number in [1, 100000] (got %s)\n",
 		        exag);
 		return MG_EXIT_USAGE;
 	}
-	if (slowmo &&
-	    (!mg_parse_real(slowmo, &cfg.slowmo) || !(cfg.slowmo >= 1e-3 && cfg.slowmo <= 1e6))) {
+	if (slowmo && (!mg_parse_real(slowmo, &cfg->slowmo) ||
+	               !(cfg->slowmo >= 1e-3 && cfg->slowmo <= 1e6))) {
 		fprintf(stderr,
 		        "maglev render: --slowmo: must be a number in [0.001, 1e6] (got %s)\n",
 		        slowmo);
 		return MG_EXIT_USAGE;
 	}
-	if (frames && !parse_frames(frames, &cfg.first, &cfg.last)) {
+	if (frames && !parse_frames(frames, &cfg->first, &cfg->last)) {
 		fprintf(stderr,
 		        "maglev render: --frames: must be A:B or A: with 0 <= A <= B (got %s)\n",
 		        frames);
 		return MG_EXIT_USAGE;
 	}
-	if (!args.path || !cfg.out_dir) {
+	if (!rq->args.path || (!cfg->out_dir && !rq->video)) {
 		fprintf(stderr, "maglev render: %s\n%s",
-		        !args.path ? "which scene?" : "--out DIR is needed", usage_text);
+		        !rq->args.path ? "which scene?" : "--out DIR or --video FILE is needed",
+		        usage_text);
 		return MG_EXIT_USAGE;
 	}
-	if (cfg.width < MG_GFX_MIN_SIZE || cfg.height < MG_GFX_MIN_SIZE ||
-	    cfg.width > MG_GFX_MAX_SIZE || cfg.height > MG_GFX_MAX_SIZE) {
+	if (cfg->width < MG_GFX_MIN_SIZE || cfg->height < MG_GFX_MIN_SIZE ||
+	    cfg->width > MG_GFX_MAX_SIZE || cfg->height > MG_GFX_MAX_SIZE) {
 		fprintf(stderr, "maglev render: --size %dx%d: each side must be %d to %d px\n",
-		        cfg.width, cfg.height, MG_GFX_MIN_SIZE, MG_GFX_MAX_SIZE);
+		        cfg->width, cfg->height, MG_GFX_MIN_SIZE, MG_GFX_MAX_SIZE);
 		return MG_EXIT_USAGE;
 	}
-	if (!mg_check_out_dir("render", cfg.out_dir))
+	return MG_EXIT_OK;
+}
+
+/* The folder that holds path (its own copy in buf): "." for a bare name. */
+static const char *parent_of(const char *path, char *buf, size_t n)
+{
+	snprintf(buf, n, "%s", path);
+	size_t len = strlen(buf);
+	while (len > 1 && buf[len - 1] == '/') /* "a/b/" is b in a */
+		buf[--len] = '\0';
+	char *slash = strrchr(buf, '/');
+	if (!slash)
+		return ".";
+	if (slash == buf)
+		slash[1] = '\0'; /* "/x": in "/" */
+	else
+		*slash = '\0';
+	return buf;
+}
+
+/*
+ * --out: an existing folder we may write into, or one to make (*make) in an existing
+ * parent; a parent that is missing too is most likely a typing error, said as such.
+ */
+static bool check_out(const char *dir, bool *make)
+{
+	struct stat st;
+	*make = false;
+	if (stat(dir, &st) != 0 && errno == ENOENT) {
+		char buf[4096];
+		const char *parent = parent_of(dir, buf, sizeof buf);
+		if (stat(parent, &st) != 0 || !S_ISDIR(st.st_mode)) {
+			fprintf(
+			    stderr,
+			    "maglev render: %s: No such file or directory, nor its parent %s (a "
+			    "missing --out folder is made, in a folder that exists)\n",
+			    dir, parent);
+			return false;
+		}
+		if (!mg_check_out_dir("render", parent))
+			return false;
+		*make = true;
+		return true;
+	}
+	return mg_check_out_dir("render", dir);
+}
+
+/* --video FILE: ffmpeg on PATH (into ffmpeg), the file's folder there, the file new
+ * unless --overwrite. */
+static int check_video(const struct request *rq, char *ffmpeg, size_t n)
+{
+	if (!mg_find_program("ffmpeg", ffmpeg, n)) {
+		fprintf(
+		    stderr,
+		    "maglev render: --video needs ffmpeg, which is not on PATH: install it "
+		    "(apt-get install ffmpeg), or render PNG frames with --out DIR and make the "
+		    "video from them elsewhere\n");
 		return MG_EXIT_IO;
+	}
+	char buf[4096];
+	if (!mg_check_out_dir("render", parent_of(rq->video, buf, sizeof buf)))
+		return MG_EXIT_IO;
+	struct stat st;
+	if (stat(rq->video, &st) == 0 && !rq->overwrite) {
+		fprintf(stderr,
+		        "maglev render: %s exists: choose another name, or add --overwrite to "
+		        "replace it\n",
+		        rq->video);
+		return MG_EXIT_USAGE;
+	}
+	return MG_EXIT_OK;
+}
+
+/* The lines after a render: what was drawn, how to make (or where is) the video. */
+static void summary(const struct request *rq, const struct mg_movie_result *res, bool whole)
+{
+	const struct mg_movie_config *cfg = &rq->cfg;
+	double rate = res->elapsed > 0 ? res->written / res->elapsed : 0.0;
+	printf("%d frames (%d to %d) of %dx%d, %s view, x%g, in %.2f s (%.1f frames/s) on %s, %s\n",
+	       res->written, res->first, res->last, cfg->width, cfg->height,
+	       mg_view_name(cfg->view), cfg->exaggerate, res->elapsed, rate,
+	       mg_backend_name(cfg->backend), res->gl_renderer);
+	printf("each frame is %.4g s of the run (%g fps, slow motion x%g); the acceleration "
+	       "chart spans +-%g m/s^2 in every frame (the run's peak %.3g)\n",
+	       res->frame_dt, cfg->fps, cfg->slowmo, res->acc_range, res->acc_peak);
+	double seconds = (res->last - res->first + 1) / cfg->fps;
+	if (rq->video) {
+		printf("video: %s written by ffmpeg (%d frames, %.2f s at %g fps)\n", rq->video,
+		       res->last - res->first + 1, seconds, cfg->fps);
+	} else {
+		char cmd[16384], out[4200];
+		snprintf(out, sizeof out, "%s/maglev.mp4", cfg->out_dir);
+		mg_ffmpeg_command(cmd, sizeof cmd, cfg->out_dir, res->first, cfg->fps, cfg->width,
+		                  cfg->height, out);
+		printf("video: %s\n", cmd);
+	}
+	/* a video of a few seconds is over before it is seen: say how to slow it down */
+	if (whole && seconds < 5.0) {
+		double k = ceil(5.0 / seconds);
+		printf("the video lasts %.2f s: --slowmo %g makes it %.2f s\n", seconds,
+		       cfg->slowmo * k, seconds * k);
+	}
+}
+
+int mg_cmd_render(int argc, char **argv)
+{
+	struct request rq = {0};
+	int rc = read_request(argc, argv, &rq);
+	if (rc)
+		return rc;
+	struct mg_movie_config *cfg = &rq.cfg;
+	bool make_out = false;
+	char ffmpeg[4096] = "";
+	if (cfg->out_dir && !check_out(cfg->out_dir, &make_out))
+		return MG_EXIT_IO;
+	if (rq.video && (rc = check_video(&rq, ffmpeg, sizeof ffmpeg)))
+		return rc;
 	/* an earlier render's frames would be joined with these by the ffmpeg command */
-	int old = old_frames(cfg.out_dir, false);
-	if (old > 0 && !overwrite) {
+	int old = cfg->out_dir && !make_out ? old_frames(cfg->out_dir, false) : 0;
+	if (old > 0 && !rq.overwrite) {
 		fprintf(stderr,
 		        "maglev render: %s holds %d frame_*.png of an earlier render, which a "
 		        "video of these frames would take in too: render into an empty folder, or "
 		        "add --overwrite to remove them first\n",
-		        cfg.out_dir, old);
+		        cfg->out_dir, old);
 		return MG_EXIT_USAGE;
 	}
 	struct mg_scene sc;
-	int rc = mg_load_scene(&args, &sc);
-	if (rc)
+	if ((rc = mg_load_scene(&rq.args, &sc)))
 		return rc;
+	if (rq.span > sc.guideway.n_spans) {
+		fprintf(stderr, "maglev render: --span %d: the scene has spans 1 to %d\n", rq.span,
+		        sc.guideway.n_spans);
+		return MG_EXIT_USAGE;
+	}
+	cfg->span = rq.span;
 	struct mg_derived d;
 	mg_derive(&sc, &d);
-	double n_frames = floor(d.t_end * cfg.fps * cfg.slowmo) + 1.0;
+	double n_frames = floor(d.t_end * cfg->fps * cfg->slowmo) + 1.0;
 	if (n_frames > MAX_FRAMES) {
 		fprintf(stderr,
 		        "maglev render: %.3g frames (t_end %g s x %g fps x slow motion %g): more "
 		        "than %d; lower --fps or --slowmo\n",
-		        n_frames, d.t_end, cfg.fps, cfg.slowmo, MAX_FRAMES);
+		        n_frames, d.t_end, cfg->fps, cfg->slowmo, MAX_FRAMES);
 		return MG_EXIT_USAGE;
 	}
 
-	if (old > 0) { /* --overwrite, and the scene is good: now, and only now */
-		if (old_frames(cfg.out_dir, true) < 0) {
+	/* the scene is good: now, and only now, the folder changes */
+	if (make_out && mkdir(cfg->out_dir, 0777) != 0 && errno != EEXIST) {
+		fprintf(stderr, "maglev render: %s: cannot make the folder: %s\n", cfg->out_dir,
+		        strerror(errno));
+		return MG_EXIT_IO;
+	}
+	if (old > 0) {
+		if (old_frames(cfg->out_dir, true) < 0) {
 			fprintf(stderr, "maglev render: %s: cannot remove the earlier frames: %s\n",
-			        cfg.out_dir, strerror(errno));
+			        cfg->out_dir, strerror(errno));
 			return MG_EXIT_IO;
 		}
 		fprintf(stderr,
 		        "maglev render: removed the %d frame_*.png of an earlier render from %s "
 		        "(--overwrite)\n",
-		        old, cfg.out_dir);
+		        old, cfg->out_dir);
+	}
+	cfg->png = cfg->out_dir != NULL;
+	struct mg_encoder enc = {.pid = -1, .fd = -1};
+	char err[1024] = "";
+	if (rq.video) {
+		if (!mg_encoder_start(&enc, ffmpeg, rq.video, cfg->width, cfg->height, cfg->fps,
+		                      err, sizeof err)) {
+			fprintf(stderr, "maglev render: %s\n", err);
+			return MG_EXIT_IO;
+		}
+		cfg->video_fd = enc.fd;
 	}
 
 	struct mg_cancel on_interrupt = {stop_asked, NULL};
-	cfg.cancel = &on_interrupt; /* Ctrl-C during the rail's set-up stops it too */
-	mg_catch_interrupts();      /* one handler for every command (output.c) */
+	cfg->cancel = &on_interrupt; /* Ctrl-C during the rail's set-up stops it too */
+	mg_catch_interrupts();       /* one handler for every command (output.c) */
 	struct progress pr = {isatty(STDERR_FILENO) != 0, 0};
 	struct mg_movie_result res;
-	char err[1024] = "";
-	enum mg_movie_status st = mg_movie_render(&sc, &cfg, on_frame, &pr, &res, err, sizeof err);
+	enum mg_movie_status st = mg_movie_render(&sc, cfg, on_frame, &pr, &res, err, sizeof err);
 	if (pr.last_len)
 		fputc('\n', stderr);
+	/* the video of the frames drawn is kept if they were drawn well, or up to Ctrl-C */
+	bool keep = st == MG_MOVIE_OK || (st == MG_MOVIE_CANCELLED && res.written > 0);
+	char verr[512] = "";
+	bool video_ok = !rq.video || mg_encoder_finish(&enc, keep, verr, sizeof verr);
+	const char *kept_in = cfg->out_dir ? cfg->out_dir : rq.video;
 	switch (st) {
 	case MG_MOVIE_OK: break;
 	case MG_MOVIE_CANCELLED:
 		fprintf(stderr, "maglev render: interrupted: %d whole frames kept in %s\n",
-		        res.written, cfg.out_dir);
+		        video_ok ? res.written : 0, kept_in);
 		return 130;
 	case MG_MOVIE_ERR_INPUT: fprintf(stderr, "maglev render: %s\n", err); return MG_EXIT_USAGE;
 	default:
 		fprintf(stderr, "maglev render: %s\n", err);
-		if (res.written)
+		if (res.written && cfg->out_dir)
 			fprintf(stderr, "maglev render: %d whole frames kept in %s\n", res.written,
-			        cfg.out_dir);
+			        cfg->out_dir);
 		return MG_EXIT_IO;
 	}
-	double rate = res.elapsed > 0 ? res.written / res.elapsed : 0.0;
-	printf("%d frames (%d to %d) of %dx%d, %s view, x%g, in %.2f s (%.1f frames/s) on %s, %s\n",
-	       res.written, res.first, res.last, cfg.width, cfg.height, mg_view_name(cfg.view),
-	       cfg.exaggerate, res.elapsed, rate, mg_backend_name(cfg.backend), res.gl_renderer);
-	printf("each frame is %.4g s of the run (%g fps, slow motion x%g)\n", res.frame_dt, cfg.fps,
-	       cfg.slowmo);
-	const char *pad =
-	    (cfg.width % 2 || cfg.height % 2) ? " -vf pad=ceil(iw/2)*2:ceil(ih/2)*2" : "";
-	printf(
-	    "video: ffmpeg -framerate %g -start_number %d -i '%s/frame_%%05d.png'%s -c:v libx264 "
-	    "-pix_fmt yuv420p -crf 18 '%s/maglev.mp4'\n",
-	    cfg.fps, res.first, cfg.out_dir, pad, cfg.out_dir);
+	if (!video_ok) {
+		fprintf(stderr, "maglev render: --video %s: %s\n", rq.video, verr);
+		return MG_EXIT_IO;
+	}
+	summary(&rq, &res, cfg->first == 0 && cfg->last < 0);
 	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
 	if (res.event.status != MG_OK)
 		mg_print_outcome(stdout, &res.event);

@@ -5,29 +5,179 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
-static const struct mg_rgba ink = {0.08f, 0.09f, 0.11f, 1}, panel = {1, 1, 1, 0.78f};
-static const struct mg_rgba grid = {0.55f, 0.58f, 0.62f, 0.6f};
+static const struct mg_rgba ink = {0.08f, 0.09f, 0.11f, 1}, panel_bg = {1, 1, 1, 0.78f};
+static const struct mg_rgba dim = {0.33f, 0.35f, 0.39f, 1}, grid = {0.55f, 0.58f, 0.62f, 0.6f};
+/* The charts' panel is opaque: curves and labels read the same over any
+ * scene, and the scale labels are the same pixels in every frame. */
+static const struct mg_rgba chart_bg = {0.985f, 0.985f, 0.98f, 1};
+static const struct mg_rgba acc_col = {0.12f, 0.35f, 0.75f, 1}, gap_col = {0.80f, 0.30f, 0.10f, 1};
+static const struct mg_rgba alarm = {0.80f, 0.05f, 0.05f, 1};
 
-/* One strip chart: samples v(t) over [0, t_end], min/max per pixel column. */
-static void strip(struct mg_gfx *g, float x, float y, float w, float h, const struct mg_hud *d,
-                  const double *v, double scale, double lo, double hi, struct mg_rgba col,
-                  const char *title, const char *lo_label, const char *hi_label, float fs,
-                  double ref)
+/* DejaVu Sans's ascent and descent (hhea, per em): a text's box, whatever its letters. */
+#define ASCENT 0.93f
+#define DESCENT 0.24f
+
+float mg_hud_text_size(int width, int height)
 {
-	mg_ui_rect(g, x, y, w, h, (struct mg_rgba){1, 1, 1, 0.9f});
-	mg_ui_line(g, x, y + h, x + w, y + h, 1.0f, grid);
-	mg_ui_line(g, x, y, x, y + h, 1.0f, grid);
-	if (isfinite(ref)) {
-		float yr = y + h * (float)((hi - ref) / (hi - lo));
-		mg_ui_dashed(g, x, yr, x + w, yr, 1.0f, 4.0f, 3.0f, grid);
+	/* 17 px at 1280x720 as before; 11 px at 640x360, the smallest that reads easily;
+	 * 8 px at 320x180, where the layout still holds every text */
+	float by_h = 5.5f + 0.016f * (float)height, by_w = 5.5f + 0.009f * (float)width;
+	return fmaxf(7.0f, roundf(fminf(by_h, by_w)));
+}
+
+double mg_hud_acc_range(double peak)
+{
+	static const double steps[] = {1, 1.5, 2, 2.5, 3, 4, 5, 6, 8, 10};
+	double want = 1.05 * fabs(peak);
+	if (!(want > 1e-6) || !isfinite(want))
+		return 0.1; /* a run without motion: any scale shows a flat line */
+	double decade = pow(10.0, floor(log10(want)));
+	for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+		if (steps[i] * decade >= want * (1.0 - 1e-12))
+			return steps[i] * decade;
+	return 10.0 * decade;
+}
+
+/* One pass over the display: it places, draws and records each part. */
+struct pass {
+	struct mg_gfx *g;
+	struct mg_hud_layout *lo;
+	float W, H, fs, pad;
+};
+
+static struct mg_hud_box box_of(float x, float y, float w, float h)
+{
+	return (struct mg_hud_box){x, y, w, h};
+}
+
+static void panel(struct pass *p, enum mg_hud_panel which, struct mg_hud_box b, struct mg_rgba bg)
+{
+	mg_ui_rect(p->g, b.x, b.y, b.w, b.h, bg);
+	p->lo->panel[which] = b;
+}
+
+static float text_w(const struct pass *p, float px, const char *s)
+{
+	return mg_ui_text_width(p->g, px, s);
+}
+
+/* Text with its baseline at y, recorded with the panel it belongs to. */
+static void text(struct pass *p, enum mg_hud_panel on, float x, float y, float px,
+                 enum mg_align align, struct mg_rgba c, const char *s)
+{
+	float w = mg_ui_text(p->g, x, y, px, align, false, c, s);
+	float x0 = roundf(x) - (align == MG_ALIGN_LEFT     ? 0.0f
+	                        : align == MG_ALIGN_CENTER ? w / 2
+	                                                   : w);
+	struct mg_hud_layout *lo = p->lo;
+	if (lo->n_text < MG_HUD_MAX_TEXTS) {
+		lo->text[lo->n_text] =
+		    box_of(x0, roundf(y) - ASCENT * px, w, (ASCENT + DESCENT) * px);
+		lo->text_panel[lo->n_text++] = on;
 	}
-	mg_ui_text(g, x + 3, y + fs * 1.05f, fs, MG_ALIGN_LEFT, false, ink, title);
-	mg_ui_text(g, x + w - 2, y + fs * 1.05f, fs * 0.85f, MG_ALIGN_RIGHT, false, grid, hi_label);
-	mg_ui_text(g, x + w - 2, y + h - 3, fs * 0.85f, MG_ALIGN_RIGHT, false, grid, lo_label);
-	int cols = (int)w;
+}
+
+/* The first of n variants (longest first) whose template is at most max_w wide. */
+static int fit(const struct pass *p, float px, float max_w, int n, char tmpl[][128])
+{
+	for (int i = 0; i < n; i++)
+		if (text_w(p, px, tmpl[i]) <= max_w)
+			return i;
+	return n - 1;
+}
+
+/* Top left: when, where, how fast, how magnified.  Each line has a shorter form for
+ * narrow frames, chosen from a template of the run's widest values, so that neither
+ * the choice nor the panel's width changes from frame to frame. */
+static struct mg_hud_box info_panel(struct pass *p, const struct mg_hud *d, float max_w)
+{
+	float fs = p->fs, pad = p->pad, small = roundf(fs * 0.8f), line = roundf(fs * 1.35f);
+	char now[3][3][128], widest[3][3][128];
+	for (int k = 0; k < 2; k++) {
+		char(*s)[3][128] = k ? widest : now;
+		double t = k ? fmax(d->t_end, d->t) : d->t,
+		       x = k ? fmax(d->x_last, d->x_front) : d->x_front;
+		const char *where = k ? "departure" : d->where;
+		double v = d->speed * 3.6;
+		snprintf(s[0][0], 128, "t = %.3f s   v = %.0f km/h", t, v);
+		snprintf(s[0][1], 128, "t = %.3f s  %.0f km/h", t, v);
+		snprintf(s[0][2], 128, "%.3f s", t);
+		snprintf(s[1][0], 128, "front x = %.1f m (%s)", x, where);
+		snprintf(s[1][1], 128, "x = %.1f m, %s", x, where);
+		snprintf(s[1][2], 128, "%s", where);
+		snprintf(s[2][0], 128, "vertical \u00d7%g (settlement, deflection, pitch, gap)",
+		         d->exag);
+		snprintf(s[2][1], 128, "vertical \u00d7%g", d->exag);
+		snprintf(s[2][2], 128, "\u00d7%g", d->exag);
+	}
+	const float size[3] = {fs, fs, small};
+	int pick[3];
+	float w = 0;
+	for (int i = 0; i < 3; i++) {
+		pick[i] = fit(p, size[i], max_w - 2 * pad, 3, widest[i]);
+		w = fmaxf(w, fmaxf(text_w(p, size[i], widest[i][pick[i]]),
+		                   text_w(p, size[i], now[i][pick[i]])));
+	}
+	float b1 = pad + pad + ASCENT * fs, b2 = b1 + line, b3 = b2 + roundf(0.92f * line);
+	struct mg_hud_box b =
+	    box_of(pad, pad, roundf(w + 2 * pad), roundf(b3 + DESCENT * small + pad - pad));
+	panel(p, MG_HUD_INFO, b, panel_bg);
+	const float base[3] = {b1, b2, b3};
+	for (int i = 0; i < 3; i++)
+		text(p, MG_HUD_INFO, b.x + pad, base[i], size[i], MG_ALIGN_LEFT, ink,
+		     now[i][pick[i]]);
+	return b;
+}
+
+/* Top right: the colours of the magnets' gaps, 0 to 2 h0. */
+static struct mg_hud_box gap_bar_panel(struct pass *p, const struct mg_hud *d)
+{
+	float fs = p->fs, pad = p->pad, tfs = roundf(fs * 0.85f), lfs = roundf(fs * 0.75f);
+	float bw = roundf(fminf(fmaxf(fs * 11.0f, 40.0f), p->W * 0.25f));
+	float bh = fmaxf(4.0f, roundf(fs * 0.8f));
+	struct mg_hud_box b;
+	b.w = bw + 2 * pad;
+	b.x = p->W - pad - b.w;
+	b.y = pad;
+	float title = b.y + pad + ASCENT * tfs, by = roundf(title + DESCENT * tfs + 0.5f * pad);
+	float labels = by + bh + roundf(0.4f * pad) + ASCENT * lfs;
+	b.h = roundf(labels + DESCENT * lfs + pad - b.y);
+	panel(p, MG_HUD_GAP_BAR, b, panel_bg);
+	float bx = b.x + pad;
+	text(p, MG_HUD_GAP_BAR, bx, title, tfs, MG_ALIGN_LEFT, ink,
+	     text_w(p, tfs, "magnet gap") <= bw ? "magnet gap" : "gap");
+	int nseg = 24;
+	for (int i = 0; i < nseg; i++) {
+		struct mg_rgba c0 = mg_gap_color(2.0 * i / nseg),
+		               c1 = mg_gap_color(2.0 * (i + 1) / nseg);
+		mg_ui_gradient(p->g, bx + bw * i / nseg, by, bw / nseg + 0.5f, bh, c0, c1, true);
+	}
+	char hi[32], mid[3][128];
+	snprintf(hi, sizeof hi, "%.0f", 2e3 * d->h0);
+	snprintf(mid[0], 128, "h0 %.0f mm", d->h0 * 1e3);
+	snprintf(mid[1], 128, "%.0f mm", d->h0 * 1e3);
+	snprintf(mid[2], 128, "%.0f", d->h0 * 1e3);
+	text(p, MG_HUD_GAP_BAR, bx, labels, lfs, MG_ALIGN_LEFT, ink, "0");
+	text(p, MG_HUD_GAP_BAR, bx + bw, labels, lfs, MG_ALIGN_RIGHT, ink, hi);
+	/* the middle label, if it clears the end labels by a space */
+	float room = bw - 2.0f * fmaxf(text_w(p, lfs, "0"), text_w(p, lfs, hi)) - 2.0f * lfs;
+	int k = fit(p, lfs, room, 3, mid);
+	if (text_w(p, lfs, mid[k]) <= room)
+		text(p, MG_HUD_GAP_BAR, bx + bw / 2, labels, lfs, MG_ALIGN_CENTER, ink, mid[k]);
+	return b;
+}
+
+/* The samples v(t) scaled by scale over [0, t_end] in the plot box, min/max per pixel
+ * column, clamped to [lo, hi] and so to the box. */
+static void curve(struct mg_gfx *g, struct mg_hud_box pl, const struct mg_hud *d, const double *v,
+                  double scale, double lo, double hi, struct mg_rgba col)
+{
+	int cols = (int)pl.w;
 	if (cols < 2 || d->n_hist < 1 || d->t_end <= 0)
 		return;
+	float top_y = pl.y, bot_y = pl.y + pl.h;
 	int i = 0;
 	float prev_mid = 0;
 	bool have_prev = false;
@@ -41,82 +191,183 @@ static void strip(struct mg_gfx *g, float x, float y, float w, float h, const st
 		}
 		if (!(mn <= mx))
 			continue;
-		float ylo = y + h * (float)((hi - fmax(fmin(mn, hi), lo)) / (hi - lo));
-		float yhi = y + h * (float)((hi - fmax(fmin(mx, hi), lo)) / (hi - lo));
+		float ylo = pl.y + pl.h * (float)((hi - fmax(fmin(mn, hi), lo)) / (hi - lo));
+		float yhi = pl.y + pl.h * (float)((hi - fmax(fmin(mx, hi), lo)) / (hi - lo));
 		float top = yhi, bot = ylo, mid = 0.5f * (ylo + yhi);
 		if (have_prev) { /* reach the previous column, so the trace is unbroken */
 			top = fminf(top, prev_mid);
 			bot = fmaxf(bot, prev_mid);
 		}
-		mg_ui_rect(g, x + c, top - 0.75f, 1.0f, bot - top + 1.5f, col);
+		top = fmaxf(top - 0.75f, top_y);
+		bot = fminf(bot + 0.75f, bot_y);
+		mg_ui_rect(g, pl.x + c, top, 1.0f, fmaxf(bot - top, 0.5f), col);
 		prev_mid = mid;
 		have_prev = true;
 	}
 }
 
-void mg_hud_draw(struct mg_gfx *g, const struct mg_hud *d)
+/* One strip chart: the title above the plot, the scale's labels left of it. */
+struct chart {
+	const char *title;
+	const char *lo_label, *hi_label;
+	const double *v;
+	double scale, lo, hi, ref; /* ref: a dashed line there, NAN none */
+	struct mg_rgba col;
+};
+
+static void chart_draw(struct pass *p, const struct mg_hud *d, const struct chart *c,
+                       struct mg_hud_box pl, float title_x, float tfs, float lfs)
 {
-	float W = (float)mg_gfx_width(g), H = (float)mg_gfx_height(g);
-	float fs = fmaxf(7.0f, roundf(H / 42.0f)), pad = roundf(fs * 0.6f),
-	      line = roundf(fs * 1.35f);
-	char buf[160];
-
-	/* top left: when, where, how fast, how magnified */
-	float pw = fminf(W * 0.42f, fs * 21.0f), ph = pad * 2 + line * 3;
-	mg_ui_rect(g, pad, pad, pw, ph, panel);
-	float tx = pad * 2, ty = pad * 2 + fs * 0.9f;
-	snprintf(buf, sizeof buf, "t = %.3f s   v = %.0f km/h", d->t, d->speed * 3.6);
-	mg_ui_text(g, tx, ty, fs, MG_ALIGN_LEFT, false, ink, buf);
-	snprintf(buf, sizeof buf, "front x = %.1f m (%s)", d->x_front, d->where);
-	mg_ui_text(g, tx, ty + line, fs, MG_ALIGN_LEFT, false, ink, buf);
-	snprintf(buf, sizeof buf, "vertical \u00d7%g (settlement, deflection, pitch, gap)",
-	         d->exag);
-	mg_ui_text(g, tx, ty + 2 * line, fs * 0.8f, MG_ALIGN_LEFT, false, ink, buf);
-	if (d->status) {
-		struct mg_rgba red = {0.80f, 0.05f, 0.05f, 1};
-		mg_ui_text(g, pad, pad + ph + line, fs * 1.1f, MG_ALIGN_LEFT, false, red,
-		           d->status);
+	mg_ui_rect(p->g, pl.x, pl.y, pl.w, pl.h, (struct mg_rgba){1, 1, 1, 1});
+	mg_ui_line(p->g, pl.x, pl.y + pl.h, pl.x + pl.w, pl.y + pl.h, 1.0f, grid);
+	mg_ui_line(p->g, pl.x, pl.y, pl.x, pl.y + pl.h, 1.0f, grid);
+	if (isfinite(c->ref)) {
+		float yr = pl.y + pl.h * (float)((c->hi - c->ref) / (c->hi - c->lo));
+		mg_ui_dashed(p->g, pl.x, yr, pl.x + pl.w, yr, 1.0f, 4.0f, 3.0f, grid);
 	}
+	text(p, MG_HUD_CHARTS, title_x, pl.y - roundf(0.45f * tfs) + 0.0f - DESCENT * tfs, tfs,
+	     MG_ALIGN_LEFT, ink, c->title);
+	float lx = pl.x - roundf(0.35f * lfs);
+	text(p, MG_HUD_CHARTS, lx, pl.y + roundf(0.73f * lfs), lfs, MG_ALIGN_RIGHT, dim,
+	     c->hi_label);
+	text(p, MG_HUD_CHARTS, lx, pl.y + pl.h, lfs, MG_ALIGN_RIGHT, dim, c->lo_label);
+	curve(p->g, pl, d, c->v, c->scale, c->lo, c->hi, c->col);
+}
 
-	/* top right: the gap colour bar */
-	float bw = fminf(W * 0.22f, fs * 12.0f), bh = fmaxf(4.0f, fs * 0.8f);
-	float bx = W - pad * 2 - bw, by = pad * 2 + fs * 1.1f;
-	mg_ui_rect(g, bx - pad, pad, bw + 2 * pad, by + bh + fs * 1.3f + pad - pad, panel);
-	mg_ui_text(g, bx, pad + fs * 1.0f, fs * 0.85f, MG_ALIGN_LEFT, false, ink, "magnet gap");
-	int nseg = 24;
-	for (int i = 0; i < nseg; i++) {
-		struct mg_rgba c0 = mg_gap_color(2.0 * i / nseg),
-		               c1 = mg_gap_color(2.0 * (i + 1) / nseg);
-		mg_ui_gradient(g, bx + bw * i / nseg, by, bw / nseg + 0.5f, bh, c0, c1, true);
-	}
-	float ly = by + bh + fs * 1.0f;
-	mg_ui_text(g, bx, ly, fs * 0.75f, MG_ALIGN_LEFT, false, ink, "0");
-	snprintf(buf, sizeof buf, "h0 %.0f mm", d->h0 * 1e3);
-	mg_ui_text(g, bx + bw / 2, ly, fs * 0.75f, MG_ALIGN_CENTER, false, ink, buf);
-	snprintf(buf, sizeof buf, "%.0f", 2e3 * d->h0);
-	mg_ui_text(g, bx + bw, ly, fs * 0.75f, MG_ALIGN_RIGHT, false, ink, buf);
-
-	/* bottom right: strip charts up to now */
-	float cw = fminf(W * 0.30f, fs * 18.0f), ch = fmaxf(12.0f, H * 0.11f);
-	float cx = W - pad - cw, cy = H - pad - 2 * ch - pad;
-	mg_ui_rect(g, cx - pad / 2, cy - pad / 2, cw + pad, 2 * ch + 2 * pad, panel);
+/* Bottom right: the car body's acceleration and the train's smallest gap up to now. */
+static struct mg_hud_box charts_panel(struct pass *p, const struct mg_hud *d)
+{
+	float fs = p->fs, pad = p->pad, tfs = roundf(fs * 0.8f), lfs = roundf(fs * 0.7f);
 	double a = d->acc_range > 0 ? d->acc_range : 1.0;
-	char lo[32], hi[32];
-	snprintf(hi, sizeof hi, "+%.2g", a);
-	snprintf(lo, sizeof lo, "-%.2g", a);
+	char acc_hi[32], acc_lo[32], gap_hi[32];
+	snprintf(acc_hi, sizeof acc_hi, "+%.3g", a);
+	snprintf(acc_lo, sizeof acc_lo, "-%.3g", a);
+	snprintf(gap_hi, sizeof gap_hi, "%.0f", 2e3 * d->h0);
+	/* the labels' column: as wide as the widest label, at least "-0.88" */
+	float lw =
+	    fmaxf(text_w(p, lfs, "-0.88"), fmaxf(text_w(p, lfs, acc_lo), text_w(p, lfs, gap_hi)));
+	lw = roundf(lw + 0.7f * lfs);
+	struct mg_hud_box b;
+	b.w = roundf(fminf(fmaxf(fs * 20.0f, 60.0f), p->W * 0.42f));
+	float title_h = roundf(tfs * (ASCENT + DESCENT) + 0.45f * tfs);
+	float plot_h = roundf(fmaxf(2.6f * lfs, p->H * 0.085f));
+	float inner = roundf(0.5f * pad);
+	b.h = inner + 2 * (title_h + plot_h) + roundf(0.6f * lfs) + inner + roundf(DESCENT * lfs);
+	b.x = p->W - pad - b.w;
+	b.y = p->H - pad - b.h;
+	panel(p, MG_HUD_CHARTS, b, chart_bg);
+	float px0 = b.x + inner + lw, pw = b.x + b.w - inner - px0;
+	struct mg_hud_box acc = box_of(px0, b.y + inner + title_h, pw, plot_h);
+	struct mg_hud_box gap =
+	    box_of(px0, acc.y + plot_h + roundf(0.6f * lfs) + title_h, pw, plot_h);
+	p->lo->acc_plot = acc;
+	p->lo->gap_plot = gap;
+	/* the label box, from the panel's inner edge to the plot, top label to bottom one */
+	float ly0 = floorf(acc.y + roundf(0.73f * lfs) - ASCENT * lfs) - 1;
+	float ly1 = ceilf(acc.y + acc.h + DESCENT * lfs) + 1;
+	p->lo->acc_labels = box_of(b.x + inner, ly0, acc.x - 1 - (b.x + inner), ly1 - ly0);
+
 	double a_now = d->n_hist ? d->hist_body_acc[d->n_hist - 1] : 0.0;
-	snprintf(buf, sizeof buf, "car body acc %+.3f m/s\u00b2", a_now);
-	strip(g, cx, cy, cw, ch, d, d->hist_body_acc, 1.0, -a, a,
-	      (struct mg_rgba){0.12f, 0.35f, 0.75f, 1}, buf, lo, hi, fs * 0.8f, 0.0);
-	double gmin = INFINITY;
+	double g_now = d->n_hist ? d->hist_gap_min[d->n_hist - 1] : d->h0, g_min = INFINITY;
 	for (int i = 0; i < d->n_hist; i++)
-		gmin = fmin(gmin, d->hist_gap_min[i]);
-	if (!isfinite(gmin))
-		gmin = d->h0;
-	snprintf(buf, sizeof buf, "min gap %.2f mm (lowest %.2f)",
-	         d->n_hist ? 1e3 * d->hist_gap_min[d->n_hist - 1] : 1e3 * d->h0, 1e3 * gmin);
-	snprintf(hi, sizeof hi, "%.0f mm", 2e3 * d->h0);
-	snprintf(lo, sizeof lo, "0");
-	strip(g, cx, cy + ch + pad, cw, ch, d, d->hist_gap_min, 1e3, 0.0, 2e3 * d->h0,
-	      (struct mg_rgba){0.80f, 0.30f, 0.10f, 1}, buf, lo, hi, fs * 0.8f, 1e3 * d->h0);
+		g_min = fmin(g_min, d->hist_gap_min[i]);
+	if (!isfinite(g_min))
+		g_min = d->h0;
+	char at[3][128], aw[3][128], gt[3][128], gw[3][128];
+	snprintf(at[0], 128, "car body acc %+.3f m/s\u00b2", a_now);
+	snprintf(at[1], 128, "body acc %+.3f", a_now);
+	snprintf(at[2], 128, "acc %+.2f", a_now);
+	snprintf(aw[0], 128, "car body acc %+.3f m/s\u00b2", -8.888);
+	snprintf(aw[1], 128, "body acc %+.3f", -8.888);
+	snprintf(aw[2], 128, "acc %+.2f", -8.88);
+	snprintf(gt[0], 128, "min gap %.2f mm (lowest %.2f)", 1e3 * g_now, 1e3 * g_min);
+	snprintf(gt[1], 128, "min gap %.2f mm", 1e3 * g_now);
+	snprintf(gt[2], 128, "gap %.1f mm", 1e3 * g_now);
+	snprintf(gw[0], 128, "min gap %.2f mm (lowest %.2f)", 88.88, 88.88);
+	snprintf(gw[1], 128, "min gap %.2f mm", 88.88);
+	snprintf(gw[2], 128, "gap %.1f mm", 88.8);
+	float room = b.w - 2 * inner;
+	int ka = fit(p, tfs, room, 3, aw), kg = fit(p, tfs, room, 3, gw);
+	struct chart ca = {at[ka], acc_lo, acc_hi, d->hist_body_acc, 1.0, -a, a, 0.0, acc_col};
+	struct chart cg = {gt[kg], "0",         gap_hi,      d->hist_gap_min, 1e3,
+	                   0.0,    2e3 * d->h0, 1e3 * d->h0, gap_col};
+	chart_draw(p, d, &ca, acc, b.x + inner, tfs, lfs);
+	chart_draw(p, d, &cg, gap, b.x + inner, tfs, lfs);
+	return b;
+}
+
+/* A length of 1, 2 or 5 times a power of ten, at most max_m. */
+static double nice_floor(double max_m)
+{
+	double decade = pow(10.0, floor(log10(max_m)));
+	return max_m >= 5 * decade ? 5 * decade : max_m >= 2 * decade ? 2 * decade : decade;
+}
+
+/* Bottom left: a bar of a round length at the scene's scale, left of the charts. */
+static void scale_panel(struct pass *p, const struct mg_hud *d, float right)
+{
+	float fs = p->fs, pad = p->pad, lfs = roundf(fs * 0.8f);
+	float avail = right - pad - 3 * pad; /* the bar's room: panel margins and a gap */
+	if (!(d->px_per_m > 0) || avail < 2 * lfs)
+		return;
+	double m = nice_floor(fmin(0.2 * p->W, avail) / d->px_per_m);
+	float len = roundf((float)(m * d->px_per_m));
+	char lab[2][128];
+	snprintf(lab[0], 128, "%g m%s%s", m, d->scale_at ? " " : "",
+	         d->scale_at ? d->scale_at : "");
+	snprintf(lab[1], 128, "%g m", m);
+	int k = fit(p, lfs, avail, 2, lab);
+	float tw = text_w(p, lfs, lab[k]);
+	if (len < 4 || fmaxf(tw, len) > avail)
+		return;
+	float bh = fmaxf(2.0f, roundf(fs * 0.2f)), tick = roundf(fs * 0.5f);
+	struct mg_hud_box b;
+	b.w = roundf(fmaxf(tw, len) + 2 * pad);
+	b.h = roundf(pad + (ASCENT + DESCENT) * lfs + 0.3f * pad + tick + pad);
+	b.x = pad;
+	b.y = p->H - pad - b.h;
+	panel(p, MG_HUD_SCALE, b, panel_bg);
+	float base = b.y + pad + ASCENT * lfs;
+	text(p, MG_HUD_SCALE, b.x + pad, base, lfs, MG_ALIGN_LEFT, ink, lab[k]);
+	float x0 = b.x + pad, y1 = roundf(b.y + b.h - pad); /* the bar's bottom edge */
+	float tw_px = fmaxf(1.0f, roundf(bh * 0.6f));
+	mg_ui_rect(p->g, x0, y1 - bh, len, bh, ink);
+	mg_ui_rect(p->g, x0, y1 - tick, tw_px, tick, ink);
+	mg_ui_rect(p->g, x0 + len - tw_px, y1 - tick, tw_px, tick, ink);
+	p->lo->bar = box_of(x0, y1 - tick, len, tick);
+	p->lo->bar_m = m;
+}
+
+/* Under the top panels: how the run ended, in red, in the longest form that fits. */
+static void status_panel(struct pass *p, const struct mg_hud *d, float y)
+{
+	if (!d->status)
+		return;
+	float sfs = roundf(p->fs * 1.05f), pad = p->pad, max_w = p->W - 4 * pad;
+	char v[2][128];
+	snprintf(v[0], 128, "%s", d->status);
+	snprintf(v[1], 128, "%s", d->status_short ? d->status_short : d->status);
+	int k = fit(p, sfs, max_w, 2, v);
+	float w = text_w(p, sfs, v[k]);
+	struct mg_hud_box b =
+	    box_of(pad, y, roundf(w + 2 * pad), roundf((ASCENT + DESCENT) * sfs + pad));
+	panel(p, MG_HUD_STATUS, b, panel_bg);
+	text(p, MG_HUD_STATUS, b.x + pad, b.y + roundf(0.5f * pad) + ASCENT * sfs, sfs,
+	     MG_ALIGN_LEFT, alarm, v[k]);
+}
+
+void mg_hud_draw(struct mg_gfx *g, const struct mg_hud *d, struct mg_hud_layout *layout)
+{
+	struct mg_hud_layout scratch;
+	struct mg_hud_layout *lo = layout ? layout : &scratch;
+	memset(lo, 0, sizeof *lo);
+	struct pass p = {g, lo, (float)mg_gfx_width(g), (float)mg_gfx_height(g), 0, 0};
+	p.fs = mg_hud_text_size(mg_gfx_width(g), mg_gfx_height(g));
+	p.pad = roundf(p.fs * 0.6f);
+	lo->fs = p.fs;
+	struct mg_hud_box gb = gap_bar_panel(&p, d);
+	struct mg_hud_box ib = info_panel(&p, d, gb.x - 2 * p.pad);
+	status_panel(&p, d, fmaxf(ib.y + ib.h, gb.y + gb.h) + p.pad);
+	struct mg_hud_box cb = charts_panel(&p, d);
+	scale_panel(&p, d, cb.x);
 }

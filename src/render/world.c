@@ -1,80 +1,10 @@
 /* The 3D picture of a run (world.h). */
-#include "world.h"
+#include "world_impl.h"
 
-#include <cglm/cglm.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Cross-section and vehicle dimensions (m), a Transrapid-like stand-in:
- * the model has no cross-section, only the vertical line of the rail. */
-#define DECK_HALF 1.40f /* half width of the deck and its lips */
-#define LIP_DEPTH 0.45f /* lip (stator) depth below the deck top */
-#define WEB_TOP_HALF 0.90f
-#define WEB_BOT_HALF 0.70f
-#define GIRDER_DEPTH 2.20f
-#define JOINT 0.06f /* half the gap between girders at a pier */
-#define BEARING 0.15f
-#define CAP_DEPTH 0.80f
-#define MAGNET_H 0.42f
-#define MAGNET_Z 1.19f /* across, centre of the magnets under the lips */
-#define MAGNET_W 0.38f
-#define BAR_H 0.25f
-#define ARM_Z 1.60f
-#define ARM_TOP 0.28f
-#define BODY_BOTTOM 0.48f
-#define BODY_HEIGHT 3.30f
-#define BODY_HALF 1.72f
-#define NX MG_WORLD_NX         /* girder segments along a span */
-#define PROFILE (2 * (NX + 1)) /* floats of a span's profile */
-
-struct mesh {
-	unsigned vao, vbo;
-	int n;
-};
-
-struct builder {
-	float *v;
-	int n, cap; /* vertices */
-};
-
-struct mg_world {
-	struct mg_gfx *g;
-	const struct mg_gl *gl;
-	const struct mg_mesh_program *prog;
-	int n_spans, n_magnets, cars; /* magnets of a car */
-	double span_len;              /* of the approach and departure girders, m */
-	double car_len, car_pitch, h0, exag;
-	double sx[MG_MAX_SPANS + 1];     /* support positions x_j, m */
-	double settle[MG_MAX_SPANS + 1]; /* s_j, m down (a bearing's foot) */
-	bool elastic[MG_MAX_SPANS + 1];  /* support j is a spring */
-	bool joint[MG_MAX_SPANS + 1];    /* girders end and begin at support j */
-	float *static_profile;           /* n_spans x PROFILE: the static line alone */
-	double chi[MG_MAX_MAGNETS];
-	double gap_drawn; /* exag h0, m */
-	double pier_height, ground_y;
-	double x_min, x_max; /* the drawn route, approach and departure included */
-	struct mesh girder, box, body;
-	float level[PROFILE]; /* a rigid girder's profile, beyond the route */
-};
-
-const char *mg_view_name(enum mg_view view)
-{
-	return view == MG_VIEW_FOLLOW ? "follow" : view == MG_VIEW_SPAN ? "span" : "side";
-}
-
-bool mg_view_parse(const char *name, enum mg_view *out)
-{
-	static const enum mg_view all[] = {MG_VIEW_SIDE, MG_VIEW_FOLLOW, MG_VIEW_SPAN};
-	for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-		if (strcmp(name, mg_view_name(all[i])) == 0) {
-			*out = all[i];
-			return true;
-		}
-	return false;
-}
-
 struct mg_rgba mg_gap_color(double r)
 {
 	/* contact, half, h0, 1.5 h0, 2 h0 */
@@ -419,9 +349,8 @@ double mg_world_exaggeration(const struct mg_world *w)
 	return w->exag;
 }
 
-/* Static line of the settled supports at x (m down), from the static profiles; level s_0 /
- * s_N off the route. */
-static double settlement_at(const struct mg_world *w, double x)
+/* From the static profiles (world_impl.h). */
+double mg_world_settlement_at(const struct mg_world *w, double x)
 {
 	if (x <= 0.0)
 		return w->settle[0];
@@ -438,84 +367,19 @@ static double settlement_at(const struct mg_world *w, double x)
 	return p[2 * i] + (f - i) * (p[2 * i + 2] - p[2 * i]);
 }
 
+double mg_world_deck_y(const struct mg_world *w, double x)
+{
+	return -w->exag * mg_world_settlement_at(w, x);
+}
+
 double mg_world_girder_bottom(const struct mg_world *w, double x)
 {
-	return -w->exag * settlement_at(w, x) - GIRDER_DEPTH;
+	return -w->exag * mg_world_settlement_at(w, x) - GIRDER_DEPTH;
 }
 
-/* ---- cameras ---- */
-
-struct camera {
-	mat4 viewproj;
-	vec3 eye;
-	bool ortho;
-};
-
-static void camera_of(const struct mg_world *w, enum mg_view view, const struct mg_view_state *s,
-                      struct camera *cam)
+double mg_world_ground_y(const struct mg_world *w)
 {
-	float aspect = (float)mg_gfx_width(w->g) / (float)mg_gfx_height(w->g);
-	double xc = s->x_front - w->car_len / 2.0; /* the first car's middle */
-	double train = (w->cars - 1) * w->car_pitch + w->car_len;
-	mat4 proj, look;
-	vec3 up = {0, 1, 0};
-	if (view == MG_VIEW_SIDE) {
-		/* the lower 72 % holds ground to roof; the top is for the display */
-		double top = BODY_BOTTOM + BODY_HEIGHT + 2.0, bottom = w->ground_y - 2.5;
-		double width = fmax(fmax(2.4 * w->span_len, 2.0 * w->car_len), 1.15 * train);
-		double height = width / aspect;
-		if (top - bottom > 0.72 * height) {
-			height = (top - bottom) / 0.72;
-			width = height * aspect;
-		}
-		double lo = w->x_min + width / 2.0, hi = w->x_max - width / 2.0;
-		double focus =
-		    s->fix_look ? s->look_x : s->x_front - train / 2.0; /* the train's middle */
-		double cx = lo > hi ? 0.5 * (w->x_min + w->x_max) : fmin(fmax(focus, lo), hi);
-		double cy = top + 0.28 * height - height / 2.0;
-		vec3 eye = {(float)cx, (float)cy, 300.0f}, at = {(float)cx, (float)cy, 0.0f};
-		glm_lookat(eye, at, up, look);
-		glm_ortho(-(float)width / 2, (float)width / 2, -(float)height / 2,
-		          (float)height / 2, 1.0f, 1000.0f, proj);
-		glm_vec3_copy(eye, cam->eye);
-		cam->ortho = true;
-	} else {
-		vec3 at, eye;
-		float fovy;
-		if (view == MG_VIEW_FOLLOW) {
-			float y = (float)(-w->exag * settlement_at(w, xc));
-			at[0] = (float)xc + 2.0f, at[1] = y + 0.3f, at[2] = 0.0f;
-			eye[0] = (float)xc + 15.0f, eye[1] = y + 7.5f, eye[2] = 27.0f;
-			fovy = glm_rad(38.0f);
-		} else {
-			int j = (w->n_spans + 1) / 2; /* 1-based middle span */
-			double xm = 0.5 * (w->sx[j - 1] + w->sx[j]);
-			float y = (float)(-w->exag * settlement_at(w, xm));
-			at[0] = (float)xm, at[1] = y - 2.5f, at[2] = 0.0f;
-			eye[0] = (float)(xm - 0.35 * w->span_len), eye[1] = y + 8.0f,
-			eye[2] = (float)(1.45 * w->span_len + 4.0);
-			fovy = glm_rad(40.0f);
-		}
-		glm_lookat(eye, at, up, look);
-		glm_perspective(fovy, aspect, 0.5f, 3000.0f, proj);
-		glm_vec3_copy(eye, cam->eye);
-		cam->ortho = false;
-	}
-	glm_mat4_mul(proj, look, cam->viewproj);
-}
-
-bool mg_world_project(const struct mg_world *w, enum mg_view view, const struct mg_view_state *s,
-                      const double p[3], double px[2])
-{
-	struct camera cam;
-	camera_of(w, view, s, &cam);
-	vec4 v = {(float)p[0], (float)p[1], (float)p[2], 1.0f}, c;
-	glm_mat4_mulv(cam.viewproj, v, c);
-	if (c[3] <= 0.0f)
-		return false;
-	px[0] = (c[0] / c[3] * 0.5 + 0.5) * mg_gfx_width(w->g);
-	px[1] = (0.5 - c[1] / c[3] * 0.5) * mg_gfx_height(w->g);
-	return true;
+	return w->ground_y;
 }
 
 /* ---- drawing ---- */
@@ -553,6 +417,28 @@ static void vehicle_frames(const struct mg_world *w, const struct mg_view_state 
 	glm_mat4_identity(body);
 	glm_translate(body, (vec3){xc, (float)(w->exag * car->body_heave), 0.0f});
 	glm_rotate(body, (float)(w->exag * car->body_pitch), axis);
+}
+
+void mg_world_car_box(const struct mg_world *w, const struct mg_view_state *s, int c, double lo[3],
+                      double hi[3])
+{
+	mat4 frame, body;
+	vehicle_frames(w, s, c, frame, body);
+	float h = (float)w->car_len / 2.0f;
+	for (int i = 0; i < 3; i++) {
+		lo[i] = INFINITY;
+		hi[i] = -INFINITY;
+	}
+	for (int k = 0; k < 8; k++) { /* the body's bounding box in its own frame, moved */
+		vec4 p = {k & 1 ? h : -h, k & 2 ? BODY_BOTTOM + BODY_HEIGHT : BODY_BOTTOM,
+		          k & 4 ? BODY_HALF : -BODY_HALF, 1.0f},
+		     q;
+		glm_mat4_mulv(body, p, q);
+		for (int i = 0; i < 3; i++) {
+			lo[i] = fmin(lo[i], q[i]);
+			hi[i] = fmax(hi[i], q[i]);
+		}
+	}
 }
 
 static float magnet_length(const struct mg_world *w)
@@ -641,50 +527,91 @@ static double span_end_u(const struct mg_world *w, const struct mg_view_state *s
 	return p[end ? 2 * NX : 0];
 }
 
-static void draw_guideway(struct mg_world *w, const struct mg_view_state *s)
+/*
+ * The joint at a pier x where two girders end, their decks drawn at y_left and y_right:
+ * a dark expansion joint in the gap between them, as deep as the girders, so that the
+ * gap reads as a joint and not as a slit of sky.  It reaches a little into both girder
+ * ends (hidden there), so no hairline is left at its edges.
+ */
+static void draw_joint(struct mg_world *w, float x, double y_left, double y_right)
 {
-	int n_app = (int)ceil(((w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len) /
-	                      w->span_len);
-	draw_girders(w, s, n_app);
-	/* piers, lowered by their settlement, with the bearings under each girder end */
+	mat4 id;
+	glm_mat4_identity(id);
+	const float tint[3] = {0.20f, 0.21f, 0.23f};
+	float top = (float)fmin(y_left, y_right) - 0.02f;
+	float bottom = (float)fmax(y_left, y_right) - GIRDER_DEPTH + 0.02f;
+	float wx = 2.0f * JOINT + 0.04f;
+	float deck_c[3] = {x, top - LIP_DEPTH / 2, 0},
+	      deck_s[3] = {wx, LIP_DEPTH, 2 * DECK_HALF - 0.04f};
+	draw_box(w, id, deck_c, deck_s, tint);
+	float web_h = top - LIP_DEPTH - bottom;
+	if (web_h > 0.0f) {
+		float web_c[3] = {x, bottom + web_h / 2, 0},
+		      web_s[3] = {wx, web_h, 2 * WEB_BOT_HALF};
+		draw_box(w, id, web_c, web_s, tint);
+	}
+}
+
+/* Pier j (0..n_spans on the route, beyond it the approach's and departure's): its cap,
+ * the bearings under the girder ends on it, the joint between them, and its column down
+ * to the ground. */
+static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
+{
 	mat4 id;
 	glm_mat4_identity(id);
 	const float pier_tint[3] = {0.70f, 0.68f, 0.64f}, cap_tint[3] = {0.74f, 0.72f, 0.68f};
 	double L = w->span_len, route = w->sx[w->n_spans];
-	for (int j = -n_app; j <= w->n_spans + n_app; j++) {
-		bool on = j >= 0 && j <= w->n_spans;
-		double sj = j < 0            ? w->settle[0]
-		            : j > w->n_spans ? w->settle[w->n_spans]
-		                             : w->settle[j];
-		float x = (float)(j < 0            ? j * L
-		                  : j > w->n_spans ? route + (j - w->n_spans) * L
-		                                   : w->sx[j]);
-		float top = (float)(-w->exag * sj) - GIRDER_DEPTH - BEARING;
-		float cap_c[3] = {x, top - CAP_DEPTH / 2, 0}, cap_s[3] = {2.0f, CAP_DEPTH, 3.4f};
-		draw_box(w, id, cap_c, cap_s, cap_tint);
-		if (!on) {
-			draw_bearing(w, x, sj, sj, false);
-		} else if (w->joint[j] && j > 0 && j < w->n_spans) { /* two girder ends */
-			draw_bearing(w, x - 0.35f, sj, span_end_u(w, s, j - 1, 1), w->elastic[j]);
-			draw_bearing(w, x + 0.35f, sj, span_end_u(w, s, j, 0), w->elastic[j]);
-		} else {
-			double u =
-			    j < w->n_spans ? span_end_u(w, s, j, 0) : span_end_u(w, s, j - 1, 1);
-			draw_bearing(w, x, sj, u, w->elastic[j]);
-		}
-		float col_top = top - CAP_DEPTH, col_h = col_top - (float)w->ground_y;
-		if (col_h > 0.0f) {
-			float c[3] = {x, (float)w->ground_y + col_h / 2, 0},
-			      sz[3] = {1.5f, col_h, 1.8f};
-			draw_box(w, id, c, sz, pier_tint);
-		}
+	int N = w->n_spans;
+	bool on = j >= 0 && j <= N;
+	double sj = j < 0 ? w->settle[0] : j > N ? w->settle[N] : w->settle[j];
+	float x = (float)(j < 0 ? j * L : j > N ? route + (j - N) * L : w->sx[j]);
+	float top = (float)(-w->exag * sj) - GIRDER_DEPTH - BEARING;
+	float cap_c[3] = {x, top - CAP_DEPTH / 2, 0}, cap_s[3] = {2.0f, CAP_DEPTH, 3.4f};
+	draw_box(w, id, cap_c, cap_s, cap_tint);
+	/* the deflections (m, down) of the girder ends left and right of the pier */
+	double u_left = on && j > 0 ? span_end_u(w, s, j - 1, 1) : sj;
+	double u_right = on && j < N ? span_end_u(w, s, j, 0) : sj;
+	if (!on) {
+		draw_bearing(w, x, sj, sj, false);
+	} else if (w->joint[j] && j > 0 && j < N) { /* two girder ends */
+		draw_bearing(w, x - 0.35f, sj, u_left, w->elastic[j]);
+		draw_bearing(w, x + 0.35f, sj, u_right, w->elastic[j]);
+	} else {
+		draw_bearing(w, x, sj, j < N ? u_right : u_left, w->elastic[j]);
 	}
-	/* ground: a slab whose front face is the earth band of the elevation */
+	if (!on || w->joint[j])
+		draw_joint(w, x, -w->exag * u_left, -w->exag * u_right);
+	float col_top = top - CAP_DEPTH, col_h = col_top - (float)w->ground_y;
+	if (col_h > 0.0f) {
+		float c[3] = {x, (float)w->ground_y + col_h / 2, 0}, sz[3] = {1.5f, col_h, 1.8f};
+		draw_box(w, id, c, sz, pier_tint);
+	}
+}
+
+static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, bool elevation)
+{
+	int n_app = (int)ceil(((w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len) /
+	                      w->span_len);
+	draw_girders(w, s, n_app);
+	for (int j = -n_app; j <= w->n_spans + n_app; j++)
+		draw_pier(w, s, j);
+	/* ground: in the elevation a slab whose front face is the earth band; seen in
+	 * perspective, a plain that reaches past the camera, so no edge of it shows */
+	mat4 id;
+	glm_mat4_identity(id);
 	const float ground_tint[3] = {0.56f, 0.66f, 0.42f};
 	float gx = (float)(0.5 * (w->x_min + w->x_max)),
 	      gw = (float)(w->x_max - w->x_min) + 4000.0f;
-	float gc[3] = {gx, (float)w->ground_y - 30.0f, -1400.0f}, gs[3] = {gw, 60.0f, 3000.0f};
+	float gz = elevation ? -1400.0f : 0.0f, gd = elevation ? 3000.0f : 6000.0f;
+	float gc[3] = {gx, (float)w->ground_y - 30.0f, gz}, gs[3] = {gw, 60.0f, gd};
 	draw_box(w, id, gc, gs, ground_tint);
+	if (!elevation) {
+		/* a gravel strip along the route that the piers stand on: in perspective a
+		 * plain of one colour gives no clue where a pier meets it */
+		const float strip_tint[3] = {0.45f, 0.40f, 0.33f};
+		float sc[3] = {gx, (float)w->ground_y + 0.01f, 0}, ss[3] = {gw, 0.04f, 6.0f};
+		draw_box(w, id, sc, ss, strip_tint);
+	}
 }
 
 /* Car c: its frame with the magnets (coloured by their gaps), suspension and body. */
@@ -749,7 +676,7 @@ void mg_world_draw(struct mg_world *w, enum mg_view view, const struct mg_view_s
 	mg_ui_flush(g);
 
 	struct camera cam;
-	camera_of(w, view, s, &cam);
+	mg_world_camera(w, view, s, &cam);
 	const struct mg_mesh_program *pr = w->prog;
 	gl->Enable(GL_DEPTH_TEST);
 	gl->DepthFunc(GL_LESS);
@@ -763,9 +690,9 @@ void mg_world_draw(struct mg_world *w, enum mg_view view, const struct mg_view_s
 	glm_vec3_normalize(sun);
 	gl->Uniform3f(pr->sun, sun[0], sun[1], sun[2]);
 	gl->Uniform3f(pr->haze_color, horizon.r, horizon.g, horizon.b);
-	gl->Uniform1f(pr->haze_dist, cam.ortho ? 0.0f : 700.0f);
+	gl->Uniform1f(pr->haze_dist, cam.haze);
 	gl->Uniform1i(pr->deflect, 0);
-	draw_guideway(w, s);
+	draw_guideway(w, s, cam.ortho);
 	for (int c = 0; c < (s->cars > 0 ? s->cars : 1) && c < w->cars; c++)
 		draw_car(w, s, c);
 	gl->BindVertexArray(0);

@@ -25,10 +25,12 @@
 enum mg_view {
 	MG_VIEW_SIDE,   /* orthographic elevation (the paper's Fig. 2), tracking along the route */
 	MG_VIEW_FOLLOW, /* three-quarter perspective that tracks the vehicle */
-	MG_VIEW_SPAN,   /* perspective fixed on the middle span */
+	MG_VIEW_SPAN,   /* perspective on one span at a time: the one under the first car's
+	                   middle (cutting to the next as it crosses), or mg_view_state.span */
+	MG_VIEW_OVERVIEW, /* perspective on the whole route, the settled supports' bowl in it */
 };
 
-/** "side", "follow", "span", static storage. */
+/** "side", "follow", "span", "overview", static storage. */
 const char *mg_view_name(enum mg_view view);
 bool mg_view_parse(const char *name, enum mg_view *out);
 
@@ -50,6 +52,7 @@ struct mg_view_state {
 	const float *profile;
 	bool fix_look; /* side view: centre on look_x instead of the car */
 	double look_x; /* m */
+	int span;      /* span view: the 1-based span to frame; 0: the one under the first car */
 };
 
 struct mg_world;
@@ -74,8 +77,28 @@ bool mg_world_project(const struct mg_world *w, enum mg_view view, const struct 
 /** World position (m) of the middle of magnet k's face towards the side camera (+z). */
 void mg_world_magnet_point(const struct mg_world *w, const struct mg_view_state *s, int k,
                            double p[3]);
+/** Drawn height (m) of the deck's top at route position x, static line only. */
+double mg_world_deck_y(const struct mg_world *w, double x);
+/** The box (m, corners lo and hi) that holds car c's body (0-based) as drawn at s. */
+void mg_world_car_box(const struct mg_world *w, const struct mg_view_state *s, int c, double lo[3],
+                      double hi[3]);
 /** Drawn height (m) of the girder's bottom flange at route position x, static line only. */
 double mg_world_girder_bottom(const struct mg_world *w, double x);
+/**
+ * Span view: the span framed at s, 1-based; 0, -1... are the approach's
+ * girders and n_spans + 1... the departure's (where the car's middle is
+ * off the route).
+ */
+int mg_world_span_framed(const struct mg_world *w, const struct mg_view_state *s);
+/**
+ * The picture's scale (px per m along the route) where view's subject is,
+ * for a scale bar; *where says where it holds ("at the car"), or NULL for
+ * the side view's elevation, true everywhere.
+ */
+double mg_world_scale(const struct mg_world *w, enum mg_view view, const struct mg_view_state *s,
+                      const char **where);
+/** Drawn height (m) of the ground, where every pier stands. */
+double mg_world_ground_y(const struct mg_world *w);
 /** Floats of a profile (mg_view_state.profile): n_spans x (MG_WORLD_NX + 1) x 2. */
 size_t mg_world_profile_size(const struct mg_world *w);
 /** The route positions (m) of span j's (0-based) MG_WORLD_NX + 1 samples. */

@@ -175,14 +175,18 @@ static void find_done(struct tui *t, const char *text)
 	t->refused_param = NULL;
 }
 
-/* "DIR [side|follow|span]": the folder, and the camera if the last word names one. */
+/* "DIR [side|follow|span|overview]": the folder, and the camera if the last word names
+ * one (the names of maglev render --view). */
 static void render_done(struct tui *t, const char *text)
 {
 	char why[400], dir[1024], view[16] = "side";
 	snprintf(dir, sizeof dir, "%s", text);
 	char *sp = strrchr(dir, ' ');
-	if (sp &&
-	    (!strcmp(sp + 1, "side") || !strcmp(sp + 1, "follow") || !strcmp(sp + 1, "span"))) {
+	static const char *const views[] = {"side", "follow", "span", "overview"};
+	bool named = false;
+	for (size_t i = 0; sp && i < sizeof views / sizeof views[0]; i++)
+		named = named || !strcmp(sp + 1, views[i]);
+	if (named) {
 		snprintf(view, sizeof view, "%s", sp + 1);
 		while (sp > dir && sp[-1] == ' ')
 			sp--;
@@ -410,7 +414,7 @@ static void act_render(struct tui *t)
 	base = base ? base + 1 : *t->path ? t->path : "explorer";
 	snprintf(dir, sizeof dir, "render-%.*s", (int)strcspn(base, "."), base);
 	strncat(dir, " side", sizeof dir - strlen(dir) - 1);
-	tui_prompt(t, "render into FOLDER [side|follow|span] (frames replaced): ", dir,
+	tui_prompt(t, "render into FOLDER [side|follow|span|overview] (frames replaced): ", dir,
 	           render_done);
 }
 

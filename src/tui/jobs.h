@@ -181,18 +181,18 @@ struct sweep_pool {
 };
 
 struct sweep {
-	const struct mg_param *key;   /* the swept key (NULL: run.speed) */
-	double from, to, step;        /* in its shown unit (km/h for run.speed) */
-	int n;                        /* runs of the current pool */
-	struct mg_job *jobs;          /* the current pool's */
-	double *speed;                /* the swept values, shown unit */
+	const struct mg_param *key; /* the swept key (NULL: run.speed) */
+	double from, to, step;      /* in its shown unit (km/h for run.speed) */
+	int n;                      /* runs of the current pool */
+	struct mg_job *jobs;        /* the current pool's */
+	double *speed;              /* the swept values, shown unit */
 	/* a second key: the runs are the grid of both ranges, cell[i1 + n1 i2] the job */
-	const struct mg_param *key2; /* NULL: one key */
-	double from2, to2, step2;    /* in its shown unit */
-	int n1, n2;                  /* the grid's values of each key */
-	double *value2;              /* the current pool's */
-	int *cell;                   /* the current pool's */
-	int cur1, cur2;              /* the heat map's cursor, a cell */
+	const struct mg_param *key2;  /* NULL: one key */
+	double from2, to2, step2;     /* in its shown unit */
+	int n1, n2;                   /* the grid's values of each key */
+	double *value2;               /* the current pool's */
+	int *cell;                    /* the current pool's */
+	int cur1, cur2;               /* the heat map's cursor, a cell */
 	struct mg_resonance refs[64]; /* reference speeds inside the range (run.speed only) */
 	int n_refs;
 	struct mg_resonance first[16]; /* each family's order 1, wherever it lies */
@@ -207,8 +207,8 @@ void sweep_init(struct sweep *sw);
 /**
  * Sweeps sw->key (run.speed if NULL) of scene over from:to:step in its shown
  * unit, and when sw->key2 is set, every value of it over sw->from2:to2:step2
- * too (a grid, at most 2000 runs).  A sweep in progress is told to stop and set aside (sweep_reap).  0,
- * or -1 with why.
+ * too (a grid, at most 2000 runs).  A sweep in progress is told to stop and set aside (sweep_reap).
+ * 0, or -1 with why.
  */
 int sweep_start(struct sweep *sw, const struct mg_scene *scene, double from, double to, double step,
                 char *why, size_t len);
@@ -280,7 +280,7 @@ struct render_job {
 	int fd;          /* its stdout and stderr, -1 = closed */
 	char line[200];  /* its last line of output */
 	char video[600]; /* its "video: ffmpeg ..." line, "" until it says it */
-	char view[16];   /* side, follow or span */
+	char view[16];   /* side, follow, span or overview */
 	char buf[512];
 	size_t blen;
 	char out_dir[1024];
