@@ -16,7 +16,7 @@ _maglev_options()
 	bode) echo --set --magnet --rigid --from --to --points --csv --out ;;
 	tune) echo --set --method --write ;;
 	study) echo --out --jobs --grid ;;
-	render) echo --out --set --fps --size --view --exaggerate --slowmo --frames --backend --overwrite ;;
+	render) echo --out --video --set --fps --size --view --span --exaggerate --slowmo --frames --backend --overwrite ;;
 	plot) echo --out --y --x --title --size --dpi --signed --backend ;;
 	tui) echo --set --script --dump --size --timing ;;
 	esac
@@ -89,7 +89,7 @@ _maglev()
 		return 0
 		;;
 	--view)
-		COMPREPLY=($(compgen -W 'side follow span' -- "$cur"))
+		COMPREPLY=($(compgen -W 'side follow span overview' -- "$cur"))
 		return 0
 		;;
 	--backend)

@@ -146,6 +146,7 @@ check "completion: maglev ru<TAB> gives run" test "$(complete_for maglev ru)" = 
 check "completion: maglev r<TAB> offers run" bash -c "$(declare -f complete_for); completion='$completion'; complete_for maglev r | grep -qx run"
 check "completion: help completes commands" test "$(complete_for maglev help swe)" = sweep
 check "completion: --view" test "$(complete_for maglev render x --view f)" = follow
+check "completion: --view o gives overview" test "$(complete_for maglev render x --view o)" = overview
 check "completion: --backend" test "$(complete_for maglev plot x --backend "" | tr '\n' ' ')" = "osmesa egl "
 check "completion: --set section.key= from maglev params" \
 	test "$(complete_for "$bin" run x --set vehicle.ga)" = vehicle.gap=

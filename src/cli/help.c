@@ -63,7 +63,7 @@ struct mg_help {
 	const char *synopsis;    /* the arguments after "maglev NAME"; '\n' continues it */
 	const char *summary;     /* one line, for the usage */
 	const char *description; /* one paragraph */
-	struct mg_help_option options[12];
+	struct mg_help_option options[16];
 	const char *examples[4];
 	unsigned exits;    /* EX_* */
 	const char *needs; /* NULL, or the part of the build the command needs */
@@ -287,35 +287,43 @@ static const struct mg_help commands[] = {
      true},
 
     {"render",
-     "SCENE --out DIR [--set ...] [--fps 30] [--size 1280x720]\n"
-     "[--view side|follow|span] [--exaggerate 50] [--slowmo 1]\n"
+     "SCENE (--out DIR | --video FILE.mp4) [--set ...] [--fps 30] [--size 1280x720]\n"
+     "[--view side|follow|span|overview] [--span K] [--exaggerate 50] [--slowmo 1]\n"
      "[--frames A:B] [--backend osmesa|egl]",
-     "the run as PNG frames at fixed steps of simulated time, for a video",
+     "the run as PNG frames at fixed steps of simulated time, or as a video",
      "Runs SCENE and draws it as DIR/frame_00000.png ...: the guideway (girders on piers "
      "lowered by their settlement, bent by their mode shapes), the frame and car body, the "
-     "magnets coloured by their gap, and a heads-up display. Frames are taken at fixed "
-     "intervals of simulated time; the ffmpeg command that makes a video of them is printed at "
-     "the end. The same input gives byte-identical frames. Ctrl-C or SIGTERM keeps the whole "
-     "frames written (exit 130).",
+     "magnets coloured by their gap, and a heads-up display whose charts keep one scale, the "
+     "whole run's, in every frame (the scene is run once first). Frames are taken at fixed "
+     "intervals of simulated time; the ffmpeg command that makes a video of them is printed "
+     "at the end, quoted for the shell, or --video pipes them straight to ffmpeg. The same "
+     "input gives byte-identical frames. Ctrl-C or SIGTERM keeps the whole frames written "
+     "(exit 130).",
      {ARG_SCENE,
-      {"--out DIR", "the folder for the frames (it must exist and be writable)"},
+      {"--out DIR", "the folder for the frames, made if missing (its parent must exist)"},
+      {"--video FILE", "FILE.mp4 (or .mkv, .mov) made by ffmpeg from the frames as they are "
+                       "drawn, H.264 yuv420p; needs ffmpeg (apt-get install ffmpeg)"},
       OPT_SET,
       {"--fps N",
        "frames per second of the video, 0.01 to 1000 (default 30); at most 1e6 frames in all"},
       {"--size WxH", "frame size in px, 16 to 8192 a side (default 1280x720)"},
-      {"--view side|follow|span",
+      {"--view side|follow|span|overview",
        "side: an elevation like the paper's Fig. 2; follow: a three-quarter view that tracks "
-       "the car; span: a fixed camera on the middle span (default side)"},
+       "the car; span: the span under the car, cutting to the next as it crosses; overview: "
+       "the whole route and its settlement bowl (default side)"},
+      {"--span K", "the span view on span K alone, the car in sight over all of it"},
       {"--exaggerate N", "vertical motion magnified N times, stated in every frame, 1 to "
                          "100000 (default 50)"},
       {"--slowmo N", "slow motion: each frame is 1/(fps N) s of the run, 0.001 to 1e6 (default "
-                     "1)"},
+                     "1); the summary suggests one when the video would be under 5 s"},
       {"--frames A:B", "only frames A to B; A: from A to the end (default: all)"},
       {"--backend osmesa|egl", "OpenGL 3.3 through OSMesa, or EGL surfaceless where OSMesa is "
                                "gone (default osmesa)"},
-      {"--overwrite", "remove the frame_*.png of an earlier render in DIR first (without it, "
-                      "such a folder is refused: a video would join both renders)"}},
+      {"--overwrite", "remove the frame_*.png of an earlier render in DIR first, and replace "
+                      "the --video file (without it, either is refused: a video would join "
+                      "both renders)"}},
      {"maglev render default --out frames --view follow",
+      "maglev render default --video run.mp4 --view span --slowmo 4",
       "maglev render default --out frames --size 640x360 --slowmo 4 --frames 0:120"},
      EX_OK | EX_IO | EX_USAGE | EX_CONTACT | EX_DIVERGED | EX_LOST | EX_INTERRUPTED,
      "the renderer",

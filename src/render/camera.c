@@ -152,12 +152,12 @@ static void span_camera(const struct mg_world *w, const struct mg_view_state *s,
 	fit(w, &f, cam);
 }
 
-/* The overview: the whole route with the train before and after it, ground to roof, from
- * high enough in front that the deck's bowl over settled supports reads. */
+/* The overview: the whole route and a car's length before and after it, ground to roof,
+ * from high enough in front that the deck's bowl over settled supports reads. */
 static void overview_camera(const struct mg_world *w, struct camera *cam)
 {
-	double route = w->sx[w->n_spans], train = train_length(w);
-	struct framing f = {.x0 = -train, .x1 = route + train, .z = BODY_HALF};
+	double route = w->sx[w->n_spans];
+	struct framing f = {.x0 = -w->car_len, .x1 = route + w->car_len, .z = BODY_HALF};
 	double hi, lo;
 	deck_levels(w, f.x0, f.x1, &hi, &lo);
 	(void)lo;

@@ -120,9 +120,11 @@ static struct mg_hud_box info_panel(struct pass *p, const struct mg_hud *d, floa
 		w = fmaxf(w, fmaxf(text_w(p, size[i], widest[i][pick[i]]),
 		                   text_w(p, size[i], now[i][pick[i]])));
 	}
-	float b1 = pad + pad + ASCENT * fs, b2 = b1 + line, b3 = b2 + roundf(0.92f * line);
-	struct mg_hud_box b =
-	    box_of(pad, pad, roundf(w + 2 * pad), roundf(b3 + DESCENT * small + pad - pad));
+	/* the panel at (pad, pad), its text a pad inside it; b1..b3 are the baselines */
+	float top = pad, b1 = top + pad + ASCENT * fs, b2 = b1 + line,
+	      b3 = b2 + roundf(0.92f * line);
+	float bottom = b3 + DESCENT * small + pad;
+	struct mg_hud_box b = box_of(pad, top, roundf(w + 2 * pad), roundf(bottom - top));
 	panel(p, MG_HUD_INFO, b, panel_bg);
 	const float base[3] = {b1, b2, b3};
 	for (int i = 0; i < 3; i++)
@@ -248,7 +250,7 @@ static struct mg_hud_box charts_panel(struct pass *p, const struct mg_hud *d)
 	    fmaxf(text_w(p, lfs, "-0.88"), fmaxf(text_w(p, lfs, acc_lo), text_w(p, lfs, gap_hi)));
 	lw = roundf(lw + 0.7f * lfs);
 	struct mg_hud_box b;
-	b.w = roundf(fminf(fmaxf(fs * 20.0f, 60.0f), p->W * 0.42f));
+	b.w = roundf(fminf(fmaxf(fs * 20.0f, 60.0f), p->W * 0.36f));
 	float title_h = roundf(tfs * (ASCENT + DESCENT) + 0.45f * tfs);
 	float plot_h = roundf(fmaxf(2.6f * lfs, p->H * 0.085f));
 	float inner = roundf(0.5f * pad);

@@ -608,7 +608,7 @@ static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, boo
 	if (!elevation) {
 		/* a gravel strip along the route that the piers stand on: in perspective a
 		 * plain of one colour gives no clue where a pier meets it */
-		const float strip_tint[3] = {0.45f, 0.40f, 0.33f};
+		const float strip_tint[3] = {0.50f, 0.46f, 0.38f};
 		float sc[3] = {gx, (float)w->ground_y + 0.01f, 0}, ss[3] = {gw, 0.04f, 6.0f};
 		draw_box(w, id, sc, ss, strip_tint);
 	}
