@@ -191,8 +191,10 @@ touch "$tmp/afile"
 check "study --out a file: exit 1" exit_code 1 "$maglev" study yau2009 --out "$tmp/afile"
 check "study --out a file: says so" said "$tmp/afile/report.md: cannot write: Not a directory"
 if $have_render; then
-	check "render --out a missing folder: exit 1" exit_code 1 "$maglev" render "$scene" --out "$tmp/none" --size 160x90
-	check "render --out a missing folder: says so" said "$tmp/none: No such file or directory"
+	# a missing --out is made, as study's is; in a missing folder, it is refused
+	check "render --out a missing folder's child: exit 1" exit_code 1 "$maglev" render "$scene" --out "$tmp/none/frames" --size 160x90
+	check "render --out a missing folder's child: says so" said "$tmp/none/frames: No such file or directory, nor its parent $tmp/none"
+	check "render --out a missing folder's child: nothing created" test ! -e "$tmp/none"
 fi
 
 # ---- interrupted mid-way: SIGINT and SIGTERM ----
