@@ -283,13 +283,14 @@ static void test_layout(void)
 
 /* ---- the side view ---- */
 
-/* A flat route seen from the side, the car away: what joints and girders look like. */
-static struct mg_world *flat_side(struct mg_scene *sc, int continuous, struct mg_gfx **g,
+/* A flat route seen from the side, the train away: what joints and girders look like. */
+static struct mg_world *flat_side(struct mg_scene *sc, int continuous, int cars, struct mg_gfx **g,
                                   struct image *im, struct mg_view_state *vs)
 {
 	*sc = mg_test_scene("scenes/default.scene");
 	sc->settlement.profile = MG_SETTLE_NONE;
 	sc->guideway.continuous = continuous;
+	sc->train.cars = cars;
 	*g = gfx(1280, 720, im);
 	if (!*g)
 		return NULL;
@@ -345,8 +346,24 @@ static void joint_column(const struct mg_world *w, const struct mg_view_state *v
 	}
 }
 
+/* The side view's columns holding car body pixels fall into this many runs. */
+static int body_runs(const struct image *im)
+{
+	int runs = 0;
+	bool was = false;
+	for (int x = 0; x < im->w; x++) {
+		bool has = false;
+		for (int y = 0; y < im->h && !has; y++)
+			has = is_body(at(im, x, y));
+		runs += has && !was;
+		was = has;
+	}
+	return runs;
+}
+
 /* Joints are dark from deck to bottom flange, never sky; a continuous girder of 3 spans
- * has them at its ends only and is whole over its inner supports. */
+ * has them at its ends only and is whole over its inner supports; a train of 3 cars on
+ * it is drawn as 3 bodies. */
 static void test_joints_and_girders(void)
 {
 	for (int cont = 1; cont <= 3; cont += 2) {
@@ -354,7 +371,7 @@ static void test_joints_and_girders(void)
 		struct mg_gfx *g;
 		struct image im;
 		struct mg_view_state vs;
-		struct mg_world *w = flat_side(&sc, cont, &g, &im, &vs);
+		struct mg_world *w = flat_side(&sc, cont, cont, &g, &im, &vs);
 		if (!w)
 			return;
 		double L = sc.guideway.span_length;
@@ -379,11 +396,19 @@ static void test_joints_and_girders(void)
 		         "continuous = %d: %d of %d joints are dark deck to flange, no sky through "
 		         "them",
 		         cont, joints_dark, joints);
-		if (cont > 1)
+		if (cont > 1) {
 			mg_check(
 			    inner > 0 && inner_whole == inner,
 			    "continuous = %d: the girder is whole over %d of %d inner supports",
 			    cont, inner_whole, inner);
+			vs.fix_look = false; /* the train over mid-route */
+			vs.cars = sc.train.cars;
+			vs.x_front = 6 * L + 0.5 * mg_train_length(&sc);
+			draw(g, w, MG_VIEW_SIDE, &vs, &im);
+			int runs = body_runs(&im);
+			mg_check(runs == sc.train.cars, "%d cars on it are drawn as %d bodies",
+			         sc.train.cars, runs);
+		}
 		mg_world_destroy(w);
 		free(im.px);
 		mg_gfx_destroy(g);
@@ -398,7 +423,7 @@ static void test_scale_bar(void)
 	struct mg_gfx *g;
 	struct image im;
 	struct mg_view_state vs;
-	struct mg_world *w = flat_side(&sc, 1, &g, &im, &vs);
+	struct mg_world *w = flat_side(&sc, 1, 1, &g, &im, &vs);
 	if (!w)
 		return;
 	double L = sc.guideway.span_length, x = 6 * L;
