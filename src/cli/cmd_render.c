@@ -300,7 +300,8 @@ static int check_video(const struct request *rq, char *ffmpeg, size_t n)
 }
 
 /* The lines after a render: what was drawn, how to make (or where is) the video. */
-static void summary(const struct request *rq, const struct mg_movie_result *res, bool whole)
+static void summary(const struct request *rq, const struct mg_movie_result *res, bool whole,
+                    int cars)
 {
 	const struct mg_movie_config *cfg = &rq->cfg;
 	double rate = res->elapsed > 0 ? res->written / res->elapsed : 0.0;
@@ -308,9 +309,11 @@ static void summary(const struct request *rq, const struct mg_movie_result *res,
 	       res->written, res->first, res->last, cfg->width, cfg->height,
 	       mg_view_name(cfg->view), cfg->exaggerate, res->elapsed, rate,
 	       mg_backend_name(cfg->backend), res->gl_renderer);
+	/* the chart is the first car's, as maglev run's peak is for one car */
 	printf("each frame is %.4g s of the run (%g fps, slow motion x%g); the acceleration "
-	       "chart spans +-%g m/s^2 in every frame (the run's peak %.3g)\n",
-	       res->frame_dt, cfg->fps, cfg->slowmo, res->acc_range, res->acc_peak);
+	       "chart spans +-%g m/s^2 in every frame (%s peak %.3g)\n",
+	       res->frame_dt, cfg->fps, cfg->slowmo, res->acc_range,
+	       cars > 1 ? "car 1's" : "the run's", res->acc_peak);
 	double seconds = (res->last - res->first + 1) / cfg->fps;
 	if (rq->video) {
 		printf("video: %s written by ffmpeg (%d frames, %.2f s at %g fps)\n", rq->video,
@@ -433,7 +436,7 @@ int mg_cmd_render(int argc, char **argv)
 		fprintf(stderr, "maglev render: --video %s: %s\n", rq.video, verr);
 		return MG_EXIT_IO;
 	}
-	summary(&rq, &res, cfg->first == 0 && cfg->last < 0);
+	summary(&rq, &res, cfg->first == 0 && cfg->last < 0, sc.train.cars);
 	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
 	if (res.event.status != MG_OK)
 		mg_print_outcome(stdout, &res.event);
