@@ -166,6 +166,7 @@ check "completion: maglev r<TAB> offers run" bash -c "$(declare -f complete_for)
 check "completion: help completes commands" test "$(complete_for maglev help swe)" = sweep
 check "completion: --view" test "$(complete_for maglev render x --view f)" = follow
 check "completion: --backend" test "$(complete_for maglev render x --backend "" | tr '\n' ' ')" = "osmesa egl "
+check "completion: --view o gives overview" test "$(complete_for maglev render x --view o)" = overview
 check "completion: --set section.key= from maglev params" \
 	test "$(complete_for "$bin" run x --set vehicle.ga)" = vehicle.gap=
 check "completion: installed scene names" \
