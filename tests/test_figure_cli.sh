@@ -157,6 +157,13 @@ i = d.find(b'pHYs')
 x, y, u = struct.unpack('>IIB', d[i + 4:i + 13])
 w, h = struct.unpack('>II', d[16:24])
 sys.exit(0 if (w, h, x, y, u) == (2400, 1500, 11811, 11811, 1) else 1)"
+# a run that ends in contact: the figure says how it ended and marks where
+"$maglev" run scenes/yau2009-mg1.scene -q --csv "$tmp/mg1.csv" 2>/dev/null
+"$maglev" plot "$tmp/mg1.csv" --out "$tmp/mg1.png" >"$tmp/mg1.txt"
+check "a run that ended in contact: the figure's note says so, from the CSV's outcome line" \
+	grep -q "note: the run ended early: CONTACT: magnet 1 touched the rail at t = 0.3854 s" "$tmp/mg1.txt"
+check "  and a line marks the instant" grep -q "reference lines: 1 (1 labelled" "$tmp/mg1.txt"
+check "a completed run: no note" bash -c "! grep -q 'note:' '$tmp/mixed.txt'"
 # bode: gain over phase against f on a log axis
 check "bode --out: one figure, frequency in Hz on decades" bash -c \
 	"'$maglev' bode scenes/default.scene --out '$tmp/bode.png' | grep -q 'x: frequency \[Hz\]' && test -s '$tmp/bode.png'"

@@ -416,10 +416,12 @@ static void titles(struct build *b)
 		    b->note, sizeof b->note,
 		    "%d of %d runs ended early (contact, lost levitation or diverged): left out",
 		    t->n_early, t->n_rows);
+	else if (t->outcome[0]) /* a run that did not complete: how it ended, under the axes */
+		snprintf(b->note, sizeof b->note, "the run ended early: %.*s", 160, t->outcome);
 	b->fig.title = b->title[0] ? b->title : NULL;
 	b->fig.xlog = b->rq->logx;
 	b->fig.xlabel = b->xlabel;
-	b->fig.note = t->n_early ? b->note : NULL;
+	b->fig.note = b->note[0] ? b->note : NULL;
 }
 
 /*
@@ -430,6 +432,20 @@ static void titles(struct build *b)
 static void reference_lines(struct build *b)
 {
 	const struct table *t = &b->t;
+	if (!t->sweep && strcmp(b->xi.name, "t") == 0 && isfinite(t->outcome_t)) {
+		/* where a run that did not complete ended: "CONTACT" -> "contact" */
+		const char *at = strstr(t->outcome, " at ");
+		int cut = (int)strcspn(t->outcome, ":");
+		if (at && at - t->outcome < cut)
+			cut = (int)(at - t->outcome); /* "DIVERGED at t = ..." */
+		snprintf(b->vl_text[0], sizeof b->vl_text[0], "%.*s", cut, t->outcome);
+		for (char *c = b->vl_text[0]; *c; c++)
+			*c = (char)(*c >= 'A' && *c <= 'Z' ? *c + 32 : *c);
+		b->vl[0] = (struct mg_fig_vline){t->outcome_t, b->vl_text[0]};
+		b->fig.vlines = b->vl;
+		b->fig.n_vlines = 1;
+		return;
+	}
 	if (!t->sweep || strcmp(b->xi.name, "run.speed") != 0 || t->n_refs == 0)
 		return;
 	int n = snprintf(b->subtitle, sizeof b->subtitle, "reference speeds:");
@@ -553,8 +569,9 @@ static void describe(const struct build *b, const struct mg_fig_layout *l)
 	if (f->colorbar)
 		printf("  colour bar: %s\n", f->colorbar);
 	if (f->n_vlines)
-		printf("  reference lines: %d (%d labelled, none over another); %s\n", f->n_vlines,
-		       l->n_labels, f->subtitle ? f->subtitle : "");
+		printf("  reference lines: %d (%d labelled, none over another)%s%s\n", f->n_vlines,
+		       l->n_labels, f->subtitle ? "; " : "", f->subtitle ? f->subtitle : "");
+
 	if (f->note)
 		printf("  note: %s\n", f->note);
 }

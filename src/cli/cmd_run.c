@@ -124,10 +124,11 @@ static bool interrupted(void *user, double done)
 /*
  * After the rows, '#' lines: what made the file (pandas' comment='#' and
  * numpy's genfromtxt skip them, and the header stays the first line), the
- * scene and its overrides, then every key as run (strip "# " from the
+ * scene and its overrides, how the run ended, then every key as run (strip "# " from the
  * listing and it is a scene file that reproduces the run).
  */
-static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene *sc)
+static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene *sc,
+                       const struct mg_event *ev)
 {
 	fprintf(f, "# maglev %s run scene=", MG_VERSION);
 	mg_comment_text(f, o->scene.path);
@@ -135,7 +136,9 @@ static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene 
 		fputs(" set=", f);
 		mg_comment_text(f, o->scene.sets[i]);
 	}
-	fputs("\n# the scene as run, every key:\n", f);
+	fputs("\n# outcome: ", f); /* maglev plot marks a run that did not complete */
+	mg_print_outcome(f, ev);
+	fputs("# the scene as run, every key:\n", f);
 	mg_scene_write_listing(f, sc, "# ");
 }
 
@@ -585,7 +588,7 @@ int mg_cmd_run(int argc, char **argv)
 	else if (ev->status != MG_OK)
 		mg_print_outcome(stderr, ev); /* --quiet: stdout stays empty (or the files) */
 	if (o.csv)
-		csv_footer(csv.f, &o, &sc);
+		csv_footer(csv.f, &o, &sc, ev);
 	if (o.csv && !mg_out_close(&csv, true, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		exit_code = MG_EXIT_IO;

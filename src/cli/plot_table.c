@@ -73,9 +73,21 @@ static void reference_line(struct table *t, char *line)
 	t->ref_kmh[r] = strtod(f[5], NULL);
 }
 
+/* "# outcome: CONTACT: magnet 1 touched the rail at t = 0.3854 s, ...": kept unless the
+ * run completed */
+static void outcome_line(struct table *t, const char *text)
+{
+	if (strncmp(text, "completed", 9) == 0)
+		return;
+	snprintf(t->outcome, sizeof t->outcome, "%s", text);
+	const char *at = strstr(text, "at t = ");
+	t->outcome_t = at ? strtod(at + 7, NULL) : NAN;
+}
+
 bool table_read(const char *path, struct table *t)
 {
 	memset(t, 0, sizeof *t);
+	t->outcome_t = NAN;
 	struct mg_csv_in in;
 	if (!mg_csv_open(&in, "plot", path)) /* a folder, a missing file: said */
 		return false;
@@ -89,6 +101,8 @@ bool table_read(const char *path, struct table *t)
 		if (line[0] == '#') { /* a sweep's are after its rows */
 			if (strncmp(line, "# reference,", 12) == 0)
 				reference_line(t, line + 2);
+			else if (strncmp(line, "# outcome: ", 11) == 0)
+				outcome_line(t, line + 11);
 			continue;
 		}
 		if (!len)

@@ -28,6 +28,8 @@ struct table {
 	int ref_order[MAX_REFS];     /* i */
 	double ref_hz[MAX_REFS], ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
 	int n_refs;
+	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
+	double outcome_t;  /* its "at t = T s", NAN if none */
 };
 
 /** Reads path whole; false after saying why ("maglev plot: PATH:LINE: ..."). */
