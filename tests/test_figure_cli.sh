@@ -87,7 +87,11 @@ check "--abs where nothing is negative: not said (the smallest gap)" \
 check "two keys: drawn (one curve per gap)" exit_code 0 "$maglev" plot "$tmp/two.csv" --y body_acc --out "$tmp/two.png"
 check "  3 curves, named by the gap in mm" grep -q "1 panel" "$tmp/out"
 check "  legend: vehicle.gap = 10 mm; 12 mm; 14 mm" \
-	grep -q "vehicle.gap = 10 mm; vehicle.gap = 12 mm; vehicle.gap = 14 mm" "$tmp/out"
+	grep -Eq "vehicle.gap = 10 mm; vehicle.gap = 12 mm[^;]*; vehicle.gap = 14 mm" "$tmp/out"
+# a_v hardly depends on the nominal gap (the gains follow it, M-5.3): curves that are one
+# at any printed size are said so, against the first of them
+check "  curves within 0.1 % of one another said so" \
+	grep -q "vehicle.gap = 12 mm (within 0.1 % of vehicle.gap = 10 mm)" "$tmp/out"
 check "two keys, --x the gap: one curve per speed, on a colour bar (31 speeds)" exit_code 0 \
 	"$maglev" plot "$tmp/two.csv" --x vehicle.gap --y body_acc,gap_min --out "$tmp/two2.png"
 check "  62 series in 2 panels, a colour bar of the speed" \
@@ -139,7 +143,7 @@ check "--y '?': the columns listed" bash -c "'$maglev' plot '$tmp/run.csv' --y '
 "$maglev" run scenes/default.scene --set train.cars=3 -q --csv "$tmp/train.csv"
 check "a train's run plots by default (the first car's accelerations)" exit_code 0 \
 	"$maglev" plot "$tmp/train.csv" --out "$tmp/train.png"
-check "  named car 1" grep -q "car 1 car body acceleration; car 1 frame acceleration" "$tmp/out"
+check "  named car 1" grep -q "car body acceleration, car 1; frame acceleration, car 1" "$tmp/out"
 # a peak's companions: where and when, in m and s, never a gap in mm
 "$maglev" plot "$tmp/sweep.csv" --y gap_min_x,body_acc_x --out "$tmp/cx.png" >"$tmp/cx.txt"
 check "sweep: where the smallest gap was, in m with the other positions (one panel)" \

@@ -141,4 +141,12 @@ check "plot a missing CSV: exit 2" exit_code 2 "$maglev" plot "$tmp/none.csv"
 check "plot size 0x0: exit 2" exit_code 2 "$maglev" plot "$tmp/run.csv" --size 0x0
 check "plot into a missing folder: exit 1" exit_code 1 "$maglev" plot "$tmp/run.csv" --out "$tmp/none/x.png"
 
+# a run that ends in contact (yau2009-mg1 at t = 0.3854 s): frames to the contact, and one
+# last frame at it; at 30 fps and x4 slow motion frames are 1/120 s apart, frame 46 at
+# 0.3833 s, so frame 47 is the contact's (a frame made only for it)
+mkdir -p "$tmp/contact"
+"$maglev" render yau2009-mg1 --out "$tmp/contact" --slowmo 4 --size 160x90 >"$tmp/contact.txt" 2>&1
+check "a run ending in contact: frames 0 to 47, the last at the contact" bash -c \
+	"[ \$(ls '$tmp/contact' | grep -c '^frame_') -eq 48 ] && test -s '$tmp/contact/frame_00047.png' && [ ! -e '$tmp/contact/frame_00048.png' ]"
+check "  the summary says how it ended" grep -q "CONTACT: magnet 1 touched the rail at t = 0.3854 s" "$tmp/contact.txt"
 finish

@@ -307,6 +307,16 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 		    "maglev plot: %s: %d of %d cells of '%s' are not numbers (or beyond 1e300): "
 		    "left out\n",
 		    b->rq->csv, skipped, n - breaks + skipped, t->names[c]);
+	if (b->rq->logx && yi == 0 && gi == 0) {
+		int off = 0;
+		for (int i = 0; i < n; i++)
+			off += !(sx[i] > 0);
+		if (off)
+			fprintf(stderr,
+			        "maglev plot: --logx: %d point%s at %s <= 0 left out (a log axis "
+			        "has no room for them)\n",
+			        off, off == 1 ? "" : "s", b->xi.name);
+	}
 	series_name(b, yi, gi, s);
 	b->series[s] = (struct mg_fig_series){
 	    b->names[s], sx, sy, n, 0, b->gc >= 0 ? b->groups[gi] * b->gi.scale : 0};
@@ -359,16 +369,17 @@ static void label_panels(struct build *b, const int *panel)
 				count++;
 				first = first < 0 ? yi : first;
 			}
-		bool signs = false, absd = false, negative = false;
+		bool signs = false, absd = false, negative = false, by_mag = false;
 		for (int yi = 0; yi < b->n_y; yi++)
 			if (panel[yi] == p) {
 				signs |= both_signs(b, yi);
 				absd |= take_abs(b, yi);
+				by_mag |= b->yi[yi].by_magnitude;
 				negative |= has_negative(b, yi);
 			}
 		/* said where it changes what is drawn: magnitudes of a column with negative values,
 		 * signs of a column that has both */
-		const char *how = absd && negative               ? ", magnitude"
+		const char *how = absd && (negative || by_mag)   ? ", magnitude"
 		                  : !absd && signs && b->t.sweep ? ", signed"
 		                                                 : "";
 		const char *family = count > 1 ? b->yi[first].family : "";
@@ -462,7 +473,7 @@ static void reference_lines(struct build *b)
 		b->vl[i] = (struct mg_fig_vline){t->ref_ms[i] * b->xi.scale, b->vl_text[i]};
 	}
 	snprintf(b->subtitle + n, sizeof b->subtitle - (size_t)n,
-	         "; v = f L/i, the magnets' f d/i");
+	         "; each at v = f L / i (the magnets': f d / i), i its order");
 	b->fig.vlines = b->vl;
 	b->fig.n_vlines = t->n_refs;
 	b->fig.subtitle = b->subtitle;
@@ -560,6 +571,9 @@ static void describe(const struct build *b, const struct mg_fig_layout *l)
 				if (l->same[s])
 					printf(" (identical to %s)",
 					       f->series[l->same[s] - 1].label);
+				else if (l->near[s])
+					printf(" (within 0.1 %% of %s)",
+					       f->series[l->near[s] - 1].label);
 			}
 		int more = 0;
 		for (int s = 0; s < f->n_series; s++)

@@ -650,10 +650,8 @@ static bool figures(const struct study *st, FILE *rep)
 		                              .x = fig[i].x,
 		                              .y = fig[i].y,
 		                              .labels = fig[i].labels,
-		                              .ylabel = fig[i].ylabel,
-		                              .width = 1200,
-		                              .height = 750};
-		if (mg_plot_csv_lazy(&req) != 0) /* it said why */
+		                              .ylabel = fig[i].ylabel}; /* 8 x 5 in, 200 dpi */
+		if (mg_plot_csv_lazy(&req) != 0)                        /* it said why */
 			return false;
 		fprintf(rep, "![%s](%s)\n\n*%s; its data: [%s](%s).*\n\n", fig[i].title, fig[i].png,
 		        fig[i].title, fig[i].csv, fig[i].csv);

@@ -362,7 +362,7 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 			snprintf(c->quantity, sizeof c->quantity, "%s, %s %d", ch->label,
 			         per_word(ch->per), index);
 		else if (car)
-			snprintf(c->quantity, sizeof c->quantity, "car %d %s", car, ch->label);
+			snprintf(c->quantity, sizeof c->quantity, "%s, car %d", ch->label, car);
 		else
 			snprintf(c->quantity, sizeof c->quantity, "%s", ch->label);
 		family_of(ch->label, c->family, sizeof c->family);

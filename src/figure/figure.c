@@ -124,7 +124,7 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 		for (int i = 0; i < se->n; i++) {
 			double v = xaxis ? se->x[i] : se->y[i];
 			if (isfinite(v) && isfinite(se->x[i]) && isfinite(se->y[i]) &&
-			    !(xaxis && fg->xlog && !(v > 0))) {
+			    !(fg->xlog && !(se->x[i] > 0))) {
 				*lo = fmin(*lo, v);
 				*hi = fmax(*hi, v);
 			}
@@ -150,15 +150,20 @@ struct legend {
 };
 
 struct frame {
-	double W, H;                         /* units */
-	double lw;                           /* series line width */
-	bool xlog;                           /* the x axis logarithmic */
-	double ylabel_fs;                    /* one size for every panel's y label */
+	double W, H;                          /* units */
+	double lw;                            /* series line width */
+	bool xlog;                            /* the x axis logarithmic */
+	double ylabel_fs;                     /* one size for every panel's y label */
+	int ylabel_lines;                     /* 1, or 2 where a label is longer than its panel */
+	char ylabel2[MG_FIG_MAX_PANELS][400]; /* the second lines */
+	int title_lines;                      /* 1, or 2 for a title wider than the figure */
+	bool subtitle;                        /* drawn: it fits at 70 % of its size or more */
+	char title1[400], title2[400];
 	char ylabel[MG_FIG_MAX_PANELS][400]; /* each as drawn: cut to its panel if need be */
 	struct mg_fig_layout l;
 	struct legend legend[MG_FIG_MAX_PANELS];
 	int label_rows; /* of the reference lines' labels */
-	char same[MG_FIG_MAX_SERIES];
+	short same[MG_FIG_MAX_SERIES], near[MG_FIG_MAX_SERIES];
 };
 
 static double axis_x(const struct frame *fr, double x)
@@ -179,38 +184,56 @@ static double px_y(const struct frame *fr, int p, double y)
 }
 
 /* series i repeats an earlier one of its panel, point for point: same[i] = j + 1 */
-static void find_identical(const struct mg_fig *fg, char *same)
+/* the largest gap between two series of the same points over their range; INFINITY if they
+ * are not on the same x */
+static double series_gap(const struct mg_fig_series *a, const struct mg_fig_series *b)
+{
+	if (a->panel != b->panel || a->n != b->n || a->n == 0)
+		return INFINITY;
+	double lo = INFINITY, hi = -INFINITY, gap = 0.0;
+	for (int k = 0; k < a->n; k++) {
+		if (a->x[k] != b->x[k] || isfinite(a->y[k]) != isfinite(b->y[k]))
+			return INFINITY;
+		if (!isfinite(a->y[k]))
+			continue;
+		lo = fmin(lo, fmin(a->y[k], b->y[k]));
+		hi = fmax(hi, fmax(a->y[k], b->y[k]));
+		gap = fmax(gap, fabs(a->y[k] - b->y[k]));
+	}
+	double range = hi > lo ? hi - lo : fmax(fabs(hi), 1e-300);
+	return gap / range;
+}
+
+/*
+ * Series i repeats an earlier one of its panel: same[i] = j + 1 when within 1e-6 of their
+ * range (a CSV's six digits: identical), near[i] = j + 1 when within 1e-3 (a tenth of a
+ * percent: one curve at any size a figure is printed), j the first such.
+ */
+static void find_identical(const struct mg_fig *fg, short *same, short *near)
 {
 	for (int i = 0; i < fg->n_series && i < MG_FIG_MAX_SERIES; i++) {
-		same[i] = 0;
-		const struct mg_fig_series *a = &fg->series[i];
+		same[i] = near[i] = 0;
 		for (int j = 0; j < i && !same[i]; j++) {
-			const struct mg_fig_series *b = &fg->series[j];
-			if (a->panel != b->panel || a->n != b->n || a->n == 0)
-				continue;
-			/* identical as drawn: within 1e-4 of the panel's range, under a pixel of
-			 * the largest figure (8192 px) */
-			double lo = INFINITY, hi = -INFINITY;
-			for (int k = 0; k < a->n; k++) {
-				lo = fmin(lo, fmin(a->y[k], b->y[k]));
-				hi = fmax(hi, fmax(a->y[k], b->y[k]));
-			}
-			double tol = 1e-6 * (hi > lo ? hi - lo : fmax(fabs(hi), 1e-300));
-			bool eq = true;
-			for (int k = 0; k < a->n && eq; k++)
-				eq = a->x[k] == b->x[k] &&
-				     (a->y[k] == b->y[k] || fabs(a->y[k] - b->y[k]) <= tol);
-			if (eq)
-				same[i] = (char)(j + 1);
+			double g = series_gap(&fg->series[i], &fg->series[j]);
+			if (g <= 1e-6)
+				same[i] = (short)(j + 1);
+			else if (g <= 1e-3 && !near[i])
+				near[i] = (short)(j + 1);
 		}
+		if (same[i])
+			near[i] = 0;
 	}
 }
 
-static void legend_label(const struct mg_fig *fg, const char *same, int s, char *buf, size_t n)
+static void legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf,
+                         size_t n)
 {
-	if (same[s])
-		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label,
-		         fg->series[same[s] - 1].label ? fg->series[same[s] - 1].label : "another");
+	int j = fr->same[s] ? fr->same[s] - 1 : fr->near[s] ? fr->near[s] - 1 : -1;
+	const char *other = j >= 0 && fg->series[j].label ? fg->series[j].label : "another";
+	if (fr->same[s])
+		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label, other);
+	else if (fr->near[s])
+		snprintf(buf, n, "%s (within 0.1 %% of %s)", fg->series[s].label, other);
 	else
 		snprintf(buf, n, "%s", fg->series[s].label);
 }
@@ -228,11 +251,11 @@ static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg
 		for (int s = 0; s < fg->n_series; s++)
 			if (fg->series[s].panel == p && fg->series[s].label) {
 				char buf[400];
-				legend_label(fg, fr->same, s, buf, sizeof buf);
+				legend_label(fg, fr, s, buf, sizeof buf);
 				lg->w = fmax(lg->w, text_w(cr, buf));
 				lg->entry[lg->n++] = s;
 			}
-		lg->w = fmin(lg->w, 0.32 * fr->W - 34) + 34; /* longer labels are cut */
+		lg->w = fmin(lg->w, 0.42 * fr->W - 34) + 34; /* longer labels are cut */
 		lg->h = lg->n * (FS_SMALL + 4) + 6;
 		const char *yl = fg->panels[p].ylabel;
 		if (lg->n == 1 && (fg->n_panels > 1 ||
@@ -326,7 +349,8 @@ static int label_rows(cairo_t *cr, const struct fonts *fo, const struct mg_fig *
 			break;
 		double X = px_x(fr, fg->vlines[next].x), w = text_w(cr, fg->vlines[next].label);
 		row_of[next] = -2; /* not placed: more than eight rows */
-		for (int r = 0; r < 8; r++) {
+		int max_rows = (int)fmax(1, fmin(8, 0.15 * fr->H / (FS_SMALL + 2)));
+		for (int r = 0; r < max_rows; r++) {
 			if (r == rows)
 				right[rows++] = -1e9;
 			if (X - w / 2 > right[r] + 2) {
@@ -346,10 +370,10 @@ static void layout(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
 	double tick_w = 0;
 	for (int p = 0; p < fg->n_panels; p++)
 		tick_w = fmax(tick_w, tick_label_width(cr, fo, fr->l.y0[p], fr->l.y1[p]));
-	double top = PAD + (fg->title ? FS_TITLE + PAD : 0) + (fg->subtitle ? FS_SMALL + 5 : 0) +
-	             rows * (FS_SMALL + 2) + (rows ? 3 : 0);
+	double top = PAD + (fg->title ? fr->title_lines * (FS_TITLE + 2) + PAD - 2 : 0) +
+	             (fr->subtitle ? FS_SMALL + 5 : 0) + rows * (FS_SMALL + 2) + (rows ? 3 : 0);
 	double bottom = fr->H - PAD - FS - 4 - FS - 3 - (fg->note ? FS_SMALL + 4 : 0);
-	fr->l.left = PAD + FS + 4 + tick_w + 5;
+	fr->l.left = PAD + fr->ylabel_lines * (FS + 2) + 2 + tick_w + 5;
 	fr->l.right = fr->W - PAD - right_extra - 4;
 	double gap = FS * 0.9, h = (bottom - top - gap * (fg->n_panels - 1)) / fg->n_panels;
 	for (int p = 0; p < fg->n_panels; p++) {
@@ -358,36 +382,108 @@ static void layout(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
 	}
 }
 
-/* every panel's y label at one size that fits the shortest panel, down to 6.5 pt; what still
- * does not fit is cut with an ellipsis */
+/* a label as one line, or two broken at its unit or at the last space that lets the first fit
+ * room; false if even two lines do not fit */
+static bool split_label(cairo_t *cr, const char *yl, double room, char *l1, char *l2, size_t n)
+{
+	snprintf(l1, n, "%s", yl);
+	l2[0] = '\0';
+	if (text_w(cr, yl) <= room)
+		return true;
+	const char *unit = strrchr(yl, '[');
+	size_t cut = 0;
+	for (size_t i = 1; yl[i]; i++) { /* the last space whose head fits */
+		if (yl[i] != ' ')
+			continue;
+		char head[400];
+		snprintf(head, sizeof head, "%.*s", (int)i, yl);
+		if (text_w(cr, head) <= room)
+			cut = i;
+		else
+			break;
+	}
+	if (unit && unit > yl && unit[-1] == ' ') { /* the unit alone on line 2 if that fits */
+		char head[400];
+		snprintf(head, sizeof head, "%.*s", (int)(unit - 1 - yl), yl);
+		if (text_w(cr, head) <= room)
+			cut = (size_t)(unit - 1 - yl);
+	}
+	if (cut == 0)
+		return false;
+	snprintf(l1, n, "%.*s", (int)cut, yl);
+	snprintf(l2, n, "%s", yl + cut + 1);
+	return text_w(cr, l2) <= room;
+}
+
+/* every panel's y label at 9 pt on one line, or two where a panel is shorter than its label,
+ * or smaller (down to 7 pt) where two are not enough; what still does not fit is cut */
 static void fit_ylabels(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
                         struct frame *fr)
 {
-	double fs = FS;
-	font(cr, fo, false, FS);
-	for (int p = 0; p < fg->n_panels; p++) {
-		const char *yl = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
-		double room = fr->l.bottom[p] - fr->l.top[p] + 4, w = text_w(cr, yl);
-		if (w > room)
-			fs = fmin(fs, FS * room / w);
-	}
-	fr->ylabel_fs = fmax(fs, 6.5);
-	font(cr, fo, false, fr->ylabel_fs);
-	for (int p = 0; p < fg->n_panels; p++) { /* cut the quantity, keep its " [unit]" */
-		const char *yl = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
-		const char *unit = strrchr(yl, '[');
-		double room = fr->l.bottom[p] - fr->l.top[p] + 4;
-		if (unit && unit > yl && text_w(cr, yl) > room) {
-			char name[400];
-			snprintf(name, sizeof name, "%.*s", (int)(unit - yl), yl);
-			text_fit(cr, name, fmax(0.0, room - text_w(cr, unit)), fr->ylabel[p],
-			         sizeof fr->ylabel[p]);
-			size_t len = strlen(fr->ylabel[p]);
-			snprintf(fr->ylabel[p] + len, sizeof fr->ylabel[p] - len, "%s", unit);
-		} else {
-			text_fit(cr, yl, room, fr->ylabel[p], sizeof fr->ylabel[p]);
+	for (double fs = FS; fs >= 7.0 - 1e-9; fs -= 0.5) {
+		font(cr, fo, false, fs);
+		bool ok = true;
+		for (int p = 0; p < fg->n_panels && ok; p++) {
+			const char *yl = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
+			double room = fr->l.bottom[p] - fr->l.top[p] + 4;
+			ok = split_label(cr, yl, room, fr->ylabel[p], fr->ylabel2[p],
+			                 sizeof fr->ylabel[p]);
+			if (fr->ylabel2[p][0] && fr->ylabel_lines < 2)
+				ok = false; /* needs the second line's room: laid out again */
+		}
+		fr->ylabel_fs = fs;
+		if (ok)
+			return;
+		if (fr->ylabel_lines < 2 && fs == FS) {
+			fr->ylabel_lines = 2; /* asked for; the caller lays out again */
+			return;
 		}
 	}
+	for (int p = 0; p < fg->n_panels; p++) { /* 7 pt and still too long: cut, keep the unit */
+		double room = fr->l.bottom[p] - fr->l.top[p] + 4;
+		const char *whole = fg->panels[p].ylabel ? fg->panels[p].ylabel : "";
+		char l1[400], l2[400];
+		split_label(cr, whole, room, l1, l2, sizeof l1);
+		text_fit(cr, l1, room, fr->ylabel[p], sizeof fr->ylabel[p]);
+		text_fit(cr, l2, room, fr->ylabel2[p], sizeof fr->ylabel2[p]);
+		const char *unit = strrchr(whole, '[');
+		if (unit && !strchr(fr->ylabel[p], '[') && !strchr(fr->ylabel2[p], '[')) {
+			snprintf(fr->ylabel[p], sizeof fr->ylabel[p], "%s",
+			         unit); /* the unit, always */
+			fr->ylabel2[p][0] = '\0';
+		}
+	}
+}
+
+/* the title on one line, or two broken at the space nearest its middle when one would have
+ * to shrink below 85 % */
+static void fit_title(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                      struct frame *fr)
+{
+	fr->title_lines = 1;
+	fr->subtitle = false;
+	if (fg->subtitle) {
+		font(cr, fo, false, FS_SMALL);
+		fr->subtitle = text_w(cr, fg->subtitle) * 0.7 <= fr->W - 2 * PAD;
+	}
+	if (!fg->title)
+		return;
+	font(cr, fo, true, FS_TITLE);
+	snprintf(fr->title1, sizeof fr->title1, "%s", fg->title);
+	fr->title2[0] = '\0';
+	double room = fr->W - 2 * PAD;
+	if (text_w(cr, fg->title) <= room / 0.85)
+		return;
+	size_t len = strlen(fg->title), best = 0;
+	for (size_t i = 1; i < len; i++)
+		if (fg->title[i] == ' ' &&
+		    (best == 0 || fabs((double)i - len / 2.0) < fabs((double)best - len / 2.0)))
+			best = i;
+	if (best == 0)
+		return;
+	snprintf(fr->title1, sizeof fr->title1, "%.*s", (int)best, fg->title);
+	snprintf(fr->title2, sizeof fr->title2, "%s", fg->title + best + 1);
+	fr->title_lines = 2;
 }
 
 static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
@@ -409,9 +505,12 @@ static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 		fr->l.y0[p] -= 0.06 * dy;
 		fr->l.y1[p] += 0.06 * dy;
 	}
-	find_identical(fg, fr->same);
+	find_identical(fg, fr->same, fr->near);
 	memcpy(fr->l.same, fr->same, sizeof fr->same);
+	memcpy(fr->l.near, fr->near, sizeof fr->near);
 	measure_legends(cr, fo, fg, fr);
+	fr->ylabel_lines = 1;
+	fit_title(cr, fo, fg, fr);
 	double bar = fg->colorbar ? 12 + 6 + tick_label_width(cr, fo, 0, 1) + FS + 16 : 0;
 	layout(cr, fo, fg, fr, bar, 0);
 	fr->label_rows = label_rows(cr, fo, fg, fr, row_of);
@@ -430,6 +529,15 @@ static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 		}
 	}
 	fit_ylabels(cr, fo, fg, fr);
+	if (fr->ylabel_lines == 2) { /* the labels' second line takes room at the left */
+		double right = fr->W - PAD - 4 - fr->l.right;
+		layout(cr, fo, fg, fr, right, fr->label_rows);
+		for (int p = 0; p < fg->n_panels && fr->l.legend_outside; p++)
+			fr->legend[p].y = fr->l.top[p];
+		if (!fr->l.legend_outside)
+			place_legends_inside(fg, fr);
+		fit_ylabels(cr, fo, fg, fr);
+	}
 }
 
 /* ---- drawing ---- */
@@ -438,9 +546,11 @@ static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg
                             const struct frame *fr, int p)
 {
 	double L = fr->l.left, R = fr->l.right, T = fr->l.top[p], B = fr->l.bottom[p];
-	struct ticks yt, xt;
-	axis_ticks(fr->l.y0[p], fr->l.y1[p], false, 5, &yt);
-	axis_ticks(fr->l.x0, fr->l.x1, fr->xlog, 7, &xt);
+	struct ticks yt, xt; /* as many as there is room for: a label per 2.5 lines, 6 ems */
+	int ny = (int)fmin(5, fmax(2, (B - T) / (2.5 * FS)));
+	int nx = (int)fmin(7, fmax(2, (R - L) / (6 * FS)));
+	axis_ticks(fr->l.y0[p], fr->l.y1[p], false, ny, &yt);
+	axis_ticks(fr->l.x0, fr->l.x1, fr->xlog, nx, &xt);
 	cairo_set_line_width(cr, 0.5);
 	cairo_set_dash(cr, NULL, 0, 0);
 	cairo_set_source_rgb(cr, 0.88, 0.88, 0.90);
@@ -474,12 +584,15 @@ static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg
 		if (last)
 			text_at(cr, xt.label[i], x, B + 5, 0.5, 0.0);
 	}
-	if (fr->ylabel[p][0]) { /* rotated, centred on the panel, one size for all panels */
+	for (int line = 0; line < 2; line++) { /* rotated, centred on the panel, one size */
+		const char *text = line ? fr->ylabel2[p] : fr->ylabel[p];
+		if (!text[0])
+			continue;
 		cairo_save(cr);
-		cairo_translate(cr, PAD + FS * 0.8, (T + B) / 2);
+		cairo_translate(cr, PAD + FS * 0.8 + line * (FS + 2), (T + B) / 2);
 		cairo_rotate(cr, -PI / 2);
 		font(cr, fo, false, fr->ylabel_fs);
-		text_at(cr, fr->ylabel[p], 0, 0, 0.5, 1.0);
+		text_at(cr, text, 0, 0, 0.5, 1.0);
 		cairo_restore(cr);
 	}
 }
@@ -513,8 +626,8 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 	set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r, fr->lw);
 	bool pen = false;
 	for (int i = 0; i < se->n; i++) {
-		if (!isfinite(se->y[i]) || !isfinite(se->x[i])) {
-			pen = false;
+		if (!isfinite(se->y[i]) || !isfinite(se->x[i]) || (fr->xlog && !(se->x[i] > 0))) {
+			pen = false; /* a gap; on a log axis x <= 0 is nowhere */
 			continue;
 		}
 		double X = px_x(fr, se->x[i]), Y = px_y(fr, p, se->y[i]);
@@ -536,7 +649,8 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 		double mr = 1.2 + 1.4 * fr->lw;
 		cairo_new_path(cr); /* every marker of the series one path */
 		for (int i = offset; i < se->n; i += every)
-			if (isfinite(se->y[i]) && isfinite(se->x[i]))
+			if (isfinite(se->y[i]) && isfinite(se->x[i]) &&
+			    !(fr->xlog && !(se->x[i] > 0)))
 				marker(cr, r, px_x(fr, se->x[i]), px_y(fr, p, se->y[i]), mr);
 		cairo_set_source_rgb(cr, 1, 1, 1);
 		cairo_fill_preserve(cr);
@@ -580,7 +694,7 @@ static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 		cairo_set_line_width(cr, 0.8 * fr->lw);
 		cairo_stroke(cr);
 		char buf[400], cut[400];
-		legend_label(fg, fr->same, s, buf, sizeof buf);
+		legend_label(fg, fr, s, buf, sizeof buf);
 		text_fit(cr, buf, lg->w - 34, cut, sizeof cut);
 		cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
 		text_at(cr, cut, x + 26, y, 0.0, 0.5);
@@ -677,23 +791,25 @@ static void draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 	if (fg->colorbar)
 		draw_colorbar(cr, fo, fg, fr, vlo, vhi);
 	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-	if (fg->title) {
+	double centre = (fr->l.left + fr->l.right) / 2; /* over the axes, inside the figure */
+	for (int line = 0; fg->title && line < fr->title_lines; line++) {
+		const char *text = line ? fr->title2 : fr->title1;
 		font(cr, fo, true, FS_TITLE);
-		double w = text_w(cr, fg->title), room = fr->W - 2 * PAD;
+		double w = text_w(cr, text), room = fr->W - 2 * PAD;
 		if (w > room)
 			font(cr, fo, true, FS_TITLE * room / w);
 		w = fmin(w, room);
-		text_at(
-		    cr, fg->title,
-		    fmin(fmax((fr->l.left + fr->l.right) / 2, PAD + w / 2), fr->W - PAD - w / 2),
-		    PAD, 0.5, 0.0);
+		text_at(cr, text, fmin(fmax(centre, PAD + w / 2), fr->W - PAD - w / 2),
+		        PAD + line * (FS_TITLE + 2), 0.5, 0.0);
 	}
-	if (fg->subtitle) {
+	if (fg->subtitle && fr->subtitle) { /* not when it would shrink past reading */
 		font(cr, fo, false, FS_SMALL);
 		double w = text_w(cr, fg->subtitle), room = fr->W - 2 * PAD;
 		if (w > room)
 			font(cr, fo, false, FS_SMALL * room / w);
-		text_at(cr, fg->subtitle, fr->W / 2, PAD + (fg->title ? FS_TITLE + PAD : 0), 0.5,
+		w = fmin(w, room);
+		text_at(cr, fg->subtitle, fmin(fmax(centre, PAD + w / 2), fr->W - PAD - w / 2),
+		        PAD + (fg->title ? fr->title_lines * (FS_TITLE + 2) + PAD - 2 : 0), 0.5,
 		        0.0);
 	}
 	font(cr, fo, false, FS);
@@ -763,6 +879,12 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 	    : format == MG_FIG_SVG ? cairo_svg_surface_create_for_stream(to_file, f, width, height)
 	                           : cairo_pdf_surface_create_for_stream(to_file, f, width, height);
 	cairo_t *cr = cairo_create(sf);
+	/* glyph advances unhinted: the layout the same at any resolution (a label that fits at
+	 * 200 dpi fits at 300) */
+	cairo_font_options_t *fopt = cairo_font_options_create();
+	cairo_font_options_set_hint_metrics(fopt, CAIRO_HINT_METRICS_OFF);
+	cairo_set_font_options(cr, fopt);
+	cairo_font_options_destroy(fopt);
 	/* drawn in pt: a PNG's px are dpi / 72 of them, SVG's and PDF's are pt */
 	double k = format == MG_FIG_PNG ? (dpi > 0 ? dpi : 100.0) / 72.0 : 1.0;
 	cairo_scale(cr, k, k);

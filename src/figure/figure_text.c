@@ -154,14 +154,14 @@ static void fmt_tick(char *buf, size_t n, double v, double step, int exp10)
 static void log_ticks(double lo, double hi, struct ticks *t)
 {
 	int k0 = (int)floor(log10(lo)), k1 = (int)ceil(log10(hi));
-	bool minor = k1 - k0 < 3;
+	bool minor = k1 - k0 < 3, every = log10(hi / lo) < 1.2; /* under a decade: 1 to 9 */
 	for (int k = k0; k <= k1 && t->n < MAX_TICKS; k++)
 		for (int m = 1; m <= 9; m++) {
 			double v = m * pow(10.0, k);
 			if (v < lo * (1 - 1e-9) || v > hi * (1 + 1e-9) || t->n == MAX_TICKS)
 				continue;
 			bool major = m == 1;
-			if (!major && !(minor && (m == 2 || m == 5)))
+			if (!major && !every && !(minor && (m == 2 || m == 5)))
 				continue;
 			t->v[t->n] = v;
 			t->major[t->n] = true;

@@ -276,16 +276,18 @@ static struct mg_hud_box charts_panel(struct pass *p, const struct mg_hud *d)
 	if (!isfinite(g_min))
 		g_min = d->h0;
 	char at[3][128], aw[3][128], gt[3][128], gw[3][128];
-	snprintf(at[0], 128, "car body acc %+.3f m/s\u00b2", a_now);
+	/* a train: the chart is car 1's body, the gap the train's least */
+	const char *car = d->cars > 1 ? "car 1 " : "car ", *whose = d->cars > 1 ? "train's " : "";
+	snprintf(at[0], 128, "%sbody acc %+.3f m/s\u00b2", car, a_now);
 	snprintf(at[1], 128, "body acc %+.3f", a_now);
 	snprintf(at[2], 128, "acc %+.2f", a_now);
-	snprintf(aw[0], 128, "car body acc %+.3f m/s\u00b2", -8.888);
+	snprintf(aw[0], 128, "%sbody acc %+.3f m/s\u00b2", car, -8.888);
 	snprintf(aw[1], 128, "body acc %+.3f", -8.888);
 	snprintf(aw[2], 128, "acc %+.2f", -8.88);
-	snprintf(gt[0], 128, "min gap %.2f mm (lowest %.2f)", 1e3 * g_now, 1e3 * g_min);
+	snprintf(gt[0], 128, "%smin gap %.2f mm (lowest %.2f)", whose, 1e3 * g_now, 1e3 * g_min);
 	snprintf(gt[1], 128, "min gap %.2f mm", 1e3 * g_now);
 	snprintf(gt[2], 128, "gap %.1f mm", 1e3 * g_now);
-	snprintf(gw[0], 128, "min gap %.2f mm (lowest %.2f)", 88.88, 88.88);
+	snprintf(gw[0], 128, "%smin gap %.2f mm (lowest %.2f)", whose, 88.88, 88.88);
 	snprintf(gw[1], 128, "min gap %.2f mm", 88.88);
 	snprintf(gw[2], 128, "gap %.1f mm", 88.8);
 	float room = b.w - 2 * inner;

@@ -23,6 +23,7 @@ struct mg_hud {
 	double acc_range;     /* m/s^2, chart half-height: one value for every frame of a video */
 	double px_per_m;      /* the scene's scale where the scale bar's note says; 0: no bar */
 	const char *scale_at; /* where that scale holds ("at the car"); NULL: everywhere */
+	int cars;             /* of the train: > 1 names car 1's chart and the train's gap */
 };
 
 /* A rectangle of the display, px from the top left. */

@@ -272,6 +272,7 @@ struct movie {
 	float *profiles, *p_draw; /* prev's, cur's and the drawn one, np each */
 	int cars, loads;
 	double t_end, acc_range;
+	bool early; /* the run ends before its t_end: t_end is when, and a frame shows it */
 };
 
 /* Draws the frame at tf; *x_front is where the train's front is then. */
@@ -318,7 +319,8 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	    .n_hist = n_show,
 	    .acc_range = m->acc_range,
 	    .px_per_m = ppm,
-	    .scale_at = scale_at};
+	    .scale_at = scale_at,
+	    .cars = m->cars};
 	mg_hud_draw(m->g, &hud, NULL);
 	*x_front = vs.x_front;
 }
@@ -363,6 +365,12 @@ static enum mg_movie_status movie_open(struct movie *m, struct mg_rail **rail, c
 	m->p_draw = profiles + 2 * m->st.np;
 	enum mg_movie_status ms = run_history(m->scene, *rail, cfg->cancel, &m->h, err, errlen);
 	m->acc_range = mg_hud_acc_range(m->h.acc_peak);
+	/* a run that ends early (contact, lost, diverged): the charts span what it lasted, and
+	 * one last frame shows its end */
+	if (ms == MG_MOVIE_OK && m->h.n > 0 && m->h.t[m->h.n - 1] < d->t_end - 0.5 * m->st.dt) {
+		m->t_end = m->h.t[m->h.n - 1];
+		m->early = true;
+	}
 	return ms;
 }
 
@@ -418,6 +426,8 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene,
 	out->acc_range = m.acc_range;
 	out->acc_peak = m.h.acc_peak;
 	int total = mg_movie_frame_count(cfg, m.t_end);
+	if (m.early && (total - 1) / (cfg->fps * cfg->slowmo) < m.t_end - 1e-9)
+		total++; /* its last frame at the end itself */
 	int first = cfg->first, last = cfg->last < 0 || cfg->last >= total ? total - 1 : cfg->last;
 	out->total = total;
 	out->first = first;
@@ -434,7 +444,7 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene,
 	char status[96] = "", path[4200], where[16];
 	int queued = 0;
 	for (int f = 0; f <= last; f++) {
-		double tf = f * out->frame_dt;
+		double tf = fmin(f * out->frame_dt, m.t_end);
 		if (!stepper_reach(&m.st, tf))
 			break; /* the run ended before this frame */
 		if (f < first)
