@@ -199,14 +199,21 @@ static void side_camera(const struct mg_world *w, const struct mg_view_state *s,
 	cam->haze = 0.0f;
 }
 
-/* The follow view: three-quarter perspective just ahead of the first car. */
+/* The follow view: three-quarter perspective just ahead of the first car; a train is seen
+ * whole, from as much further back as it is longer than a car. */
 static void follow_camera(const struct mg_world *w, const struct mg_view_state *s,
                           struct camera *cam)
 {
 	float aspect = (float)mg_gfx_width(w->g) / (float)mg_gfx_height(w->g);
 	double xc = car_middle(w, s);
+	float k = 1.0f;
+	if (w->cars > 1) {
+		k = (float)(train_length(w) / w->car_len);
+		xc = s->x_front - train_length(w) / 2.0;
+	}
 	float y = (float)(-w->exag * mg_world_settlement_at(w, xc));
-	vec3 at = {(float)xc + 2.0f, y + 0.3f, 0.0f}, eye = {(float)xc + 15.0f, y + 7.5f, 27.0f};
+	vec3 at = {(float)xc + 2.0f * k, y + 0.3f, 0.0f},
+	     eye = {(float)xc + 15.0f * k, y + 7.5f * k, 27.0f * k};
 	vec3 up = {0, 1, 0};
 	mat4 proj, look;
 	glm_lookat(eye, at, up, look);
