@@ -153,7 +153,7 @@ check "run.t_end=4e4 over the memory limit: names run.t_end" bash -c \
 mkdir -p "$tmp/dir" && cp "$scene" "$tmp/dir.scene"
 check "check DIR beside DIR.scene: reads DIR.scene" bash -c "cd '$tmp' && '$maglev' check dir | grep -q 'dir.scene: ok'"
 check "--json -: the JSON on standard output, no file named -" bash -c \
-	"cd '$tmp' && '$maglev' run '$OLDPWD/$scene' ${short[*]} --json - | grep -q '\"result\"' && [ ! -e '$tmp/-' ]"
+	"cd '$tmp' && '$maglev' run '$PWD/$scene' ${short[*]} --json - | grep -q '\"result\"' && [ ! -e '$tmp/-' ]"
 check "settlement.supports with profile bowl: noted, with the wrong count" bash -c \
 	"'$maglev' run '$scene' ${short[*]} --set settlement.profile=bowl --set 'settlement.supports=0mm,1mm' -q 2>'$tmp/err'; grep -q 'supports: note: its 2 values are not used' '$tmp/err'"
 check "--every without --csv: refused" bash -c "! '$maglev' run '$scene' --every 10 2>/dev/null"

@@ -6,7 +6,7 @@
 # peak resident set where /proc gives it).
 # usage: tests/test_hostile.sh path/to/maglev
 set -u
-maglev=$1
+maglev=$(realpath "$1")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/lib.sh"
@@ -108,7 +108,7 @@ check "a sweep's rows to a full stdout: exit 1, said so" bash -c \
 	"'$maglev' sweep '$scene' --set guideway.spans=1 --speed 300:400:100 -q >/dev/full 2>'$tmp/err'; \
 	[ \$? -eq 1 ] && grep -q 'standard output: write failed' '$tmp/err'"
 check "--csv x --json ./x (not there yet): refused, exit 2" bash -c \
-	"cd '$tmp' && ! '$maglev' run '$OLDPWD/$scene' -q --csv same --json ./same 2>/dev/null && [ ! -e same ]"
+	"cd '$tmp' && ! '$maglev' run '$PWD/$scene' -q --csv same --json ./same 2>'$tmp/err' && grep -q 'both name same' '$tmp/err' && [ ! -e same ]"
 interrupt HUP "[ -n \"\$(find '$tmp' -name 'hup.csv.tmp.*')\" ]" 0 \
 	"$maglev" run "$scene" --set run.dt=0.01ms --csv "$tmp/hup.csv" -q
 check "SIGHUP (an ssh drop) of a run: exit 130, no CSV, no temporary file" bash -c \
