@@ -61,8 +61,8 @@ struct mg_fig_layout {
 	double left, right; /* the axes' box, shared by every panel */
 	double top[MG_FIG_MAX_PANELS], bottom[MG_FIG_MAX_PANELS];
 	bool legend_outside;                 /* no corner was free of data */
-	short same[MG_FIG_MAX_SERIES]; /* same[i] = j + 1: series i is series j's (1e-6) */
-	short near[MG_FIG_MAX_SERIES]; /* near[i] = j + 1: within 1e-3 of series j */
+	short same[MG_FIG_MAX_SERIES];       /* same[i] = j + 1: series i is series j's (1e-6) */
+	short near[MG_FIG_MAX_SERIES];       /* near[i] = j + 1: within 1e-3 of series j */
 	double lw;                           /* the series' line width */
 	double legend[MG_FIG_MAX_PANELS][4]; /* x, y, w, h of each panel's legend (w 0: none) */
 	int n_labels;                        /* reference lines' labels drawn */
