@@ -65,12 +65,10 @@ static void reference_line(struct table *t, char *line)
 				t->ref_code[r][c++] = (char)(*w >= 'a' && *w <= 'z' ? *w - 32 : *w);
 		t->ref_code[r][c] = '\0';
 	}
-	snprintf(t->ref_text[r], sizeof t->ref_text[r], "%s, i = %s", kind, f[2]);
 	snprintf(t->ref_kind[r], sizeof t->ref_kind[r], "%s", kind);
 	t->ref_order[r] = atoi(f[2]);
 	t->ref_hz[r] = strtod(f[3], NULL);
 	t->ref_ms[r] = strtod(f[4], NULL);
-	t->ref_kmh[r] = strtod(f[5], NULL);
 }
 
 /* "# outcome: CONTACT: magnet 1 touched the rail at t = 0.3854 s, ...": kept unless the

@@ -22,11 +22,10 @@ struct table {
 	int n_swept;                 /* sweep: swept columns after "run" */
 	bool *completed;             /* sweep: per row, the run reached its end (outcome) */
 	int n_early;                 /* sweep: rows whose run ended early (contact, lost, ...) */
-	char ref_text[MAX_REFS][96]; /* "span f1, i = 2" */
 	char ref_kind[MAX_REFS][64]; /* "span f1", "magnets f1", "frame heave" */
 	char ref_code[MAX_REFS][4];  /* "S", "M", "FH": the same family the same in every figure */
 	int ref_order[MAX_REFS];     /* i */
-	double ref_hz[MAX_REFS], ref_ms[MAX_REFS], ref_kmh[MAX_REFS];
+	double ref_hz[MAX_REFS], ref_ms[MAX_REFS];
 	int n_refs;
 	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
 	double outcome_t;  /* its "at t = T s", NAN if none */
