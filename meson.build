@@ -118,6 +118,17 @@ render_cli_deps = []
 cli_helper_src = files('src/cli/args.c', 'src/cli/output.c', 'src/cli/csv_in.c')
 module_dir = get_option('prefix') / get_option('libdir') / 'maglev'
 dl_dep = dependency('dl', required : false)
+# what the two modules (render, figure) are built with: the program's version, one
+# exported symbol, every library they need resolved and kept to themselves
+module_kwargs = {
+  'name_prefix' : '',
+  'include_directories' : include_directories('src/cli'),
+  'c_args' : ['-DMG_VERSION="@0@"'.format(meson.project_version())],
+  'gnu_symbol_visibility' : 'hidden',
+  'link_args' : ['-Wl,--no-undefined', '-Wl,-Bsymbolic', '-Wl,--exclude-libs,ALL'],
+  'install' : true,
+  'install_dir' : module_dir,
+}
 glslang = find_program('glslangValidator', required : have_render ? get_option('shader_check') : false)
 if have_render
   # GLSL sources: each checked by glslangValidator (glslang-tools) at build
@@ -163,14 +174,9 @@ if have_render
     'src/cli/cmd_render.c',
     'src/cli/render_video.c',
     cli_helper_src,
-    name_prefix : '',
-    include_directories : include_directories('src/cli'),
-    c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version())],
-    gnu_symbol_visibility : 'hidden',
-    link_args : ['-Wl,--no-undefined', '-Wl,-Bsymbolic', '-Wl,--exclude-libs,ALL'],
+    kwargs : module_kwargs,
     dependencies : [scene_dep, render_dep],
-    install : true,
-    install_dir : module_dir)
+  )
   render_cli_src = files('src/cli/render_load.c')
   render_cli_deps = [dl_dep]
 endif
@@ -198,14 +204,9 @@ if have_figures
     'src/cli/cmd_plot.c',
     'src/cli/plot_table.c',
     cli_helper_src,
-    name_prefix : '',
-    include_directories : include_directories('src/cli'),
-    c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version())],
-    gnu_symbol_visibility : 'hidden',
-    link_args : ['-Wl,--no-undefined', '-Wl,-Bsymbolic', '-Wl,--exclude-libs,ALL'],
+    kwargs : module_kwargs,
     dependencies : [scene_dep, figure_dep],
-    install : true,
-    install_dir : module_dir)
+  )
   render_cli_src = files('src/cli/render_load.c')
   render_cli_deps = [dl_dep]
 endif
