@@ -7,6 +7,7 @@ c_tests = {
   'scene' : ['unit', 60],
   'beam' : ['unit', 60],
   'girder' : ['unit', 60],
+  'girder_shapes' : ['unit', 120],
   'guideway' : ['unit', 120],
   'train' : ['unit', 120],
   'rail' : ['unit', 120],
@@ -25,7 +26,7 @@ harness = static_library('harness', 'harness.c', dependencies : [scene_dep])
 foreach name, how : c_tests
   # test_beam tests the modal integrator's internals: the core's private header
   exe = executable('test_' + name, 'test_' + name + '.c',
-    include_directories : name in ['beam', 'guideway', 'train'] ? core_private_inc : [],
+    include_directories : name in ['beam', 'guideway', 'train', 'girder_shapes'] ? core_private_inc : [],
     link_with : harness, dependencies : [scene_dep])
   test(name, exe, suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
 endforeach

@@ -179,73 +179,283 @@ static void span_stiffness(double beta, double l, double r, double K[4][4])
 			K[i][j] = K[j][i] = 0.5 * (K[i][j] + K[j][i]);
 }
 
-/* The girder's unknowns at its supports: w (unless rigid) and theta, in order. */
-struct dofs {
-	int n;
-	int w[MG_MAX_SPANS + 1], t[MG_MAX_SPANS + 1]; /* -1: none (a rigid support's w) */
+/*
+ * The count's elements.  A span whose beta l lies near one of its own
+ * clamped-clamped frequencies (a pole of its dynamic stiffness, where K
+ * grows without bound and the elimination loses every digit of the rest of
+ * the matrix) is cut into two elements at a fraction f of its length
+ * (f = 1/3, 2/5 or 2/7, whichever keeps both pieces furthest from their own
+ * poles): the count is exact with any subdivision (Wittrick-Williams), so
+ * J(beta) stays a step function of beta even where a girder's frequency sits
+ * on a span's clamped one: soft supports (the free-free frequencies are the
+ * clamped-clamped ones).  Not at 1/2: a symmetric span's antisymmetric modes
+ * have a node there, where the half span's own (free-pinned) frequency
+ * coincides with the girder's and two blocks of the elimination are
+ * singular at once.  A retry (a block found exactly singular) takes the
+ * next best cut.
+ */
+struct nodes {
+	int n;                            /* supports plus the nodes cutting spans */
+	bool has_w[2 * MG_MAX_SPANS + 1]; /* false at a rigid support: theta alone */
+	double k[2 * MG_MAX_SPANS + 1];   /* spring under the node, N/m (0 at a cut) */
+	double len[2 * MG_MAX_SPANS];     /* element e from node e to e + 1, m */
 };
 
-static void number_dofs(const struct mg_girder *g, struct dofs *d)
+/* |1 - cosh(lam) cos(lam)| scaled by 2 e^-lam: about |cos lam| for large lam, 0 at a pole. */
+static double pole_distance(double lam)
+{
+	double e = exp(-lam);
+	return fabs(2.0 * e - (1.0 + e * e) * cos(lam));
+}
+
+/* The fraction a span of beta l = lam is cut at (1: not cut), the rank-th best. */
+static double cut_fraction(double lam, int rank)
+{
+	enum { C = 4 };
+	const double f[C] = {1.0, 1.0 / 3.0, 2.0 / 5.0, 2.0 / 7.0};
+	double score[C];
+	for (int i = 0; i < C; i++)
+		score[i] = i == 0
+		               ? pole_distance(lam)
+		               : fmin(pole_distance(f[i] * lam), pole_distance((1.0 - f[i]) * lam));
+	if (rank == 0 && score[0] >= 0.25)
+		return 1.0;
+	bool used[C] = {false};
+	int pick = 0;
+	for (int r = 0; r <= rank % C; r++) {
+		pick = -1;
+		for (int i = 0; i < C; i++)
+			if (!used[i] && (pick < 0 || score[i] > score[pick]))
+				pick = i;
+		used[pick] = true;
+	}
+	return f[pick];
+}
+
+static void make_nodes(const struct mg_girder *g, double beta, int rank, struct nodes *d)
 {
 	d->n = 0;
 	for (int i = 0; i <= g->n_seg; i++) {
-		d->w[i] = isinf(g->k[i]) ? -1 : d->n++;
-		d->t[i] = d->n++;
+		int v = d->n++;
+		d->k[v] = g->k[i];
+		d->has_w[v] = !isinf(g->k[i]);
+		if (i == g->n_seg)
+			break;
+		double l = g->len[i], f = cut_fraction(beta * l, rank);
+		d->len[v] = f * l;
+		if (f < 1.0) {
+			int h = d->n++;
+			d->k[h] = 0.0;
+			d->has_w[h] = true;
+			d->len[h] = (1.0 - f) * l;
+		}
 	}
 }
 
-/*
- * Negative pivots of the symmetric band matrix a (n x n, row-major, half
- * bandwidth 3) by LDL^T without interchanges, which is its count of negative
- * eigenvalues (Sylvester); -1 if a pivot is exactly zero or not finite.
- */
-static int negative_pivots(double *a, int n)
+/* A node's block (1 x 1: theta; 2 x 2: w, theta), row-major in a[4]. */
+struct block {
+	int n;
+	double a[4];
+};
+
+/* Negative eigenvalues of a symmetric block; -1 if it is singular or not finite. */
+static int block_negatives(const struct block *b)
 {
-	enum { P = 3 };
-	int neg = 0;
-	for (int k = 0; k < n; k++) {
-		double d = a[k * n + k];
-		if (d == 0.0 || !isfinite(d))
-			return -1;
-		neg += d < 0.0;
-		int end = k + P < n - 1 ? k + P : n - 1;
-		for (int i = k + 1; i <= end; i++) {
-			double f = a[i * n + k] / d;
-			if (f == 0.0)
-				continue;
-			for (int j = i; j <= end; j++)
-				a[i * n + j] -= f * a[k * n + j];
-			for (int j = i; j <= end; j++)
-				a[j * n + i] = a[i * n + j];
+	if (b->n == 1)
+		return b->a[0] == 0.0 || !isfinite(b->a[0]) ? -1 : b->a[0] < 0.0;
+	double det = b->a[0] * b->a[3] - b->a[1] * b->a[2];
+	if (det == 0.0 || !isfinite(det))
+		return -1;
+	return det < 0.0 ? 1 : b->a[0] + b->a[3] < 0.0 ? 2 : 0;
+}
+
+/* True if block b is singular to 6 digits against the block it was reduced from. */
+static bool block_nearly_singular(const struct block *b, const struct block *unreduced)
+{
+	if (b->n == 1)
+		return fabs(b->a[0]) < 1e-6 * fabs(unreduced->a[0]);
+	double det = b->a[0] * b->a[3] - b->a[1] * b->a[2];
+	return fabs(det) < 1e-6 * (fabs(b->a[0] * b->a[3]) + fabs(b->a[1] * b->a[2]));
+}
+
+/*
+ * d <- d - c^T p^-1 c: the Schur complement that carries the elimination of
+ * the node before (block p, coupling c: p.n x d.n, row-major) into d.
+ */
+static void eliminate(const struct block *p, const double c[4], struct block *d)
+{
+	double inv[4];
+	if (p->n == 1) {
+		inv[0] = 1.0 / p->a[0];
+	} else {
+		double det = p->a[0] * p->a[3] - p->a[1] * p->a[2];
+		inv[0] = p->a[3] / det;
+		inv[1] = -p->a[1] / det;
+		inv[2] = -p->a[2] / det;
+		inv[3] = p->a[0] / det;
+	}
+	for (int i = 0; i < d->n; i++)
+		for (int j = 0; j < d->n; j++) {
+			double acc = 0.0;
+			for (int k = 0; k < p->n; k++)
+				for (int l = 0; l < p->n; l++)
+					acc +=
+					    c[k * d->n + i] * inv[k * p->n + l] * c[l * d->n + j];
+			d->a[i * d->n + j] -= acc;
 		}
+}
+
+/* The unknowns of node v: its w (or -1 at a rigid support) and its theta. */
+static void node_unknowns(const struct nodes *d, int v, int *w, int *t)
+{
+	int at = 0;
+	for (int u = 0; u < v; u++)
+		at += d->has_w[u] ? 2 : 1;
+	*w = d->has_w[v] ? at : -1;
+	*t = d->has_w[v] ? at + 1 : at;
+}
+
+/*
+ * The negative eigenvalues of the whole dynamic stiffness, assembled dense
+ * and factored by LDL^T with rook pivoting (LAPACK dsytrf_rook, backward
+ * stable: the inertia is exact for a matrix within rounding of this one);
+ * -1 if D is exactly singular, -2 if out of memory.
+ */
+static int dense_negatives(const struct mg_girder *g, const struct nodes *d, double beta, double r)
+{
+	int n = 0;
+	for (int v = 0; v < d->n; v++)
+		n += d->has_w[v] ? 2 : 1;
+	double *a = calloc((size_t)n * (size_t)n, sizeof *a);
+	lapack_int *ipiv = malloc(sizeof *ipiv * (size_t)n);
+	int neg = -2;
+	if (!a || !ipiv)
+		goto done;
+	for (int e = 0; e + 1 < d->n; e++) {
+		double K[4][4];
+		span_stiffness(beta, d->len[e], r, K);
+		int idx[4];
+		node_unknowns(d, e, &idx[0], &idx[1]);
+		node_unknowns(d, e + 1, &idx[2], &idx[3]);
+		for (int i = 0; i < 4; i++)
+			for (int j = 0; j < 4; j++)
+				if (idx[i] >= 0 && idx[j] >= 0)
+					a[(size_t)idx[i] * (size_t)n + (size_t)idx[j]] += K[i][j];
+	}
+	for (int v = 0; v < d->n; v++) {
+		int w, t;
+		node_unknowns(d, v, &w, &t);
+		if (w >= 0)
+			a[(size_t)w * (size_t)n + (size_t)w] += d->k[v] * r * r * r / g->ei;
+	}
+	neg = -1;
+	if (LAPACKE_dsytrf_rook(LAPACK_ROW_MAJOR, 'L', n, a, n, ipiv) != 0)
+		goto done;
+	neg = 0;
+	for (int k = 0; k < n; k++) {
+		double d11 = a[(size_t)k * (size_t)n + (size_t)k];
+		if (ipiv[k] > 0) { /* a 1 x 1 block */
+			neg += d11 < 0.0;
+			continue;
+		}
+		/* a 2 x 2 block in rows k, k + 1 */
+		double d21 = a[(size_t)(k + 1) * (size_t)n + (size_t)k];
+		double d22 = a[(size_t)(k + 1) * (size_t)n + (size_t)(k + 1)];
+		double det = d11 * d22 - d21 * d21;
+		neg += det < 0.0 ? 1 : d11 + d22 < 0.0 ? 2 : 0;
+		k++;
+	}
+done:
+	free(a);
+	free(ipiv);
+	return neg;
+}
+
+/*
+ * The negative eigenvalues of the dynamic stiffness over the nodes by block
+ * LDL^T: the matrix is block tridiagonal, a node's w and theta one block, so
+ * that a small w-w entry beside a large w-theta one (a free end near a
+ * frequency of its own) costs no digits, as it does with scalar pivots taken
+ * in order.  Without pivoting this is exact only while no block but the
+ * last is nearly singular; *unreliable says when one was (a part of the
+ * girder near a frequency of its own that the whole is near too: a soft end
+ * whose free-free and clamped-free frequencies agree to e^-lambda).
+ */
+static int block_count(const struct mg_girder *g, const struct nodes *d, double beta, double r,
+                       bool *unreliable)
+{
+	int neg = 0;
+	struct block prev = {0}, cur = {0};
+	double coupling[4] = {0};
+	double K[4][4], k_len = -1.0; /* the last element's stiffness and its length */
+	*unreliable = false;
+	for (int v = 0; v < d->n && neg >= 0; v++) {
+		/* node v's block: the element before it (its right end), the one after (left) */
+		cur.n = d->has_w[v] ? 2 : 1;
+		memset(cur.a, 0, sizeof cur.a);
+		int off = d->has_w[v] ? 0 : 1; /* which of (w, theta) the block starts at */
+		double before[4] = {0};
+		if (d->has_w[v])
+			cur.a[0] += d->k[v] * r * r * r / g->ei;
+		if (v > 0) { /* K is element v - 1's */
+			for (int i = 0; i < cur.n; i++)
+				for (int j = 0; j < cur.n; j++)
+					cur.a[i * cur.n + j] += K[2 + off + i][2 + off + j];
+			int poff = prev.n == 2 ? 0 : 1;
+			for (int i = 0; i < prev.n; i++)
+				for (int j = 0; j < cur.n; j++)
+					coupling[i * cur.n + j] = K[poff + i][2 + off + j];
+		}
+		if (v + 1 < d->n) {
+			if (d->len[v] != k_len) { /* alike spans share it */
+				span_stiffness(beta, d->len[v], r, K);
+				k_len = d->len[v];
+			}
+			for (int i = 0; i < cur.n; i++)
+				for (int j = 0; j < cur.n; j++)
+					cur.a[i * cur.n + j] += K[off + i][off + j];
+		}
+		memcpy(before, cur.a, sizeof before);
+		if (v > 0)
+			eliminate(&prev, coupling, &cur);
+		struct block unreduced = {cur.n, {before[0], before[1], before[2], before[3]}};
+		if (v + 1 < d->n && block_nearly_singular(&cur, &unreduced))
+			*unreliable = true;
+		int nb = block_negatives(&cur);
+		neg = nb < 0 ? -1 : neg + nb;
+		prev = cur;
 	}
 	return neg;
 }
 
-/* J(beta): the girder's natural frequencies below omega(beta); work holds n x n. */
-static int count_below(const struct mg_girder *g, const struct dofs *d, double beta, double r,
-                       double *work)
+/*
+ * J(beta): the girder's natural frequencies below omega(beta), J0 plus the
+ * negative eigenvalues of the dynamic stiffness (Sylvester's law of
+ * inertia): by block elimination over the nodes (O(spans)), or where that
+ * is unreliable the dense pivoted factorization.  -1 if no count could be
+ * had (out of memory, or singular at and beside beta).
+ */
+enum { DENSE_MOST = 96 }; /* unknowns up to which an unreliable count is taken again densely */
+
+static int count_below(const struct mg_girder *g, double beta, double r)
 {
 	for (int attempt = 0; attempt < 4; attempt++) {
-		int n = d->n, j0 = 0;
-		memset(work, 0, sizeof(double) * (size_t)n * (size_t)n);
-		for (int s = 0; s < g->n_seg; s++) {
-			double K[4][4];
-			span_stiffness(beta, g->len[s], r, K);
-			j0 += clamped_count(beta * g->len[s]);
-			int idx[4] = {d->w[s], d->t[s], d->w[s + 1], d->t[s + 1]};
-			for (int i = 0; i < 4; i++)
-				for (int j = 0; j < 4; j++)
-					if (idx[i] >= 0 && idx[j] >= 0)
-						work[idx[i] * n + idx[j]] += K[i][j];
-		}
-		for (int i = 0; i <= g->n_seg; i++)
-			if (d->w[i] >= 0)
-				work[d->w[i] * n + d->w[i]] += g->k[i] * r * r * r / g->ei;
-		int neg = negative_pivots(work, n);
+		struct nodes d;
+		make_nodes(g, beta, attempt, &d);
+		int j0 = 0;
+		for (int e = 0; e + 1 < d.n; e++)
+			j0 += clamped_count(beta * d.len[e]);
+		bool unreliable;
+		int neg = block_count(g, &d, beta, r, &unreliable);
+		/* or a block singular (a part's frequency, or the whole's); the dense factorization
+		 * costs unknowns^3/3, so a long girder keeps the block count and moves beside */
+		if ((unreliable || neg < 0) && 2 * d.n <= DENSE_MOST)
+			neg = dense_negatives(g, &d, beta, r);
+		if (neg == -2)
+			return -1;
 		if (neg >= 0)
 			return j0 + neg;
-		beta *= 1.0 + 1e-13; /* a pivot exactly at zero: look beside it */
+		beta *= 1.0 + pow(100.0, attempt) * 1e-13; /* singular: look beside it */
 	}
 	return -1;
 }
@@ -338,44 +548,172 @@ static void start_vector(double *x, int n, unsigned seed)
 	}
 }
 
+/* Each row of the band matrix scaled to a largest entry of 1 (the null space is unchanged). */
+static void equilibrate_rows(double *ab, int n)
+{
+	for (int i = 0; i < n; i++) {
+		int j0 = i - KL > 0 ? i - KL : 0, j1 = i + KU < n - 1 ? i + KU : n - 1;
+		double big = 0.0;
+		for (int j = j0; j <= j1; j++)
+			big = fmax(big, fabs(ab[(size_t)j * LDAB + (size_t)(KL + KU + i - j)]));
+		if (big > 0.0)
+			for (int j = j0; j <= j1; j++)
+				ab[(size_t)j * LDAB + (size_t)(KL + KU + i - j)] /= big;
+	}
+}
+
+static void scale(double *x, int n, double f)
+{
+	for (int i = 0; i < n; i++)
+		x[i] *= f;
+}
+
+static double norm2(const double *x, int n)
+{
+	double big = 0.0, acc = 0.0;
+	for (int i = 0; i < n; i++)
+		big = fmax(big, fabs(x[i]));
+	if (!(big > 0.0) || !isfinite(big))
+		return big;
+	for (int i = 0; i < n; i++)
+		acc += (x[i] / big) * (x[i] / big);
+	return big * sqrt(acc);
+}
+
+/*
+ * One step of inverse iteration on A^T A: x <- A^-1 A^-T x, made
+ * mass-orthogonal to the modes of the same beta found before it (they lie
+ * in the same null space) and mass-normalised.  Inverse iteration on A
+ * alone converges to A's eigenvector of the eigenvalue nearest zero at the
+ * ratio of its two smallest eigenvalues; on a non-normal A such as these
+ * conditions that ratio can be near 1 (the antisymmetric modes of two equal
+ * spans above the 13th kept up to 97 % of the start vector after three
+ * steps), while on A^T A it is (sigma_min / sigma_2)^2, the singular
+ * values', whatever A's eigenvectors do.
+ */
+static bool inverse_step(const struct mg_girder *g, double beta, const double *ab, const int *ipiv,
+                         double *x, int n0, int m)
+{
+	int n = 4 * g->n_seg;
+	if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'T', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
+		return false;
+	double y = norm2(x, n);
+	if (!(y > 0.0) || !isfinite(y))
+		return false;
+	scale(x, n, 1.0 / y);
+	if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
+		return false;
+	y = norm2(x, n);
+	if (!(y > 0.0) || !isfinite(y))
+		return false;
+	scale(x, n, 1.0 / y);
+	for (int p = 0; p < m; p++) {
+		const double *q = g->coef + (size_t)(n0 + p) * (size_t)n;
+		double c = mass_dot(g, beta, x, q);
+		for (int i = 0; i < n; i++)
+			x[i] -= c * q[i];
+	}
+	double norm = sqrt(mass_dot(g, beta, x, x));
+	if (!(norm > 0.0) || !isfinite(norm))
+		return false;
+	scale(x, n, 1.0 / norm);
+	return true;
+}
+
 /*
  * The coefficients of the modes n0 .. n0 + mult - 1, all at beta: the null
- * space of the conditions by inverse iteration on their band LU, each
- * vector made mass-orthogonal to the ones before it and mass-normalised.
+ * space of the conditions (rows equilibrated) by inverse iteration of
+ * A^T A on their band LU, each vector made mass-orthogonal to the ones
+ * before it and mass-normalised; iterated until a step changes no
+ * coefficient by more than 1e-14 of the largest (at most 12 steps: at the
+ * root sigma_min is a few ulp, so two steps usually suffice).
  */
 static bool find_shapes(struct mg_girder *g, double beta, int n0, int mult, double *ab, int *ipiv)
 {
 	int n = 4 * g->n_seg;
 	build_conditions(g, beta, ab);
+	equilibrate_rows(ab, n);
 	if (LAPACKE_dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
 		return false;
-	/* an exactly zero pivot (the root itself): replace it by a tiny one */
+	/* an exactly zero pivot (the root itself): a rounding-sized one in its place */
 	for (int j = 0; j < n; j++) {
 		double *u = &ab[(size_t)j * LDAB + (size_t)(KL + KU)];
 		if (*u == 0.0)
-			*u = 1e-300;
+			*u = 1e-18;
 	}
-	for (int m = 0; m < mult; m++) {
+	double *last = malloc(sizeof(double) * (size_t)n);
+	if (!last)
+		return false;
+	bool ok = true;
+	for (int m = 0; m < mult && ok; m++) {
 		double *x = g->coef + (size_t)(n0 + m) * (size_t)n;
 		start_vector(x, n, (unsigned)(n0 + m));
-		for (int it = 0; it < 3; it++) {
-			if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', n, KL, KU, 1, ab, LDAB, ipiv, x,
-			                   n) != 0)
-				return false;
-			for (int p = 0; p < m; p++) { /* against the modes of the same beta found */
-				const double *y = g->coef + (size_t)(n0 + p) * (size_t)n;
-				double c = mass_dot(g, beta, x, y);
-				for (int i = 0; i < n; i++)
-					x[i] -= c * y[i];
-			}
-			double norm = sqrt(mass_dot(g, beta, x, x));
-			if (!(norm > 0.0) || !isfinite(norm))
-				return false;
+		for (int it = 0; it < 12 && ok; it++) {
+			memcpy(last, x, sizeof(double) * (size_t)n);
+			ok = inverse_step(g, beta, ab, ipiv, x, n0, m);
+			double change = 0.0, big = 0.0, dot = 0.0;
 			for (int i = 0; i < n; i++)
-				x[i] /= norm;
+				dot += x[i] * last[i];
+			double sg = dot < 0.0 ? -1.0 : 1.0;
+			for (int i = 0; i < n; i++) {
+				change = fmax(change, fabs(x[i] - sg * last[i]));
+				big = fmax(big, fabs(x[i]));
+			}
+			if (it > 0 && change <= 1e-14 * big)
+				break;
 		}
 	}
-	return true;
+	free(last);
+	return ok;
+}
+
+/*
+ * The sign of det A(beta), A the conditions at beta (+1, -1; 0 if singular
+ * or on failure), from its band LU: the product of U's diagonal and of the
+ * row interchanges.
+ */
+static int det_sign(const struct mg_girder *g, double beta, double *ab, int *ipiv)
+{
+	int n = 4 * g->n_seg, sign = 1;
+	build_conditions(g, beta, ab);
+	if (LAPACKE_dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
+		return 0;
+	for (int j = 0; j < n; j++) {
+		double u = ab[(size_t)j * LDAB + (size_t)(KL + KU)];
+		if (u == 0.0 || !isfinite(u))
+			return 0;
+		sign *= (u < 0.0 ? -1 : 1) * (ipiv[j] != j + 1 ? -1 : 1);
+	}
+	return sign;
+}
+
+/*
+ * A simple frequency to the last bit: bisection on the sign of det A(beta)
+ * within 1e-9 of where the count put it.  The count's LDL^T is exact only
+ * to a window that grows with the mode (a few 1e-11 of beta at 50 half
+ * waves a span); det A, whose entries are all of order one, changes sign
+ * within an ulp or two of the root.  beta is kept when det A does not
+ * change sign over that window (a repeated frequency, or two within 1e-9).
+ */
+static double refine_root(const struct mg_girder *g, double beta, double *ab, int *ipiv)
+{
+	double lo = beta * (1.0 - 1e-7), hi = beta * (1.0 + 1e-7);
+	int s_lo = det_sign(g, lo, ab, ipiv), s_hi = det_sign(g, hi, ab, ipiv);
+	if (s_lo == 0 || s_hi == 0 || s_lo == s_hi)
+		return beta;
+	for (int it = 0; it < 64; it++) {
+		double mid = 0.5 * (lo + hi);
+		if (mid <= lo || mid >= hi)
+			break;
+		int s = det_sign(g, mid, ab, ipiv);
+		if (s == 0)
+			return mid;
+		if (s == s_lo)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return 0.5 * (lo + hi);
 }
 
 /* phi at local xi (m from the girder's start). */
@@ -387,38 +725,73 @@ static double shape_value(const struct mg_girder *g, int n, double xi)
 	return out[0];
 }
 
-/* Sign (the first lobe from the girder's start positive: mode n of a span is sin n pi x/L)
- * and parity. */
+/*
+ * The coefficients on segment s of x -> phi(L - x), mode n, from those of
+ * the mirror segment S - 1 - s: with xi' = l - xi, cos(beta (l - xi)) =
+ * C cos(beta xi) + S sin(beta xi), sin(beta (l - xi)) = S cos(beta xi) -
+ * C sin(beta xi) (C, S = cos, sin of beta l), and the two exponentials swap.
+ */
+static void mirrored(const struct mg_girder *g, int n, int s, double out[4])
+{
+	int S = g->n_seg, t = S - 1 - s;
+	const double *c = g->coef + ((size_t)n * (size_t)S + (size_t)t) * 4;
+	double bl = g->beta[n] * g->len[t], C = cos(bl), Sn = sin(bl);
+	out[0] = c[0] * C + c[1] * Sn;
+	out[1] = c[0] * Sn - c[1] * C;
+	out[2] = c[3];
+	out[3] = c[2];
+}
+
+/*
+ * +1 if mode n of a mirror-symmetric girder is even about its middle, -1
+ * if odd, 0 if neither to 1e-8 of its largest coefficient: exact, from the
+ * coefficients (every basis function is at most 1 on its segment).
+ */
+static int parity_of(const struct mg_girder *g, int n)
+{
+	double even = 0.0, odd = 0.0, size = 0.0;
+	for (int s = 0; s < g->n_seg; s++) {
+		const double *c = g->coef + ((size_t)n * (size_t)g->n_seg + (size_t)s) * 4;
+		double m[4];
+		mirrored(g, n, s, m);
+		for (int i = 0; i < 4; i++) {
+			size = fmax(size, fabs(c[i]));
+			even = fmax(even, fabs(c[i] - m[i]));
+			odd = fmax(odd, fabs(c[i] + m[i]));
+		}
+	}
+	return even <= 1e-8 * size ? 1 : odd <= 1e-8 * size ? -1 : 0;
+}
+
+/*
+ * Sign (the first lobe from the girder's start that reaches half the
+ * largest |phi| positive: mode n of a span is sin n pi x/L) and parity.
+ * |phi| is sampled 8 times a half wave of the mode, so that every lobe is
+ * seen at 0.92 of its crest or more.
+ */
 static void orient(struct mg_girder *g, int n, bool symmetric)
 {
-	enum { PER = 64 };
 	double size = 0.0, first = 0.0;
-	for (int s = 0; s < g->n_seg; s++)
-		for (int i = 0; i < PER; i++)
-			size = fmax(size, fabs(shape_value(
-			                      g, n, g->seg_x[s] + (i + 0.5) / PER * g->len[s])));
-	for (int s = 0; s < g->n_seg && first == 0.0; s++)
-		for (int i = 0; i < PER && first == 0.0; i++) {
-			double v = shape_value(g, n, g->seg_x[s] + (i + 0.5) / PER * g->len[s]);
-			if (fabs(v) >= 0.5 * size)
-				first = v;
+	for (int pass = 0; pass < 2 && first == 0.0; pass++)
+		for (int s = 0; s < g->n_seg && (pass == 0 || first == 0.0); s++) {
+			int per = (int)ceil(8.0 * g->beta[n] * g->len[s] / MG_PI) + 8;
+			for (int i = 0; i < per; i++) {
+				double v =
+				    shape_value(g, n, g->seg_x[s] + (i + 0.5) / per * g->len[s]);
+				if (pass == 0)
+					size = fmax(size, fabs(v));
+				else if (fabs(v) >= 0.5 * size) {
+					first = v;
+					break;
+				}
+			}
 		}
 	if (first < 0.0) {
 		double *c = g->coef + (size_t)n * (size_t)g->n_seg * 4;
 		for (int i = 0; i < 4 * g->n_seg; i++)
 			c[i] = -c[i];
 	}
-	g->parity[n] = 0;
-	if (!symmetric)
-		return;
-	double even = 0.0, odd = 0.0;
-	for (int i = 0; i < 31; i++) {
-		double xi = (i + 0.37) / 31.0 * g->length;
-		double a = shape_value(g, n, xi), b = shape_value(g, n, g->length - xi);
-		even = fmax(even, fabs(a - b));
-		odd = fmax(odd, fabs(a + b));
-	}
-	g->parity[n] = even < 1e-6 * size ? 1 : odd < 1e-6 * size ? -1 : 0;
+	g->parity[n] = symmetric ? (signed char)parity_of(g, n) : 0;
 }
 
 /* ---- the static line (sec. 6.6) ---- */
@@ -430,14 +803,8 @@ static void orient(struct mg_girder *g, int n, bool symmetric)
  */
 static bool static_line(struct mg_girder *g)
 {
-	struct dofs d;
-	d.n = 0;
 	int S = g->n_seg;
-	for (int i = 0; i <= S; i++) { /* every w and theta; rigid w fixed below */
-		d.w[i] = d.n++;
-		d.t[i] = d.n++;
-	}
-	int n = d.n;
+	int n = 2 * (S + 1); /* w_i at 2 i, theta_i at 2 i + 1; a rigid w fixed below */
 	double *a = calloc((size_t)n * (size_t)n, sizeof *a), *b = calloc((size_t)n, sizeof *b);
 	lapack_int *ipiv = calloc((size_t)n, sizeof *ipiv);
 	bool ok = a && b && ipiv;
@@ -448,14 +815,14 @@ static bool static_line(struct mg_girder *g)
 			                         {6 * l, 4 * l * l, -6 * l, 2 * l * l},
 			                         {-12, -6 * l, 12, -6 * l},
 			                         {6 * l, 2 * l * l, -6 * l, 4 * l * l}};
-			int idx[4] = {d.w[s], d.t[s], d.w[s + 1], d.t[s + 1]};
+			int idx[4] = {2 * s, 2 * s + 1, 2 * s + 2, 2 * s + 3};
 			for (int i = 0; i < 4; i++)
 				for (int j = 0; j < 4; j++)
 					a[idx[i] + (size_t)idx[j] * n] +=
 					    e * k0[i][j]; /* column-major */
 		}
 		for (int i = 0; i <= S; i++) {
-			int w = d.w[i];
+			int w = 2 * i;
 			if (isinf(g->k[i])) { /* w_i = s_i: the row becomes that equation */
 				for (int j = 0; j < n; j++)
 					a[w + (size_t)j * n] = 0.0;
@@ -470,8 +837,8 @@ static bool static_line(struct mg_girder *g)
 	}
 	if (ok)
 		for (int i = 0; i <= S; i++) {
-			g->static_w[i] = b[d.w[i]];
-			g->static_t[i] = b[d.t[i]];
+			g->static_w[i] = b[2 * i];
+			g->static_t[i] = b[2 * i + 1];
 		}
 	free(a);
 	free(b);
@@ -484,14 +851,11 @@ static bool static_line(struct mg_girder *g)
 /* The n lowest frequencies by bisection on the count, and their shapes. */
 static enum mg_status find_modes(struct mg_girder *g, int want)
 {
-	struct dofs d;
-	number_dofs(g, &d);
 	double r = g->length / g->n_seg;
-	double *work = malloc(sizeof(double) * (size_t)d.n * (size_t)d.n);
 	double *ab = malloc(sizeof(double) * (size_t)LDAB * (size_t)(4 * g->n_seg));
 	lapack_int *ipiv = malloc(sizeof(lapack_int) * (size_t)(4 * g->n_seg));
 	enum mg_status st = MG_OK;
-	if (!work || !ab || !ipiv) {
+	if (!ab || !ipiv) {
 		st = MG_ERR_NOMEM;
 		goto done;
 	}
@@ -500,7 +864,7 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 		shortest = fmin(shortest, g->len[s]);
 	double hi = (want + 2) * MG_PI / shortest;
 	int j_hi;
-	while ((j_hi = count_below(g, &d, hi, r, work)) >= 0 && j_hi < want)
+	while ((j_hi = count_below(g, hi, r)) >= 0 && j_hi < want)
 		hi *= 2.0;
 	if (j_hi < 0) {
 		st = MG_ERR_LAPACK;
@@ -520,7 +884,7 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 		int ja = j_lo, jb = j_hi;
 		for (int it = 0; it < 200 && b - a > 4e-16 * b; it++) {
 			double mid = 0.5 * (a + b);
-			int jm = count_below(g, &d, mid, r, work);
+			int jm = count_below(g, mid, r);
 			if (jm < 0) {
 				st = MG_ERR_LAPACK;
 				goto done;
@@ -536,6 +900,8 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 		(void)ja;
 		double beta = 0.5 * (a + b);
 		int mult = jb - g->n_modes;
+		if (mult == 1)
+			beta = refine_root(g, beta, ab, ipiv);
 		if (mult > want - g->n_modes)
 			mult = want - g->n_modes;
 		for (int m = 0; m < mult; m++) {
@@ -555,7 +921,6 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 			lo = a, j_lo = g->n_modes;
 	}
 done:
-	free(work);
 	free(ab);
 	free(ipiv);
 	return st;
