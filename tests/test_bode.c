@@ -92,7 +92,7 @@ static void sys_free(struct sys *s)
 static void check_break(const struct mg_scene *sc, const char *what)
 {
 	for (int m = 1; m <= sc->vehicle.n_magnets; m += sc->vehicle.n_magnets - 1) {
-		struct sys s = sys_of(sc, (struct mg_loop){m, false});
+		struct sys s = sys_of(sc, (struct mg_loop){m, false, 1});
 		double *lin = malloc(sizeof(double) * (size_t)s.n * (size_t)s.n);
 		mg_linear_system(sc, lin);
 		double worst = 0.0, scale = 0.0;
@@ -112,7 +112,7 @@ static void check_break(const struct mg_scene *sc, const char *what)
 /* 1 + L = det(jwI - A_cl) / det(jwI - A_open), at frequencies over the loop's range. */
 static void check_return_difference(const struct mg_scene *sc, bool flexible, const char *what)
 {
-	struct mg_loop lp = {1, flexible};
+	struct mg_loop lp = {1, flexible, 1};
 	struct sys s = sys_of(sc, lp);
 	double complex *work = malloc(sizeof(double complex) * (size_t)s.n * (size_t)s.n);
 	const double f[] = {0.05, 0.7, 3.0, 6.3, 20.0, 150.0, 900.0};
@@ -151,7 +151,7 @@ static double rightmost(double *a, int n, double *w)
 /* At gain_up x the loop's gain, a pole pair sits on the imaginary axis at f_up. */
 static void check_margin_pole(const struct mg_scene *sc, const char *what)
 {
-	struct mg_loop lp = {1, false};
+	struct mg_loop lp = {1, false, 1};
 	struct mg_margins mg;
 	mg_loop_margins(sc, &lp, &mg);
 	if (!isfinite(mg.gain_up)) {
@@ -178,7 +178,7 @@ static void check_tune(struct mg_scene sc, const char *what)
 	struct mg_tune t;
 	mg_tune_by_poles(&sc, &t);
 	if (!t.found) { /* no crossing: then no gain in tune's range makes every loop stable */
-		struct mg_loop lp = {MG_LOOP_ALL, false};
+		struct mg_loop lp = {MG_LOOP_ALL, false, 1};
 		struct mg_margins mg;
 		sc.controller.ki = 0.0;
 		mg_loop_margins(&sc, &lp, &mg);
@@ -201,7 +201,7 @@ static void check_tune(struct mg_scene sc, const char *what)
 		nominal = sc.controller.gap_gain = 0.5 * t.k_cr;
 		sc.controller.rate_gain = 0.0;
 	}
-	struct mg_loop lp = {MG_LOOP_ALL, false};
+	struct mg_loop lp = {MG_LOOP_ALL, false, 1};
 	struct mg_margins mg;
 	mg_loop_margins(&sc, &lp, &mg);
 	double k_cr = mg.gain_up * nominal, t_cr = 1.0 / mg.f_up;
@@ -228,10 +228,10 @@ static void check_flexible(struct mg_scene sc)
 	sc.controller.gap_gain = 10.0;
 	sc.controller.rate_gain = 0.0;
 	struct mg_margins rigid, flex, stiff;
-	mg_loop_margins(&sc, &(struct mg_loop){1, false}, &rigid);
-	mg_loop_margins(&sc, &(struct mg_loop){1, true}, &flex);
+	mg_loop_margins(&sc, &(struct mg_loop){1, false, 1}, &rigid);
+	mg_loop_margins(&sc, &(struct mg_loop){1, true, 1}, &flex);
 	sc.guideway.ei *= 1e4;
-	mg_loop_margins(&sc, &(struct mg_loop){1, true}, &stiff);
+	mg_loop_margins(&sc, &(struct mg_loop){1, true, 1}, &stiff);
 	double d_flex = fabs(flex.gain_up / rigid.gain_up - 1.0);
 	double d_stiff = fabs(stiff.gain_up / rigid.gain_up - 1.0);
 	mg_check(

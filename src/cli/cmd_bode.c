@@ -47,17 +47,26 @@ static void print_margins(const struct mg_scene *sc, const struct mg_loop *lp,
                           const struct mg_margins *m)
 {
 	bool pi = sc->controller.law == MG_LAW_FLUX_PI;
-	int K = sc->vehicle.n_magnets;
-	if (lp->magnet == MG_LOOP_ALL)
+	int K = sc->vehicle.n_magnets, C = sc->train.cars;
+	const char *where = pi ? "at its coil voltage (flux-pi: where Kp and Ki act)"
+	                       : "at the outer loop's flux reference (flux-gap: where a_p and a_d "
+	                         "act)";
+	if (lp->magnet == MG_LOOP_ALL && C > 1)
+		printf(
+		    "every magnet's loop together (%s of all %d magnets of the %d cars raised or "
+		    "lowered at once, as maglev tune does), from the closed-loop poles:\n",
+		    pi ? "Kp and Ki" : "a_p and a_d", C * K, C);
+	else if (lp->magnet == MG_LOOP_ALL)
 		printf("every magnet's loop together (%s of all %d raised or lowered at once, as "
 		       "maglev tune does), from the closed-loop poles:\n",
 		       pi ? "Kp and Ki" : "a_p and a_d", K);
+	else if (C > 1)
+		printf("open loop L(s) of magnet %d of %d of car %d of %d, broken %s, the train's "
+		       "other %d closed:\n",
+		       lp->magnet, K, lp->car, C, where, C * K - 1);
 	else
 		printf("open loop L(s) of magnet %d of %d, broken %s, the other %d closed:\n",
-		       lp->magnet, K,
-		       pi ? "at its coil voltage (flux-pi: where Kp and Ki act)"
-		          : "at the outer loop's flux reference (flux-gap: where a_p and a_d act)",
-		       K - 1);
+		       lp->magnet, K, where, K - 1);
 	bool all = lp->magnet == MG_LOOP_ALL;
 	say_gain("gain margin", m->gain_up, m->f_up, true, all);
 	say_gain("lower margin", m->gain_down, m->f_down, false, all);
@@ -88,11 +97,16 @@ static bool write_csv(FILE *f, const struct grid *g, const double *re, const dou
 
 #if MG_HAVE_FIGURES
 /* The gain over the phase against log10 f: one figure, two panels sharing the frequency axis. */
-static int draw(const char *csv, const char *out, const struct mg_loop *lp)
+static int draw(const char *csv, const char *out, const struct mg_loop *lp, bool train)
 {
 	char title[160];
-	snprintf(title, sizeof title, "open loop of magnet %d, broken where its gain acts",
-	         lp->magnet);
+	if (lp->car > 1 || train)
+		snprintf(title, sizeof title,
+		         "open loop of magnet %d of car %d, broken where its gain acts", lp->magnet,
+		         lp->car);
+	else
+		snprintf(title, sizeof title, "open loop of magnet %d, broken where its gain acts",
+		         lp->magnet);
 	struct mg_plot_request rq = {.csv = csv,
 	                             .out = out,
 	                             .title = title,
@@ -110,10 +124,11 @@ static int draw(const char *csv, const char *out, const struct mg_loop *lp)
 static int parse(int argc, char **argv, struct mg_scene_args *args, struct mg_loop *lp,
                  struct grid *g, const char **csv, const char **out)
 {
-	const char *magnet = NULL, *from = NULL, *to = NULL, *points = NULL;
+	const char *magnet = NULL, *car = NULL, *from = NULL, *to = NULL, *points = NULL;
 	bool rigid = false;
 	const struct mg_opt opts[] = {
 	    {.name = "--magnet", .what = "1..K", .value = &magnet},
+	    {.name = "--car", .what = "1..C", .value = &car},
 	    {.name = "--rigid", .flag = &rigid},
 	    {.name = "--from", .what = "a frequency in Hz", .value = &from},
 	    {.name = "--to", .what = "a frequency in Hz", .value = &to},
@@ -124,15 +139,20 @@ static int parse(int argc, char **argv, struct mg_scene_args *args, struct mg_lo
 	if (mg_scan("bode", argc, argv, args, opts, NULL, 0, NULL))
 		return MG_EXIT_USAGE;
 	if (!args->path) {
-		fprintf(stderr, "usage: maglev bode SCENE [--set k=v ...] [--magnet K] [--rigid] "
-		                "[--from F --to F --points N] [--csv F] [--out F.png]\n");
+		fprintf(stderr, "usage: maglev bode SCENE [--set k=v ...] [--car C] [--magnet K] "
+		                "[--rigid] [--from F --to F --points N] [--csv F] [--out F.png]\n");
 		return MG_EXIT_USAGE;
 	}
-	*lp = (struct mg_loop){1, !rigid};
+	*lp = (struct mg_loop){1, !rigid, 1};
 	*g = (struct grid){0.01, 1000.0, 400};
 	char *end;
 	if (magnet && ((lp->magnet = (int)strtol(magnet, &end, 10)) < 1 || *end)) {
 		fprintf(stderr, "maglev bode: --magnet: a magnet number 1..K (got %s)\n", magnet);
+		return MG_EXIT_USAGE;
+	}
+	if (car && ((lp->car = (int)strtol(car, &end, 10)) < 1 || *end)) {
+		fprintf(stderr, "maglev bode: --car: a car number 1..C of the train (got %s)\n",
+		        car);
 		return MG_EXIT_USAGE;
 	}
 	double v;
@@ -188,22 +208,37 @@ int mg_cmd_bode(int argc, char **argv)
 		        sc.vehicle.n_magnets, lp.magnet);
 		return MG_EXIT_USAGE;
 	}
+	if (lp.car > sc.train.cars) {
+		fprintf(stderr, "maglev bode: --car: the train has %d car%s (train.cars; got %d)\n",
+		        sc.train.cars, sc.train.cars > 1 ? "s" : "", lp.car);
+		return MG_EXIT_USAGE;
+	}
 	bool flexible = lp.flexible && sc.guideway.n_modes > 0;
 	int j = (sc.guideway.n_spans + 1) / 2;
 	int gi = mg_girder_of_span(&sc, j), first, count;
 	mg_girder_spans(&sc, gi, &first, &count);
-	printf("linear model about hovering rest (docs/model.md sec. 8.3), the car's middle over "
-	       "span %d's middle",
-	       j);
+	if (sc.train.cars > 1)
+		printf(
+		    "linear model about hovering rest (docs/model.md sec. 8.3), the whole train of "
+		    "%d cars and its couplers (k_c = %g kN/m, c_c = %g kN*s/m), car %d's middle "
+		    "over span %d's middle",
+		    sc.train.cars, sc.train.coupler_stiffness / 1e3, sc.train.coupler_damping / 1e3,
+		    lp.car, j);
+	else
+		printf(
+		    "linear model about hovering rest (docs/model.md sec. 8.3), the car's middle "
+		    "over span %d's middle",
+		    j);
 	if (flexible)
 		printf(", on girder %d (%d span%s) with its %d modes", gi + 1, count,
 		       count > 1 ? "s" : "", count * sc.guideway.n_modes);
 	else
 		printf(", on a rigid guideway%s",
 		       lp.flexible ? " (guideway.modes = 0)" : " (--rigid)");
-	printf("%s\n\n", sc.train.cars > 1 ? "; the first car of the train alone" : "");
+	printf("%s\n\n",
+	       flexible && sc.train.cars > 1 ? " (the magnets off it on rigid ground)" : "");
 	struct mg_margins m, all;
-	struct mg_loop every = {MG_LOOP_ALL, lp.flexible};
+	struct mg_loop every = {MG_LOOP_ALL, lp.flexible, lp.car};
 	enum mg_status st = mg_loop_margins(&sc, &lp, &m);
 	if (st == MG_OK)
 		st = mg_loop_margins(&sc, &every, &all);
@@ -243,7 +278,7 @@ int mg_cmd_bode(int argc, char **argv)
 	}
 #if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
-		rc = draw(path, out, &lp);
+		rc = draw(path, out, &lp, sc.train.cars > 1);
 #endif
 	if (path == tmp)
 		unlink(tmp);

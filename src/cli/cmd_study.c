@@ -234,7 +234,7 @@ static void printed_stability(struct study *st, FILE *rep)
 		double need = s.vehicle.n_magnets * d.inductance * d.inductance *
 		              s.vehicle.resistance * d.gamma0 * d.gamma0 / d.frame_mass;
 		char poles[160] = "-";
-		struct mg_pole p[8 + 2 * MG_MAX_MAGNETS];
+		struct mg_pole p[MG_MAX_POLES];
 		if (mg_poles(&s, p) == MG_OK) {
 			int n = 0, len = 0;
 			for (int i = 0; i < mg_linear_size(&s) && n < 2; i++)

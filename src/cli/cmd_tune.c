@@ -207,9 +207,17 @@ int mg_cmd_tune(int argc, char **argv)
 	       "steadily\n",
 	       pi ? "flux-pi" : "flux-gap",
 	       pi ? "Kp with Ki = 0" : "the gap gain a_p with a_d = 0 (flux PI as set)");
-	printf("rule: %s\n\n",
+	printf("rule: %s\n",
 	       pi ? "Kp = 0.45 K_cr, Ki = 0.54 K_cr / T_cr (Z-N PI, as in the paper)"
 	          : "a_p = 0.6 K_cr, a_d = a_p T_cr / 8 (Z-N PID without the integral)");
+	if (s.train.cars > 1)
+		printf("train: %d cars, couplers k_c = %g kN/m, c_c = %g kN*s/m. The gain of every "
+		       "magnet of every car\n  is raised together (no one loop is broken); the "
+		       "poles are the whole train's (docs/model.md\n  sec. 8.1); the simulation "
+		       "runs the train and watches magnet 1 of car 1\n",
+		       s.train.cars, s.train.coupler_stiffness / 1e3,
+		       s.train.coupler_damping / 1e3);
+	putchar('\n');
 	struct mg_tune by_poles = {0}, by_sim = {0};
 	bool use_poles = strcmp(method, "sim") != 0, use_sim = strcmp(method, "poles") != 0;
 	if (use_poles) {

@@ -16,12 +16,24 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Where the car stands for the flexible plant: its middle over the middle span's middle. */
-static double car_front_x(const struct mg_scene *scene)
+static int cars_of(const struct mg_scene *scene)
+{
+	return scene->train.cars < 1 ? 1 : scene->train.cars;
+}
+
+/* The loop's car, 0-based (mg_loop.car 0: the first). */
+static int loop_car(const struct mg_scene *scene, const struct mg_loop *loop)
+{
+	return loop->car >= 1 && loop->car <= cars_of(scene) ? loop->car - 1 : 0;
+}
+
+/* Where the train stands for the flexible plant: car `car`'s (0-based) middle over the middle
+ * span's middle; the x of the first car's front. */
+static double train_front_x(const struct mg_scene *scene, int car)
 {
 	int j = (scene->guideway.n_spans + 1) / 2; /* 1-based */
 	double mid = 0.5 * (mg_support_x(scene, j - 1) + mg_support_x(scene, j));
-	return mid + 0.5 * scene->vehicle.length;
+	return mid + 0.5 * scene->vehicle.length + mg_car_front(scene, car);
 }
 
 /* The girder under the car's middle, NULL for a rigid plant (or no modes). */
@@ -45,18 +57,20 @@ int mg_loop_size(const struct mg_scene *scene, const struct mg_loop *loop)
 }
 
 /*
- * The closed loop with the girder's modes: mg_linear_system() and, for a
- * flexible plant, the girder's modal states [q, q'] driven by the magnets'
- * force changes gd gamma'_m at x_m and entering each gap as -u(x_m) (M-8.3).
- * phi gets each magnet's mode shapes (0 off the girder); lin is room for the
- * rigid model (mg_linear_size()^2).
+ * The closed loop with the girder's modes: mg_linear_system() (the whole
+ * train) and, for a flexible plant, the girder's modal states [q, q']
+ * driven by the magnets' force changes gd gamma'_m at x_m and entering each
+ * gap as -u(x_m) (M-8.3), the train standing with car `car` (0-based) over
+ * the middle span.  phi gets each of the train's C K magnets' mode shapes
+ * (0 off the girder); lin is room for the rigid model (mg_linear_size()^2).
  */
 static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d,
-                        const struct mg_girder *g, double *phi, double *lin, double *a)
+                        const struct mg_girder *g, int car, double *phi, double *lin, double *a)
 {
 	int K = scene->vehicle.n_magnets, n_lin = mg_linear_size(scene);
+	int ns = mg_linear_car_size(scene), KT = cars_of(scene) * K;
 	int nm = g ? mg_girder_mode_count(g) : 0, n = n_lin + 2 * nm;
-	bool with_z = n_lin == 8 + 2 * K;
+	bool with_z = ns == 8 + 2 * K;
 	memset(a, 0, sizeof(double) * (size_t)n * (size_t)n);
 	mg_linear_system(scene, lin);
 	for (int i = 0; i < n_lin; i++)
@@ -65,11 +79,11 @@ static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d
 		return;
 	double R0 = scene->vehicle.resistance, G0 = d->inductance, g0 = d->gamma0;
 	double gd = d->inductance * d->gamma0; /* dG/dgamma at rest */
-	double x0, len, front = car_front_x(scene);
+	double x0, len, front = train_front_x(scene, car);
 	mg_girder_extent(g, &x0, &len, NULL, NULL);
 	double cm = scene->guideway.damping / scene->guideway.mass;
-	for (int m = 0; m < K; m++) {
-		double x = front - d->offset[m];
+	for (int m = 0; m < KT; m++) {
+		double x = front - mg_car_front(scene, m / K) - d->offset[m % K];
 		for (int i = 0; i < nm; i++) {
 			double out[3] = {0.0, 0.0, 0.0};
 			if (x > x0 && x < x0 + len) /* off the girder: on rigid ground */
@@ -83,12 +97,14 @@ static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d
 		a[(size_t)q * n + qd] = 1.0;
 		a[(size_t)qd * n + q] = -w * w;
 		a[(size_t)qd * n + qd] = -cm;
-		for (int m = 0; m < K; m++) /* the magnet's force gd gamma' pulls the girder down */
-			a[(size_t)qd * n + 8 + m] += phi[(size_t)m * nm + i] * gd;
+		for (int m = 0; m < KT;
+		     m++) /* the magnet's force gd gamma' pulls the girder down */
+			a[(size_t)qd * n + (m / K) * ns + 8 + m % K] +=
+			    phi[(size_t)m * nm + i] * gd;
 	}
-	for (int m = 0; m < K; m++) { /* the girder's u in the coil's R0 gamma0 h' and the error */
+	for (int m = 0; m < KT; m++) { /* the girder's u in the coil's R0 gamma0 h' and the error */
 		const double *pm = phi + (size_t)m * nm;
-		int gi = 8 + m, zi = 8 + K + m;
+		int gi = (m / K) * ns + 8 + m % K, zi = gi + K;
 		for (int i = 0; i < nm; i++) {
 			int q = n_lin + i, qd = n_lin + nm + i;
 			a[(size_t)gi * n + q] += (-d->kp * g0 * d->gap_gain + R0 * g0) * pm[i] / G0;
@@ -102,30 +118,32 @@ static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d
 }
 
 /*
- * The break at magnet m (0-based), where the tuned gain acts (M-5.6): flux-pi
- * at the coil voltage, u_m = Kp e_m + Ki z_m; flux-gap at the outer loop's
- * flux reference, r_m = gamma0 (a_p h'_m + a_d h'_m').  b is where the broken
- * signal enters, c what it is made of: the closed loop is A_open + b c^T.
+ * The break at magnet m (0-based) of car `car` (0-based), where the tuned
+ * gain acts (M-5.6): flux-pi at the coil voltage, u_m = Kp e_m + Ki z_m;
+ * flux-gap at the outer loop's flux reference, r_m = gamma0 (a_p h'_m + a_d
+ * h'_m').  b is where the broken signal enters, c what it is made of: the
+ * closed loop is A_open + b c^T.
  */
 static void break_at(const struct mg_scene *scene, const struct mg_derived *d, const double *phi,
-                     int nm, int m, int n, double *b, double *c)
+                     int nm, int car, int m, int n, double *b, double *c)
 {
-	int K = scene->vehicle.n_magnets, n_lin = n - 2 * nm;
-	bool with_z = n_lin == 8 + 2 * K;
+	int K = scene->vehicle.n_magnets, n_lin = n - 2 * nm, ns = mg_linear_car_size(scene);
+	bool with_z = ns == 8 + 2 * K;
 	double sy = scene->controller.gap_sign == MG_GAP_PHYSICAL ? -1.0 : 1.0;
 	double g0 = d->gamma0, chi = d->chi[m], G0 = d->inductance;
-	int gi = 8 + m, zi = 8 + K + m;
+	int o = car * ns, gi = o + 8 + m, zi = o + 8 + K + m;
+	const double *pm = phi + (size_t)(car * K + m) * nm;
 	memset(b, 0, sizeof(double) * (size_t)n);
 	memset(c, 0, sizeof(double) * (size_t)n);
 	/* r_m: the gap h'_m = s (u_b + chi theta_b) - u(x_m) and its rate, weighted */
 	double ap = g0 * d->gap_gain, ad = g0 * d->rate_gain;
-	c[0] = ap * sy;
-	c[1] = ap * sy * chi;
-	c[4] = ad * sy;
-	c[5] = ad * sy * chi;
+	c[o + 0] = ap * sy;
+	c[o + 1] = ap * sy * chi;
+	c[o + 4] = ad * sy;
+	c[o + 5] = ad * sy * chi;
 	for (int i = 0; i < nm; i++) {
-		c[n_lin + i] = -ap * phi[(size_t)m * nm + i];
-		c[n_lin + nm + i] = -ad * phi[(size_t)m * nm + i];
+		c[n_lin + i] = -ap * pm[i];
+		c[n_lin + nm + i] = -ad * pm[i];
 	}
 	if (scene->controller.law == MG_LAW_FLUX_PI) {
 		/* u_m = Kp (r_m - gamma'_m) + Ki z_m, into the coil's voltage */
@@ -143,11 +161,12 @@ static void break_at(const struct mg_scene *scene, const struct mg_derived *d, c
 	}
 }
 
-/* The loop's plant: its girder (NULL: rigid) and the magnets' mode shapes (K x modes). */
+/* The loop's plant: its girder (NULL: rigid) and the magnets' mode shapes (C K x modes). */
 struct plant {
 	struct mg_girder *g; /* NULL: rigid */
 	int nm, n;           /* the girder's modes, the states */
-	double *phi, *lin;   /* K x nm mode shapes at the magnets; room for the rigid model */
+	int car;             /* 0-based: the car over the middle span */
+	double *phi, *lin;   /* C K x nm mode shapes at the magnets; room for the rigid model */
 	struct mg_derived d;
 };
 
@@ -159,19 +178,21 @@ static void plant_free(struct plant *p)
 	memset(p, 0, sizeof *p);
 }
 
-static enum mg_status plant_of(const struct mg_scene *scene, bool flexible, struct plant *p)
+static enum mg_status plant_of(const struct mg_scene *scene, const struct mg_loop *loop,
+                               struct plant *p)
 {
 	memset(p, 0, sizeof *p);
 	enum mg_status st;
-	struct mg_loop loop = {1, flexible};
-	p->g = plant_girder(scene, &loop, &st);
+	p->car = loop_car(scene, loop);
+	p->g = plant_girder(scene, loop, &st);
 	if (st != MG_OK)
 		return st;
 	mg_derive(scene, &p->d);
 	int n_lin = mg_linear_size(scene);
 	p->nm = p->g ? mg_girder_mode_count(p->g) : 0;
 	p->n = n_lin + 2 * p->nm;
-	p->phi = calloc((size_t)scene->vehicle.n_magnets * (size_t)(p->nm > 0 ? p->nm : 1),
+	p->phi = calloc((size_t)(cars_of(scene) * scene->vehicle.n_magnets) *
+	                    (size_t)(p->nm > 0 ? p->nm : 1),
 	                sizeof *p->phi);
 	p->lin = malloc(sizeof(double) * (size_t)n_lin * (size_t)n_lin);
 	if (!p->phi || !p->lin) {
@@ -186,9 +207,9 @@ static void loop_of(const struct mg_scene *scene, const struct mg_loop *loop, co
                     double *a, double *b, double *c)
 {
 	int n = p->n, K = scene->vehicle.n_magnets;
-	closed_loop(scene, &p->d, p->g, p->phi, p->lin, a);
+	closed_loop(scene, &p->d, p->g, p->car, p->phi, p->lin, a);
 	int m = (loop->magnet >= 1 && loop->magnet <= K ? loop->magnet : 1) - 1;
-	break_at(scene, &p->d, p->phi, p->nm, m, n, b, c);
+	break_at(scene, &p->d, p->phi, p->nm, p->car, m, n, b, c);
 	for (int i = 0; i < n; i++)
 		for (int j = 0; j < n; j++)
 			a[(size_t)i * n + j] -= b[i] * c[j];
@@ -198,7 +219,7 @@ enum mg_status mg_loop_system(const struct mg_scene *scene, const struct mg_loop
                               double *b, double *c)
 {
 	struct plant p;
-	enum mg_status st = plant_of(scene, loop->flexible, &p);
+	enum mg_status st = plant_of(scene, loop, &p);
 	if (st != MG_OK)
 		return st;
 	loop_of(scene, loop, &p, a, b, c);
@@ -230,7 +251,7 @@ static enum mg_status sys_make(const struct mg_scene *scene, const struct mg_loo
 {
 	memset(s, 0, sizeof *s);
 	struct plant p; /* its girder's modes found once, not again for the size */
-	enum mg_status st = plant_of(scene, loop->flexible, &p);
+	enum mg_status st = plant_of(scene, loop, &p);
 	if (st != MG_OK)
 		return st;
 	s->n = p.n;
@@ -381,16 +402,16 @@ static double all_refine(struct all_loops *l, double lo, double hi, double *w)
  * pole crosses the imaginary axis, nearest below and above 1, from the
  * eigenvalues on a logarithmic grid of gains refined by bisection.
  */
-static enum mg_status all_loops_make(const struct mg_scene *scene, bool flexible,
+static enum mg_status all_loops_make(const struct mg_scene *scene, const struct mg_loop *loop,
                                      struct all_loops *l, struct plant *p);
 static void all_loops_free(struct all_loops *l);
 
-static enum mg_status all_margins(const struct mg_scene *scene, bool flexible,
+static enum mg_status all_margins(const struct mg_scene *scene, const struct mg_loop *loop,
                                   struct mg_margins *out)
 {
 	struct plant p;
 	struct all_loops l;
-	enum mg_status st = all_loops_make(scene, flexible, &l, &p);
+	enum mg_status st = all_loops_make(scene, loop, &l, &p);
 	if (st == MG_OK) {
 		*out = (struct mg_margins){.gain_up = INFINITY, .phase = NAN, .f_phase = NAN};
 		double w;
@@ -420,11 +441,11 @@ static enum mg_status all_margins(const struct mg_scene *scene, bool flexible,
 }
 
 /* The all-loops matrices of scene: l.open and l.bc (sum b_m c_m^T); false out of memory. */
-static enum mg_status all_loops_make(const struct mg_scene *scene, bool flexible,
+static enum mg_status all_loops_make(const struct mg_scene *scene, const struct mg_loop *loop,
                                      struct all_loops *l, struct plant *p)
 {
 	*l = (struct all_loops){0};
-	enum mg_status st = plant_of(scene, flexible, p);
+	enum mg_status st = plant_of(scene, loop, p);
 	if (st != MG_OK)
 		return st;
 	int n = p->n, K = scene->vehicle.n_magnets;
@@ -438,9 +459,9 @@ static enum mg_status all_loops_make(const struct mg_scene *scene, bool flexible
 	double *b = malloc(sizeof(double) * (size_t)n), *c = malloc(sizeof(double) * (size_t)n);
 	st = MG_ERR_NOMEM;
 	if (l->open && l->bc && l->work && l->wr && l->wi && b && c) {
-		closed_loop(scene, &p->d, p->g, p->phi, p->lin, l->open);
-		for (int m = 0; m < K; m++) {
-			break_at(scene, &p->d, p->phi, p->nm, m, n, b, c);
+		closed_loop(scene, &p->d, p->g, p->car, p->phi, p->lin, l->open);
+		for (int m = 0; m < cars_of(scene) * K; m++) {
+			break_at(scene, &p->d, p->phi, p->nm, m / K, m % K, n, b, c);
 			for (int i = 0; i < n; i++)
 				for (int j = 0; j < n; j++) {
 					l->bc[(size_t)i * n + j] += b[i] * c[j];
@@ -468,7 +489,8 @@ enum mg_status mg_loop_locus(const struct mg_scene *scene, bool flexible, const 
 {
 	struct plant p;
 	struct all_loops l;
-	enum mg_status st = all_loops_make(scene, flexible, &l, &p);
+	struct mg_loop every = {MG_LOOP_ALL, flexible, 1};
+	enum mg_status st = all_loops_make(scene, &every, &l, &p);
 	if (st == MG_OK) {
 		size_t nn = (size_t)l.n * (size_t)l.n;
 		for (int g = 0; g < count && st == MG_OK; g++) {
@@ -489,7 +511,7 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
                                struct mg_margins *out)
 {
 	if (loop->magnet == MG_LOOP_ALL)
-		return all_margins(scene, loop->flexible, out);
+		return all_margins(scene, loop, out);
 	struct loop_sys s;
 	enum mg_status st = sys_make(scene, loop, &s);
 	if (st != MG_OK)

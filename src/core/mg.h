@@ -592,10 +592,14 @@ enum mg_pole_kind {
 	MG_POLE_FRAME_PITCH,
 	MG_POLE_BODY_HEAVE,
 	MG_POLE_BODY_PITCH,
-	MG_POLE_FLUX, /* flux and integrator states of the magnets */
+	MG_POLE_FLUX,    /* flux and integrator states of the magnets */
+	MG_POLE_COUPLER, /* a train's coupler elongation (M-3.4), more than any car's motion */
 };
 
-/** "frame heave", ..., static storage. */
+/* The poles of the largest train: 8 + 2K states a car (M-8.1). */
+#define MG_MAX_POLES (8 * MG_MAX_CARS + 2 * MG_MAX_LOADS)
+
+/** "frame heave", ..., "coupler", static storage. */
 const char *mg_pole_kind_str(enum mg_pole_kind kind);
 
 /* A closed-loop pole. */
@@ -605,22 +609,38 @@ struct mg_pole {
 	double natural; /* natural frequency |lambda| / (2 pi), Hz (for a real pole: its rate) */
 	double damping; /* -re / |lambda|, 1 */
 	enum mg_pole_kind kind;
+	int car;         /* 1..C: the car that moves the kind most; for MG_POLE_COUPLER the coupler
+	                    (1..C-1, behind car `car`) that stretches most */
+	int first, last; /* the cars (couplers) that take part: at least a tenth of `car`'s share */
 };
 
-/** States of the linear model: 8 + 2K, or 8 + K without integral action (Ki = 0). */
+/**
+ * A pole's name into buf (size bytes): for one car its kind ("frame heave"),
+ * for a train with its cars ("car 2 body heave", "cars 1-3 frame heave") or
+ * its couplers ("coupler 1 (cars 1-2)"), M-8.2.
+ */
+void mg_pole_name(const struct mg_scene *scene, const struct mg_pole *p, char *buf, size_t size);
+
+/** States of one car in the linear model: 8 + 2K, or 8 + K without integral action (Ki = 0). */
+int mg_linear_car_size(const struct mg_scene *scene);
+/** States of the linear model of the whole train: C mg_linear_car_size() (couplers add none). */
 int mg_linear_size(const struct mg_scene *scene);
 
 /**
- * The state matrix A (row-major, n x n, n = mg_linear_size) of the vehicle,
- * magnets and controllers linearised about rest on a rigid smooth guideway.
- * State: [u_b, theta_b, u_v, theta_v, their rates, gamma'_1..K, z_1..K]
- * (no z when Ki = 0).
+ * The state matrix A (row-major, n x n, n = mg_linear_size) of the train's
+ * vehicles, magnets and controllers and its couplers, linearised about rest
+ * on a rigid smooth guideway (M-8.1).  State: car after car, each
+ * [u_b, theta_b, u_v, theta_v, their rates, gamma'_1..K, z_1..K] (no z
+ * when Ki = 0), car c's from row c mg_linear_car_size() on.
  */
 void mg_linear_system(const struct mg_scene *scene, double *a);
 
 /**
  * Eigenvalues of mg_linear_system() by LAPACK dgeev, sorted by decreasing
- * real part.  poles must hold mg_linear_size() entries.
+ * real part (ties by car), each named (M-8.2).  poles must hold
+ * mg_linear_size() entries (MG_MAX_POLES always do).  A train without
+ * couplers (k_c = c_c = 0) is C independent cars: each car's poles are its
+ * own block's, C times the same values.
  */
 enum mg_status mg_poles(const struct mg_scene *scene, struct mg_pole *poles);
 
@@ -635,6 +655,8 @@ struct mg_loop {
 	                  MG_LOOP_ALL: every magnet's loop gain scaled together (margins only) */
 	bool flexible; /* with the modes of the girder under the car (its middle over the
 	                  middle span's), else a rigid guideway */
+	int car;       /* 1..C: the car of that magnet, whose middle stands over the middle
+	                  span's (0: the first); the train's other cars and couplers in the plant */
 };
 
 /* The stability margins of a broken loop (M-8.3). */

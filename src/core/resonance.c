@@ -45,9 +45,9 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 	/* the magnets pass a point every d/v; the car meets a new span every L/v */
 	rules[n++] = (struct rule){"magnet passing = span f1", "f1 d/i", d.spacing, d.f1};
 	rules[n++] = (struct rule){"span passing = span f1", "f1 L/i", L, d.f1};
-	struct mg_pole poles[8 + 2 * MG_MAX_MAGNETS];
-	char names[5][40];
-	bool seen[5] = {false};
+	struct mg_pole poles[MG_MAX_POLES];
+	char names[MG_POLE_COUPLER + 1][40];
+	bool seen[MG_POLE_COUPLER + 1] = {false};
 	int np = mg_linear_size(s);
 	if (mg_poles(s, poles) == MG_OK)
 		for (int i = 0; i < np && n < 8; i++) {

@@ -72,7 +72,7 @@ static const char *gain_name(const struct mg_scene *s)
 static enum mg_status leading(const struct mg_scene *s, double g, struct mg_pole *out)
 {
 	struct mg_scene t = with_gain(s, g);
-	struct mg_pole p[8 + 2 * MG_MAX_MAGNETS];
+	struct mg_pole p[MG_MAX_POLES];
 	enum mg_status st = mg_poles(&t, p);
 	if (st == MG_OK)
 		*out = p[0];

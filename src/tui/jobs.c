@@ -667,7 +667,7 @@ static void *tune_thread(void *arg)
 static void *loop_thread(void *arg)
 {
 	struct loop_job *lj = arg;
-	struct mg_loop one = {1, lj->flexible}, all = {MG_LOOP_ALL, lj->flexible};
+	struct mg_loop one = {1, lj->flexible, 1}, all = {MG_LOOP_ALL, lj->flexible, 1};
 	double re[LOOP_POINTS], im[LOOP_POINTS];
 	for (int i = 0; i < LOOP_POINTS; i++)
 		lj->f[i] = 0.01 * pow(1e5, (double)i / (LOOP_POINTS - 1)); /* 0.01 .. 1000 Hz */

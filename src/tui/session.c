@@ -36,7 +36,7 @@ void tui_message(struct tui *t, enum term_role role, const char *fmt, ...)
 
 void tui_update_stability(struct tui *t)
 {
-	struct mg_pole poles[8 + 2 * MG_MAX_MAGNETS];
+	struct mg_pole poles[MG_MAX_POLES];
 	enum mg_status st = mg_poles(&t->scene, poles);
 	t->unstable = false;
 	if (st != MG_OK) {
@@ -44,15 +44,17 @@ void tui_update_stability(struct tui *t)
 		return;
 	}
 	const struct mg_pole *p = &poles[0];
+	char name[64];
+	mg_pole_name(&t->scene, p, name, sizeof name);
 	if (p->re > 0) {
 		t->unstable = true;
 		snprintf(t->stability, sizeof t->stability,
 		         "UNSTABLE: %s pole %.4g%+.4gi 1/s doubles a disturbance every %.3g s",
-		         mg_pole_kind_str(p->kind), p->re, fabs(p->im), log(2.0) / p->re);
+		         name, p->re, fabs(p->im), log(2.0) / p->re);
 	} else {
 		snprintf(t->stability, sizeof t->stability,
-		         "stable: slowest pole (%s) %.4g 1/s, time constant %.3g s",
-		         mg_pole_kind_str(p->kind), p->re, -1.0 / p->re);
+		         "stable: slowest pole (%s) %.4g 1/s, time constant %.3g s", name, p->re,
+		         -1.0 / p->re);
 	}
 }
 

@@ -1,7 +1,8 @@
 /*
  * The loop view (key 5): the control loop's side of the story, from the
  * linear model about hovering rest (docs/model.md sec. 8.3).  Left, the Bode
- * plot of magnet 1's open loop (gain in dB over phase in degrees against log
+ * plot of magnet 1's open loop (of car 1 in a train, the whole train in the
+ * plant; gain in dB over phase in degrees against log
  * f, the crossovers marked); right, the root locus of every loop's gain
  * scaled together from x0.01 to x100, or (k) of Kp, Ki, a_p or a_d alone
  * (the closed-loop poles near the imaginary axis, the nominal ones marked,
@@ -154,7 +155,10 @@ static void loop_draw(struct tui *t, struct rect r)
 	bool pi = t->scene.controller.law == MG_LAW_FLUX_PI;
 	bool capped;
 	view_scene(t, &capped);
-	term_putf(r.y, r.x, r.w, R_HEADER, "magnet 1's loop, broken at %s; %s (g)%s",
+	char whose[48] = "magnet 1's";
+	if (t->scene.train.cars > 1) /* the whole train in the plant, car 1 over the middle span */
+		snprintf(whose, sizeof whose, "car 1 of %d: magnet 1's", t->scene.train.cars);
+	term_putf(r.y, r.x, r.w, R_HEADER, "%s loop, broken at %s; %s (g)%s", whose,
 	          pi ? "its coil voltage (Kp Ki)" : "the flux reference (a_p a_d)",
 	          !t->loop_flexible ? "rigid guideway"
 	          : capped          ? "the girder's lowest modes"

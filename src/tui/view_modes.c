@@ -3,9 +3,10 @@
  * first mode shapes of the girder under the car's middle (`maglev modes`:
  * exact for a Bernoulli-Euler girder on its supports, each scaled to 1) with
  * their frequencies and names; right, the closed-loop poles of the linear
- * model (`maglev poles`): each oscillation's natural frequency, damping
- * ratio and what it moves most, each real pole's rate.  Recomputed when the
- * accepted scene changes.
+ * model (`maglev poles`), of the whole train and its couplers: each
+ * oscillation's natural frequency, damping ratio and what it moves most
+ * (for a train: which car, or which coupler), each real pole's rate.
+ * Recomputed when the accepted scene changes.
  */
 #include "app.h"
 #include "canvas.h"
@@ -15,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-enum { SHAPES = 4, MAX_POLES = 8 + 2 * MG_MAX_MAGNETS };
+enum { SHAPES = 4, MAX_POLES = MG_MAX_POLES };
 
 /* What the view shows, for the scene it was made of. */
 static struct {
@@ -106,23 +107,33 @@ static void draw_shapes(struct tui *t, struct rect r)
 /* The closed-loop poles: the oscillations (f_n, zeta), then the real poles (their rates). */
 static void draw_poles(struct rect r)
 {
-	term_put(r.y, r.x, r.w, R_HEADER, "vehicle and loop: closed-loop poles");
+	const struct mg_scene *sc = &cache.scene;
+	if (sc->train.cars > 1)
+		term_putf(r.y, r.x, r.w, R_HEADER, "train of %d cars, %s: closed-loop poles",
+		          sc->train.cars,
+		          sc->train.coupler_stiffness > 0.0 || sc->train.coupler_damping > 0.0
+		              ? "coupled"
+		              : "no couplers");
+	else
+		term_put(r.y, r.x, r.w, R_HEADER, "vehicle and loop: closed-loop poles");
 	term_putf(r.y + 1, r.x, r.w, R_DIM, "%8s %6s  %s", "f_n [Hz]", "zeta", "moves most");
 	int y = r.y + 2;
+	char name[64];
 	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++) {
 		const struct mg_pole *p = &cache.poles[i];
+		mg_pole_name(sc, p, name, sizeof name);
 		if (p->im > 0.0) /* one line a pair */
 			term_putf(y++, r.x, r.w, p->re > 0.0 ? R_ERROR : R_NORMAL,
-			          "%8.4g %6.3f  %s", p->natural, p->damping,
-			          mg_pole_kind_str(p->kind));
+			          "%8.4g %6.3f  %s", p->natural, p->damping, name);
 	}
 	if (y < r.y + r.h)
 		term_putf(y++, r.x, r.w, R_DIM, "%8s %6s  %s", "Re [1/s]", "", "real poles");
 	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++) {
 		const struct mg_pole *p = &cache.poles[i];
+		mg_pole_name(sc, p, name, sizeof name);
 		if (p->im == 0.0)
 			term_putf(y++, r.x, r.w, p->re > 0.0 ? R_ERROR : R_NORMAL, "%8.4g %6s  %s",
-			          p->re, p->re > 0.0 ? "GROWS" : "", mg_pole_kind_str(p->kind));
+			          p->re, p->re > 0.0 ? "GROWS" : "", name);
 	}
 }
 
