@@ -9,6 +9,7 @@ c_tests = {
   'girder' : ['unit', 60],
   'guideway' : ['unit', 120],
   'train' : ['unit', 120],
+  'train_poles' : ['unit', 60],
   'rail' : ['unit', 120],
   'sim' : ['unit', 120],
   'controller' : ['unit', 60],

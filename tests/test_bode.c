@@ -11,7 +11,10 @@
  *  - every loop's gain scaled together: the upper margin times the nominal
  *    gain is `maglev tune`'s ultimate gain K_cr and its period, the lower
  *    one its smallest gain that holds the vehicle (both from the poles, by
- *    its own search).
+ *    its own search), for one car and for a coupled train;
+ *  - a train: the loop of car 2's magnet has the whole train in its plant
+ *    and is broken in car 2's states only; without couplers, car 2's loop
+ *    over the middle span is the single car's.
  */
 #include "harness.h"
 #include "mg.h"
@@ -109,10 +112,105 @@ static void check_break(const struct mg_scene *sc, const char *what)
 	}
 }
 
-/* 1 + L = det(jwI - A_cl) / det(jwI - A_open), at frequencies over the loop's range. */
-static void check_return_difference(const struct mg_scene *sc, bool flexible, const char *what)
+/*
+ * A train: the loop of car 2's magnets, the whole train (its couplers too) in
+ * the plant: A_open + b c^T is the train's closed loop of sec. 8.1, and the
+ * break touches only car 2's states (its frame and its magnet's coil and
+ * integrator).
+ */
+static void check_train_break(const struct mg_scene *sc, const char *what)
 {
-	struct mg_loop lp = {1, flexible, 1};
+	int ns = mg_linear_car_size(sc), K = sc->vehicle.n_magnets;
+	for (int m = 1; m <= K; m += K - 1) {
+		struct sys s = sys_of(sc, (struct mg_loop){m, false, 2});
+		double *lin = malloc(sizeof(double) * (size_t)s.n * (size_t)s.n);
+		mg_linear_system(sc, lin);
+		double worst = 0.0, scale = 0.0;
+		for (int i = 0; i < s.n * s.n; i++) {
+			worst = fmax(worst, fabs(s.cl[i] - lin[i]));
+			scale = fmax(scale, fabs(lin[i]));
+		}
+		int outside = 0, inside = 0;
+		for (int i = 0; i < s.n; i++) {
+			bool in = i >= ns && i < 2 * ns;
+			outside += !in && (s.b[i] != 0.0 || s.c[i] != 0.0);
+			inside += in && (s.b[i] != 0.0 || s.c[i] != 0.0);
+		}
+		mg_check(
+		    s.n == mg_linear_size(sc) && worst <= 1e-13 * scale && outside == 0 &&
+		        inside > 0,
+		    "%s, loop of car 2's magnet %d: A_open + b c^T = the train's closed loop "
+		    "(%d states, %.1e of %.1e), the break in car 2's states only (%d inside, %d "
+		    "outside)",
+		    what, m, s.n, worst, scale, inside, outside);
+		free(lin);
+		sys_free(&s);
+	}
+}
+
+/*
+ * Cars without couplers on the girder of the middle span, car 2 over it: the
+ * others stand on the spans beside, rigid in the plant, and share nothing
+ * with car 2 at rest, so car 2's loop is the single car's, on the same girder.
+ */
+static void check_train_alone(struct mg_scene one)
+{
+	struct mg_scene three = one;
+	three.train.cars = 3;
+	const double f[] = {0.05, 0.7, 3.0, 6.3, 20.0, 150.0};
+	enum { NF = sizeof f / sizeof f[0] };
+	double re1[NF], im1[NF], re3[NF], im3[NF], worst = 0.0;
+	mg_open_loop(&one, &(struct mg_loop){3, true, 1}, f, NF, re1, im1);
+	mg_open_loop(&three, &(struct mg_loop){3, true, 2}, f, NF, re3, im3);
+	for (int i = 0; i < NF; i++)
+		worst = fmax(worst, cabs((re3[i] + I * im3[i]) - (re1[i] + I * im1[i])) /
+		                        cabs(re1[i] + I * im1[i]));
+	struct mg_margins m1, m3;
+	mg_loop_margins(&one, &(struct mg_loop){3, true, 1}, &m1);
+	mg_loop_margins(&three, &(struct mg_loop){3, true, 2}, &m3);
+	mg_check(worst < 1e-9 && isfinite(m1.gain_up) &&
+	             fabs(m3.gain_up / m1.gain_up - 1.0) < 1e-9 &&
+	             fabs(m3.f_up / m1.f_up - 1.0) < 1e-9,
+	         "3 uncoupled cars, car 2 over the middle span's girder: its magnet 3's L(jw) is "
+	         "the single car's to %.1e, gain margin x%.8g at %.8g Hz against x%.8g at %.8g Hz",
+	         worst, m3.gain_up, m3.f_up, m1.gain_up, m1.f_up);
+}
+
+/*
+ * A train of 3 identical cars on a rigid guideway is its own mirror image
+ * (front and rear swapped): the loop of car 3's front magnet is car 1's rear
+ * magnet's, to round-off; the middle car, with a coupler at each end, has
+ * another loop than car 1.
+ */
+static void check_train_mirror(const struct mg_scene *sc)
+{
+	const double f[] = {0.05, 0.7, 2.7, 5.0, 20.0, 150.0};
+	enum { NF = sizeof f / sizeof f[0] };
+	int K = sc->vehicle.n_magnets;
+	const int at[4][2] = {{3, 1}, {1, K}, {2, 1}, {1, 1}}; /* car, magnet */
+	double complex l[4][NF];
+	for (int j = 0; j < 4; j++) {
+		double re[NF], im[NF];
+		mg_open_loop(sc, &(struct mg_loop){at[j][1], false, at[j][0]}, f, NF, re, im);
+		for (int i = 0; i < NF; i++)
+			l[j][i] = re[i] + I * im[i];
+	}
+	double mirror = 0.0, middle = 0.0;
+	for (int i = 0; i < NF; i++) {
+		mirror = fmax(mirror, cabs(l[0][i] - l[1][i]) / cabs(l[1][i]));
+		middle = fmax(middle, cabs(l[2][i] - l[3][i]) / cabs(l[3][i]));
+	}
+	mg_check(mirror < 1e-9 && middle > 1e-4,
+	         "3 coupled cars, rigid: car 3's magnet 1 loop = car 1's magnet %d (mirror image) "
+	         "to %.1e; car 2's magnet 1 is %.1e from car 1's",
+	         K, mirror, middle);
+}
+
+/* 1 + L = det(jwI - A_cl) / det(jwI - A_open), at frequencies over the loop's range. */
+static void check_return_difference(const struct mg_scene *sc, bool flexible, int car,
+                                    const char *what)
+{
+	struct mg_loop lp = {1, flexible, car};
 	struct sys s = sys_of(sc, lp);
 	double complex *work = malloc(sizeof(double complex) * (size_t)s.n * (size_t)s.n);
 	const double f[] = {0.05, 0.7, 3.0, 6.3, 20.0, 150.0, 900.0};
@@ -248,15 +346,25 @@ int main(void)
 	pi.controller.law = MG_LAW_FLUX_PI;
 	check_break(&gap, "flux-gap");
 	check_break(&pi, "flux-pi");
-	check_return_difference(&gap, false, "flux-gap, rigid");
-	check_return_difference(&gap, true, "flux-gap, flexible");
-	check_return_difference(&pi, false, "flux-pi, rigid");
+	check_return_difference(&gap, false, 1, "flux-gap, rigid");
+	check_return_difference(&gap, true, 1, "flux-gap, flexible");
+	check_return_difference(&pi, false, 1, "flux-pi, rigid");
+	struct mg_scene train = gap; /* 3 cars, 500 kN/m, 20 kN*s/m */
+	train.train.cars = 3;
+	train.train.coupler_stiffness = 5e5;
+	train.train.coupler_damping = 2e4;
+	check_train_break(&train, "3 coupled cars, flux-gap");
+	check_train_mirror(&train);
+	check_return_difference(&train, true, 2, "3 coupled cars, car 2, flexible");
+
 	struct mg_scene gap0 = gap; /* a loop with a finite margin: a_p = 10 1/m, a_d = 0 */
 	gap0.controller.gap_gain = 10.0;
 	gap0.controller.rate_gain = 0.0;
 	check_margin_pole(&gap0, "flux-gap, a_p = 10 1/m, a_d = 0, magnet 1");
+	check_train_alone(gap0);
 	check_tune(gap, "flux-gap");
 	check_tune(pi, "flux-pi");
+	check_tune(train, "3 coupled cars, flux-gap");
 	check_flexible(gap);
 	return mg_check_done();
 }

@@ -36,7 +36,24 @@ refuse() { # DESCRIPTION MESSAGE ARGS...
 }
 refuse "--magnet 9 of 8" "the car has 8 magnets" --magnet 9
 refuse "--magnet 0" "a magnet number 1..K" --magnet 0
+refuse "--car 2 of one car" "the train has 1 car" --car 2
+refuse "--car 0" "a car number 1..C" --car 0
+refuse "--car 4 of 3" "the train has 3 cars" --set train.cars=3 --car 4
 refuse "--from 0" "above 0" --from 0
 refuse "--to below --from" "above --from" --from 10 --to 5
 refuse "--points 1" "2 to 100000" --points 1
+# a train: the whole train in the plant, the loop of the car asked for
+train=(--set train.cars=3 --set 'train.coupler_stiffness=500 kN/m' --set 'train.coupler_damping=20 kN*s/m')
+check "bode of a train, --car 3: exit 0" exit_code 0 "$maglev" bode default "${train[@]}" --car 3 --rigid
+cp "$tmp/out" "$tmp/train.txt"
+check "names the car whose magnet's loop is broken" grep -q "open loop L(s) of magnet 1 of 8 of car 3 of 3, broken .* the train's other 23 closed" "$tmp/train.txt"
+check "says the whole train is the plant" grep -q "the whole train of 3 cars and its couplers (k_c = 500 kN/m, c_c = 20 kN\*s/m), car 3's middle" "$tmp/train.txt"
+check "every loop: all the train's magnets" grep -q "of all 24 magnets of the 3 cars raised or lowered at once" "$tmp/train.txt"
+# the train is its own mirror image: car 3's front magnet is car 1's rear one, the middle car is not
+margins() { sed -n '/open loop/,/^$/p' "$1" | tail -n +2; }
+"$maglev" bode default "${train[@]}" --car 1 --magnet 8 --rigid >"$tmp/train18.txt"
+"$maglev" bode default "${train[@]}" --car 2 --rigid >"$tmp/train2.txt"
+check "car 3's magnet 1 has car 1's magnet 8's margins (mirror image)" cmp -s <(margins "$tmp/train.txt") <(margins "$tmp/train18.txt")
+check "car 2's magnet 1 has others (two couplers)" bash -c "! cmp -s <(sed -n '/open loop/,/^\$/p' '$tmp/train.txt' | tail -n +2) <(sed -n '/open loop/,/^\$/p' '$tmp/train2.txt' | tail -n +2)"
+check "tune of a train: says whose gains it raises" bash -c "'$maglev' tune default ${train[*]@Q} --method poles | grep -q 'The gain of every magnet of every car'"
 finish

@@ -87,6 +87,23 @@ check "poles: f_d = |Im|/2pi and f_n = |lambda|/2pi on every oscillation" awk '
 check "poles: real poles are said to be real, with 0 Hz, never round-off" bash -c \
 	"grep -q '^ *8.23705 *0 *0 *- *- *real, diverges: moves frame pitch most' '$tmp/poles.txt' && ! grep -Eq 'e-1[0-9]' '$tmp/poles.txt' && ! grep -E '^ *-?[0-9.e+-]+ +0 ' '$tmp/poles.txt' | grep -v real"
 
+# a train: every car's states and the couplers' (docs/model.md sec. 8.1), each pole named by car
+"$maglev" poles scenes/default.scene --set train.cars=3 >"$tmp/poles3.txt"
+"$maglev" poles scenes/default.scene --set train.cars=2 --set 'train.coupler_stiffness=500 kN/m' \
+	--set 'train.coupler_damping=20 kN*s/m' >"$tmp/poles2c.txt"
+"$maglev" poles scenes/default.scene --set train.cars=2 --set 'train.coupler_stiffness=1e5 kN/m' \
+	--set 'train.coupler_damping=20 kN*s/m' >"$tmp/poles2s.txt"
+"$maglev" poles scenes/default.scene >"$tmp/poles1.txt"
+rows() { grep -Ec 'oscillation:|real, ' "$1"; }
+check "poles of 3 uncoupled cars: 3 x one car's rows ($(rows "$tmp/poles3.txt") against $(rows "$tmp/poles1.txt"))" \
+	test "$(rows "$tmp/poles3.txt")" -eq $((3 * $(rows "$tmp/poles1.txt")))
+check "poles of 3 uncoupled cars: says so, 72 poles, each car's frame heave named" bash -c \
+	"grep -q '72 poles in all' '$tmp/poles3.txt' && grep -q '3 independent cars' '$tmp/poles3.txt' && [ \$(grep -c 'oscillation: car [123] frame heave' '$tmp/poles3.txt') -eq 3 ]"
+check "poles of 2 coupled cars, 500 kN/m, 20 kN*s/m: the coupler mode at 2.683 Hz" \
+	grep -Eq -- '-8\.81605 +\+-14\.3658 +2\.286 +2\.683 +0\.5230  oscillation: coupler 1 \(cars 1-2\)' "$tmp/poles2c.txt"
+check "poles of 2 cars with a 1e5 kN/m coupler: the coupler mode at 36.75 Hz" \
+	grep -Eq ' 36\.75 .*oscillation: coupler 1 \(cars 1-2\)' "$tmp/poles2s.txt"
+
 # sweep, shards and merge
 check "sweep over speed: exit 0" exit_code 0 "$maglev" sweep scenes/default.scene --speed 300:500:50 --csv "$tmp/sw.csv" --quiet
 check "sweep: one row per run (5) after the header" test "$(grep -vc '^#' "$tmp/sw.csv")" -eq 6

@@ -424,6 +424,21 @@ fh=$("$maglev" poles default | awk '/frame heave/ && /oscillation/ { printf "%.4
 check_showing "modes view: the frame-heave pole's f_n is maglev poles' ($fh Hz)" "$tmp/modes6.txt" \
 	hasre "$tmp/modes6.txt" " $fh +0\.627  frame heave"
 
+# a train's modes view: the whole train's poles, the coupler's mode named (a copy of the scene)
+cp scenes/default.scene "$tmp/train2.scene"
+printf '\n[train]\ncars = 2\ncoupler_stiffness = 500 kN/m\ncoupler_damping = 20 kN*s/m\n' >>"$tmp/train2.scene"
+tui modes6t "$tmp/train2.scene" <<'EOF'
+wait
+key 6
+EOF
+fc=$("$maglev" poles "$tmp/train2.scene" | awk '/oscillation: coupler 1/ { printf "%.4g", $4 + 0; exit }')
+check_showing "modes view of 2 coupled cars: says it is the train's" "$tmp/modes6t.txt" \
+	has "$tmp/modes6t.txt" "poles of 2 coupled cars"
+check_showing "modes view of 2 coupled cars: the coupler mode at maglev poles' f_n ($fc Hz)" "$tmp/modes6t.txt" \
+	hasre "$tmp/modes6t.txt" " $fc +0\.52 1-2 +coupler 1$"
+check_showing "modes view of 2 coupled cars: the frame heave named by both cars" "$tmp/modes6t.txt" \
+	hasre "$tmp/modes6t.txt" " 6\.368 +0\.63 1-2 +frame heave$"
+
 tui sweepkey scenes/default.scene <<'EOF'
 key w C-u
 type vehicle.gap=10:20:2.5

@@ -104,37 +104,75 @@ static void draw_shapes(struct tui *t, struct rect r)
 	}
 }
 
-/* The closed-loop poles: the oscillations (f_n, zeta), then the real poles (their rates). */
+/* A train's pole in two short columns (the view is narrow): its cars ("2", "1-3") and what it
+ * moves ("frame heave", "coupler 1"), the words of mg_pole_name(). */
+static void train_columns(const struct mg_pole *p, char *cars, size_t nc, char *what, size_t nw)
+{
+	bool coupler = p->kind == MG_POLE_COUPLER;
+	int first = p->first, last = coupler ? p->last + 1 : p->last; /* a coupler joins two */
+	if (first == last)
+		snprintf(cars, nc, "%d", first);
+	else
+		snprintf(cars, nc, "%d-%d", first, last);
+	if (coupler && p->first == p->last)
+		snprintf(what, nw, "coupler %d", p->first);
+	else if (coupler)
+		snprintf(what, nw, "couplers %d-%d", p->first, p->last);
+	else
+		snprintf(what, nw, "%s", mg_pole_kind_str(p->kind));
+}
+
+/* One pole's line: f_n and zeta of an oscillation, or a real pole's rate. */
+static void pole_line(const struct mg_scene *sc, const struct mg_pole *p, int y, struct rect r)
+{
+	enum term_role role = p->re > 0.0 ? R_ERROR : R_NORMAL;
+	bool real = p->im == 0.0;
+	if (sc->train.cars > 1) {
+		char cars[16], what[40];
+		train_columns(p, cars, sizeof cars, what, sizeof what);
+		if (real)
+			term_putf(y, r.x, r.w, role, "%7.4g %5s %-5s %s", p->re,
+			          p->re > 0.0 ? "GROWS" : "", cars, what);
+		else
+			term_putf(y, r.x, r.w, role, "%7.4g %5.2f %-5s %s", p->natural, p->damping,
+			          cars, what);
+	} else if (real) {
+		term_putf(y, r.x, r.w, role, "%8.4g %6s  %s", p->re, p->re > 0.0 ? "GROWS" : "",
+		          mg_pole_kind_str(p->kind));
+	} else {
+		term_putf(y, r.x, r.w, role, "%8.4g %6.3f  %s", p->natural, p->damping,
+		          mg_pole_kind_str(p->kind));
+	}
+}
+
+/* The closed-loop poles: the oscillations (f_n, zeta), then the real poles (their rates); for a
+ * train, the whole train's with each pole's cars. */
 static void draw_poles(struct rect r)
 {
 	const struct mg_scene *sc = &cache.scene;
-	if (sc->train.cars > 1)
-		term_putf(r.y, r.x, r.w, R_HEADER, "train of %d cars, %s: closed-loop poles",
-		          sc->train.cars,
-		          sc->train.coupler_stiffness > 0.0 || sc->train.coupler_damping > 0.0
-		              ? "coupled"
-		              : "no couplers");
-	else
+	bool train = sc->train.cars > 1;
+	if (train) {
+		bool coupled = sc->train.coupler_stiffness > 0.0 || sc->train.coupler_damping > 0.0;
+		term_putf(r.y, r.x, r.w, R_HEADER, "poles of %d %s cars", sc->train.cars,
+		          coupled ? "coupled" : "uncoupled");
+		term_putf(r.y + 1, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "f_n Hz", "zeta", "cars",
+		          "moves most");
+	} else {
 		term_put(r.y, r.x, r.w, R_HEADER, "vehicle and loop: closed-loop poles");
-	term_putf(r.y + 1, r.x, r.w, R_DIM, "%8s %6s  %s", "f_n [Hz]", "zeta", "moves most");
+		term_putf(r.y + 1, r.x, r.w, R_DIM, "%8s %6s  %s", "f_n [Hz]", "zeta",
+		          "moves most");
+	}
 	int y = r.y + 2;
-	char name[64];
-	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++) {
-		const struct mg_pole *p = &cache.poles[i];
-		mg_pole_name(sc, p, name, sizeof name);
-		if (p->im > 0.0) /* one line a pair */
-			term_putf(y++, r.x, r.w, p->re > 0.0 ? R_ERROR : R_NORMAL,
-			          "%8.4g %6.3f  %s", p->natural, p->damping, name);
-	}
-	if (y < r.y + r.h)
+	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++)
+		if (cache.poles[i].im > 0.0) /* one line a pair */
+			pole_line(sc, &cache.poles[i], y++, r);
+	if (y < r.y + r.h && train)
+		term_putf(y++, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "Re 1/s", "", "", "real poles");
+	else if (y < r.y + r.h)
 		term_putf(y++, r.x, r.w, R_DIM, "%8s %6s  %s", "Re [1/s]", "", "real poles");
-	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++) {
-		const struct mg_pole *p = &cache.poles[i];
-		mg_pole_name(sc, p, name, sizeof name);
-		if (p->im == 0.0)
-			term_putf(y++, r.x, r.w, p->re > 0.0 ? R_ERROR : R_NORMAL, "%8.4g %6s  %s",
-			          p->re, p->re > 0.0 ? "GROWS" : "", name);
-	}
+	for (int i = 0; i < cache.n_poles && y < r.y + r.h; i++)
+		if (cache.poles[i].im == 0.0)
+			pole_line(sc, &cache.poles[i], y++, r);
 }
 
 static void modes_draw(struct tui *t, struct rect r)
