@@ -2,7 +2,7 @@
 # The options are those of `maglev help COMMAND` (src/cli/help.c);
 # tests/test_install.sh checks that the two agree.
 
-_maglev_commands='run check sweep merge poles modes tune study render plot tui params scenes version help'
+_maglev_commands='run check sweep merge poles modes bode tune study render plot tui params scenes version help'
 
 # The long options of one command, and --help.
 _maglev_options()
@@ -13,7 +13,7 @@ _maglev_options()
 	sweep) echo --set --speed --over --jobs --shard --csv --resume --quiet ;;
 	poles) echo --set ;;
 	modes) echo --set --csv --out ;;
-	bode) echo --set --magnet --rigid --from --to --points --csv --out ;;
+	bode) echo --set --car --magnet --rigid --from --to --points --csv --out ;;
 	tune) echo --set --method --write ;;
 	study) echo --out --jobs --grid ;;
 	render) echo --out --video --set --fps --size --view --span --exaggerate --slowmo --frames --backend --overwrite ;;
@@ -129,7 +129,7 @@ _maglev()
 		return 0
 	fi
 	case $cmd in
-	run | check | sweep | poles | modes | tune | render | tui) _maglev_scenes "$cur" ;;
+	run | check | sweep | poles | modes | bode | tune | render | tui) _maglev_scenes "$cur" ;;
 	plot | merge)
 		compopt -o filenames 2>/dev/null
 		_maglev_add -f -X '!*.csv' -- "$cur"

@@ -193,9 +193,14 @@ static const struct mg_help commands[] = {
      "Linearises the vehicle, its magnets and their controllers about hovering rest on a "
      "rigid, smooth guideway and prints every closed-loop pole: real part [1/s], imaginary "
      "part [rad/s], frequency [Hz], damping ratio and the motion it moves most; then whether "
-     "the loop is stable (docs/model.md sec. 8).",
+     "the loop is stable (docs/model.md sec. 8). A train (train.cars > 1) is linearised whole, "
+     "every car's states and the couplers between the bodies: C times as many poles as one car, "
+     "each "
+     "named by its car or cars (\"car 2 body heave\", \"cars 1-3 frame heave\") or, where the "
+     "bodies move against each other, by the coupler it stretches (\"coupler 1 (cars 1-2)\").",
      {ARG_SCENE, OPT_SET},
-     {"maglev poles default", "maglev poles yau2009-mg1    # the paper's law: unstable"},
+     {"maglev poles default", "maglev poles yau2009-mg1    # the paper's law: unstable",
+      "maglev poles transrapid-train    # 3 coupled cars: 72 poles, two coupler modes"},
      EX_OK | EX_IO | EX_USAGE,
      NULL,
      true},
@@ -221,8 +226,8 @@ static const struct mg_help commands[] = {
      true},
 
     {"bode",
-     "SCENE [--set ...] [--magnet K] [--rigid] [--from F --to F --points N] [--csv F.csv] "
-     "[--out F.png]",
+     "SCENE [--set ...] [--car C] [--magnet K] [--rigid] [--from F --to F --points N] "
+     "[--csv F.csv] [--out F.png]",
      "the control loop's open-loop frequency response and stability margins",
      "Breaks the levitation loop of one magnet where the tuned gain acts (flux-pi: at its coil "
      "voltage; flux-gap: at the outer loop's flux reference), the other magnets' loops closed, "
@@ -231,9 +236,12 @@ static const struct mg_help commands[] = {
      "and fall before a closed-loop pole crosses the imaginary axis, and at what frequency), "
      "its phase margin and whether the closed loop is stable; then the same margins with "
      "every magnet's loop raised together, as maglev tune does (K_cr = the gain margin x the "
-     "nominal gain).",
+     "nominal gain). For a train the plant is the whole train with its couplers, the car "
+     "asked for over the middle span; every loop together is every car's.",
      {ARG_SCENE,
       OPT_SET,
+      {"--car C", "the car of that magnet, 1 (front) to train.cars (default 1); it stands over "
+                  "the middle span"},
       {"--magnet K", "the magnet whose loop is broken, 1 (front) to K (default 1)"},
       {"--rigid", "a rigid guideway instead of the girder's modes"},
       {"--from F", "the lowest frequency of the response, Hz (default 0.01)"},
@@ -244,7 +252,8 @@ static const struct mg_help commands[] = {
        "Re L, Im L"},
       {"--out F.png", "one figure, .png, .svg or .pdf: the gain over the phase against f on a "
                       "log axis (needs the figures, cairo)"}},
-     {"maglev bode default", "maglev bode default --magnet 4 --rigid --csv loop.csv"},
+     {"maglev bode default", "maglev bode default --magnet 4 --rigid --csv loop.csv",
+      "maglev bode transrapid-train --car 2    # the middle car's magnet 1"},
      EX_OK | EX_IO | EX_USAGE,
      NULL,
      true},
@@ -256,7 +265,9 @@ static const struct mg_help commands[] = {
      "controller law and the gains they give: for flux-pi, Kp [V*m/A] and Ki [V*m/(A*s)] (K_cr "
      "raises Kp with Ki = 0); for flux-gap, the gap gain a_p [1/m] and rate gain a_d [s/m]. "
      "From the poles of the linearised loop and by simulation (one smooth span at 600 km/h), "
-     "and how the two agree.",
+     "and how the two agree. For a train every magnet of every car has its gain raised "
+     "together: the poles are the whole train's with its couplers, the simulation runs the "
+     "train and watches magnet 1 of car 1.",
      {ARG_SCENE,
       OPT_SET,
       {"--method poles|sim|both", "from the poles only, by simulation only, or both (default "
