@@ -161,8 +161,12 @@ static int reference_poles(const struct mg_scene *s, double complex *ev)
 	return n;
 }
 
-/* Each of got's n poles against the nearest unmatched reference pole: the worst distance. */
-static double worst_match(const struct mg_pole *got, const double complex *ref, int n)
+/*
+ * Each of got's n poles against the nearest unmatched reference pole: the
+ * worst distance; with show, each pair printed (the upper half-plane's).
+ */
+static double worst_match(const struct mg_scene *s, const struct mg_pole *got,
+                          const double complex *ref, int n, bool show)
 {
 	bool *used = calloc((size_t)n, sizeof *used);
 	double worst = 0.0;
@@ -174,6 +178,12 @@ static double worst_match(const struct mg_pole *got, const double complex *ref, 
 				best = j;
 		used[best] = true;
 		worst = fmax(worst, cabs(ref[best] - g));
+		char name[64];
+		mg_pole_name(s, &got[i], name, sizeof name);
+		if (show && got[i].im >= 0.0)
+			printf("#   %16.10f %+15.10fi | %16.10f %+15.10fi | %.1e  %s\n", got[i].re,
+			       got[i].im, creal(ref[best]), cimag(ref[best]), cabs(ref[best] - g),
+			       name);
 	}
 	free(used);
 	return worst;
@@ -201,7 +211,7 @@ static int coupler_pole(const struct mg_pole *p, int n)
 
 /* ---- the checks ---- */
 
-static void check_against_reference(int cars, double kc, double cc, const char *what)
+static void check_against_reference(int cars, double kc, double cc, bool show, const char *what)
 {
 	struct mg_scene s = train_of(cars, kc, cc);
 	int n = mg_linear_size(&s);
@@ -212,7 +222,10 @@ static void check_against_reference(int cars, double kc, double cc, const char *
 	double fastest = 0.0;
 	for (int i = 0; i < nr; i++)
 		fastest = fmax(fastest, cabs(ref[i]));
-	double worst = nr == n ? worst_match(p, ref, n) : INFINITY;
+	if (show)
+		printf("#   %s: mg_poles() [1/s] | the independent model's [1/s] | difference\n",
+		       what);
+	double worst = nr == n ? worst_match(&s, p, ref, n, show) : INFINITY;
 	/* dgeev is backward stable: each pole to a few eps of the matrix's size, which is of
 	 * the fastest pole's (|A| ~ 400 1/s here); 1e-10 leaves the repeated flux poles room */
 	mg_check(nr == n && worst < 1e-10 * fastest,
@@ -326,11 +339,11 @@ static void check_stiffness(void)
 
 int main(void)
 {
-	check_against_reference(2, 5e5, 2e4, "2 cars, 500 kN/m, 20 kN*s/m");
-	check_against_reference(3, 5e5, 2e4, "3 cars, 500 kN/m, 20 kN*s/m");
-	check_against_reference(2, 1e8, 0.0, "2 cars, 1e5 kN/m, undamped");
-	check_against_reference(3, 0.0, 0.0, "3 cars without couplers");
-	check_against_reference(1, 0.0, 0.0, "1 car");
+	check_against_reference(2, 5e5, 2e4, true, "2 cars, 500 kN/m, 20 kN*s/m");
+	check_against_reference(3, 5e5, 2e4, false, "3 cars, 500 kN/m, 20 kN*s/m");
+	check_against_reference(2, 1e8, 0.0, false, "2 cars, 1e5 kN/m, undamped");
+	check_against_reference(3, 0.0, 0.0, false, "3 cars without couplers");
+	check_against_reference(1, 0.0, 0.0, false, "1 car");
 	check_closed_form(6.0, 0.02, "2 cars, levitation at 6 Hz");
 	check_closed_form(30.0, 0.002, "2 cars, levitation at 30 Hz");
 	check_counts();
