@@ -10,6 +10,7 @@ c_tests = {
   'girder_shapes' : ['unit', 120],
   'guideway' : ['unit', 120],
   'train' : ['unit', 120],
+  'train_poles' : ['unit', 60],
   'rail' : ['unit', 120],
   'sim' : ['unit', 120],
   'controller' : ['unit', 60],
