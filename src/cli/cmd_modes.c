@@ -81,11 +81,13 @@ static void print_girder(const struct mg_scene *sc, const struct mg_girder *g, i
 		mode_name(g, gi, n, name, sizeof name);
 		printf("  %4d %12.6g %9.4f  %s\n", n + 1, f, cm / (2.0 * 2.0 * MG_PI * f), name);
 	}
-	double band;
-	int in_band;
-	mg_deck_band(sc, gi, &band, &in_band);
-	printf("  deck acceleration band (EN 1990 A2.4.4.2.1): modes up to %.4g Hz, %d of them\n\n",
-	       band, in_band);
+	struct mg_girder_band b;
+	if (mg_girder_band(sc, gi, g, &b) == MG_OK)
+		printf("  deck acceleration band (EN 1990 A2.4.4.2.1): modes up to %.4g Hz, %d of "
+		       "them\n\n",
+		       b.deck_freq, b.deck_modes);
+	else
+		printf("  deck acceleration band: not computed\n\n");
 }
 
 /* Reference speeds v = f_n D / i, i = 1..3, for the first modes of girder 1 (M-9.2). */
@@ -115,6 +117,20 @@ static void print_speeds(const struct mg_scene *sc, const struct mg_girder *g)
 	}
 }
 
+/*
+ * Point i = 0 .. per_span * count of a girder whose first span is first:
+ * per_span uniform points on each span from its left support, each support
+ * once, so that spans of any lengths get the same resolution.
+ */
+static double sample_x(const struct mg_scene *sc, int first, int count, int per_span, int i)
+{
+	int s = i / per_span, k = i % per_span;
+	if (s >= count) /* the girder's last support */
+		return mg_support_x(sc, first - 1 + count);
+	double a = mg_support_x(sc, first - 1 + s), b = mg_support_x(sc, first + s);
+	return a + (b - a) * k / per_span;
+}
+
 /* The shapes as CSV: girder, mode, f_n, x, phi (mass-normalised) and phi / max |phi|. */
 static bool write_shapes(FILE *f, const struct mg_scene *sc, struct mg_girder *const *girders,
                          int n_girders)
@@ -129,11 +145,11 @@ static bool write_shapes(FILE *f, const struct mg_scene *sc, struct mg_girder *c
 		for (int n = 0; n < mg_girder_mode_count(g); n++) {
 			double big = 0.0, out[3];
 			for (int i = 0; i <= samples; i++) {
-				mg_girder_shape(g, n, x0 + len * i / samples, out);
+				mg_girder_shape(g, n, sample_x(sc, first, count, PER_SPAN, i), out);
 				big = fmax(big, fabs(out[0]));
 			}
 			for (int i = 0; i <= samples; i++) {
-				double x = x0 + len * i / samples;
+				double x = sample_x(sc, first, count, PER_SPAN, i);
 				mg_girder_shape(g, n, x, out);
 				fprintf(f, "%d,%d,%.9g,%.6f,%.9g,%.9g\n", gi + 1, n + 1,
 				        mg_girder_frequency(g, n), x, out[0],
@@ -141,13 +157,12 @@ static bool write_shapes(FILE *f, const struct mg_scene *sc, struct mg_girder *c
 			}
 		}
 	}
-	(void)sc;
 	return !ferror(f);
 }
 
 #if MG_HAVE_FIGURES
 /* Girder 1's first modes scaled to 1, drawn through maglev plot from a CSV of columns. */
-static int draw_shapes(const char *png, const struct mg_girder *g)
+static int draw_shapes(const char *png, const struct mg_scene *sc, const struct mg_girder *g)
 {
 	char tmp[] = "/tmp/maglev-modes-XXXXXX";
 	int fd = mkstemp(tmp);
@@ -160,10 +175,10 @@ static int draw_shapes(const char *png, const struct mg_girder *g)
 	double x0, len, big[FIGURE_MODES] = {0}, out[3];
 	int first, count;
 	mg_girder_extent(g, &x0, &len, &first, &count);
-	int samples = PER_SPAN * count * 4;
+	int per_span = 4 * PER_SPAN, samples = per_span * count;
 	for (int n = 0; n < nm; n++)
 		for (int i = 0; i <= samples; i++) {
-			mg_girder_shape(g, n, x0 + len * i / samples, out);
+			mg_girder_shape(g, n, sample_x(sc, first, count, per_span, i), out);
 			big[n] = fmax(big[n], fabs(out[0]));
 		}
 	char ylist[256] = "";
@@ -175,7 +190,7 @@ static int draw_shapes(const char *png, const struct mg_girder *g)
 	}
 	fputc('\n', f);
 	for (int i = 0; i <= samples; i++) {
-		double x = x0 + len * i / samples;
+		double x = sample_x(sc, first, count, per_span, i);
 		fprintf(f, "%.6f", x);
 		for (int n = 0; n < nm; n++) {
 			mg_girder_shape(g, n, x, out);
@@ -272,7 +287,7 @@ int mg_cmd_modes(int argc, char **argv)
 	}
 #if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
-		rc = draw_shapes(out, g[0]);
+		rc = draw_shapes(out, &sc, g[0]);
 #endif
 	for (int i = 0; i < ng; i++)
 		mg_girder_destroy(g[i]);

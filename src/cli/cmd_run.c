@@ -1,6 +1,7 @@
 /* maglev run: one scene, its peaks, its time histories (docs/model.md sec. 9). */
 #include "channels.h"
 #include "cli.h"
+#include "girders_out.h"
 #include "json.h"
 #include "output.h"
 #include "scene_io.h"
@@ -14,6 +15,13 @@ struct run_opts {
 	const char *csv, *json;
 	int every;
 	bool quiet;
+};
+
+/* Each girder's f1 and deck band (mg_girder_bands): what every face of the run says of them. */
+struct bands {
+	const struct mg_girder_band *b;
+	int n;
+	int lowest; /* the girder of the lowest f1: the run's f1 */
 };
 
 /* An enum key's value as the scene file writes it ("flux-gap"), from params.def. */
@@ -128,7 +136,7 @@ static bool interrupted(void *user, double done)
  * listing and it is a scene file that reproduces the run).
  */
 static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene *sc,
-                       const struct mg_event *ev)
+                       const struct mg_event *ev, const struct bands *bd)
 {
 	fprintf(f, "# maglev %s run scene=", MG_VERSION);
 	mg_comment_text(f, o->scene.path);
@@ -138,6 +146,8 @@ static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene 
 	}
 	fputs("\n# outcome: ", f); /* maglev plot marks a run that did not complete */
 	mg_print_outcome(f, ev);
+	/* what the deck_acc columns hold: each girder's modes up to its band (M-9.4) */
+	mg_print_bands(f, "# ", sc, bd->b, bd->n);
 	fputs("# the scene as run, every key:\n", f);
 	mg_scene_write_listing(f, sc, "# ");
 }
@@ -160,11 +170,12 @@ static void json_snapshot(FILE *f, const char *name, const struct mg_peak *p, co
 	fprintf(f, ", \"unit\": \"%s\"", unit);
 	mg_json_int(f, "index", p->index, false);
 	mg_json_int(f, "car", p->at.car, false);
-	const double at[] = {p->at.t,       p->at.x_front,     p->at.body_acc,   p->at.frame_acc,
-	                     p->at.gap_min, p->at.current_max, p->at.voltage_max};
-	const char *key[] = {"t",       "x_front",     "body_acc",   "frame_acc",
-	                     "gap_min", "current_max", "voltage_max"};
-	for (int i = 0; i < 7; i++)
+	/* x_train_front: the first car's front end; x_car_front: car "car"'s own */
+	const double at[] = {p->at.t,         p->at.x_front, p->at.x_car,       p->at.body_acc,
+	                     p->at.frame_acc, p->at.gap_min, p->at.current_max, p->at.voltage_max};
+	const char *key[] = {"t",         "x_train_front", "x_car_front", "body_acc",
+	                     "frame_acc", "gap_min",       "current_max", "voltage_max"};
+	for (int i = 0; i < 8; i++)
 		mg_json_field(f, key[i], at[i], false);
 	fprintf(f, "}%s\n", last ? "" : ",");
 }
@@ -213,7 +224,8 @@ static void write_json_cars(FILE *f, const struct mg_scene *sc, const struct mg_
  * that diverged) is null; result.nonfinite then says the state became so.
  */
 static void write_json(FILE *f, const char *scene_path, const struct mg_scene *sc,
-                       const struct mg_derived *d, const struct mg_summary *sum)
+                       const struct mg_derived *d, const struct mg_summary *sum,
+                       const struct bands *bd)
 {
 	const struct mg_event *ev = &sum->event;
 	const struct mg_peaks *pk = &sum->peaks;
@@ -221,10 +233,11 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	fputs("{\n  \"scene\": ", f);
 	mg_json_string(f, scene_path ? scene_path : "(defaults)");
 	fputs(",\n  \"derived\": {", f);
+	const struct mg_girder_band *low = &bd->b[bd->lowest]; /* "girders" has each one's */
 	const double derived[] = {
-	    d->f1,       d->frame_mass, d->frame_inertia, d->body_mass, d->body_inertia, d->weight,
-	    d->kappa0,   d->inductance, d->gamma0,        d->spacing,   d->kp,           d->ki,
-	    d->gap_gain, d->rate_gain,  d->t_end,         d->deck_freq};
+	    low->f1,     d->frame_mass, d->frame_inertia, d->body_mass,  d->body_inertia, d->weight,
+	    d->kappa0,   d->inductance, d->gamma0,        d->spacing,    d->kp,           d->ki,
+	    d->gap_gain, d->rate_gain,  d->t_end,         low->deck_freq};
 	const char *dkey[] = {
 	    "f1",       "frame_mass", "frame_inertia", "body_mass", "body_inertia", "weight",
 	    "kappa0",   "inductance", "gamma0",        "spacing",   "kp",           "ki",
@@ -232,7 +245,7 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	for (int i = 0; i < (int)(sizeof derived / sizeof derived[0]); i++)
 		mg_json_field(f, dkey[i], derived[i], i == 0);
 	mg_json_int(f, "steps", d->n_steps, false);
-	mg_json_int(f, "deck_modes", d->deck_modes, false);
+	mg_json_int(f, "deck_modes", low->deck_modes, false);
 	fprintf(f, "},\n  \"result\": {\"outcome\": \"%s\"", mg_outcome_name(ev->status));
 	mg_json_int(f, "steps", steps, false);
 	mg_json_field(f, "t", ev->status == MG_OK ? steps * sc->run.dt : ev->t, false);
@@ -265,6 +278,8 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	}
 	fputs("], \"points\": [\"mid\", \"front\", \"rear\"]},\n", f);
 	write_json_cars(f, sc, sum);
+	mg_json_bands(f, sc, bd->b, bd->n);
+	fputs(",\n", f);
 	fputs("  \"spans\": [\n", f);
 	for (int j = 0; j < pk->n_spans; j++) {
 		const struct mg_peak *u = &pk->span_deflection[j], *a = &pk->span_deck_acc[j];
@@ -273,9 +288,16 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 		mg_json_int(f, "span", j + 1, true);
 		const double v[] = {u->value, u->at.t,       e->value,  e->at.t, a->value,
 		                    a->at.t,  a->at.x_front, ap->value, ap->at.t};
-		const char *key[] = {"mid_deflection",   "t_deflection", "mid_elastic",
-		                     "t_elastic",        "deck_acc",     "t_deck_acc",
-		                     "x_front_deck_acc", "point_acc",    "t_point_acc"};
+		/* the spans' peaks carry the first car's values: x is the train's front */
+		const char *key[] = {"mid_deflection",
+		                     "t_deflection",
+		                     "mid_elastic",
+		                     "t_elastic",
+		                     "deck_acc",
+		                     "t_deck_acc",
+		                     "x_train_front_deck_acc",
+		                     "point_acc",
+		                     "t_point_acc"};
 		for (int i = 0; i < 9; i++)
 			mg_json_field(f, key[i], v[i], false);
 		fprintf(f, "}%s\n", j + 1 < pk->n_spans ? "," : "");
@@ -291,7 +313,7 @@ static void print_peak(const char *name, const struct mg_peak *p, double scale, 
 	if (p->index)
 		snprintf(where, sizeof where, "magnet %d", p->index);
 	printf("  %-22s %-9s %14s %8.4f %8.2f %9.4f %9.4f %9.3f %8.2f %9.1f\n", name, where, value,
-	       p->at.t, p->at.x_front, p->at.body_acc, p->at.frame_acc, p->at.gap_min * 1e3,
+	       p->at.t, p->at.x_car, p->at.body_acc, p->at.frame_acc, p->at.gap_min * 1e3,
 	       p->at.current_max, p->at.voltage_max);
 }
 
@@ -303,18 +325,8 @@ static double longest_span(const struct mg_scene *sc)
 	return m;
 }
 
-/* The first natural frequency of girder 1, Hz (0 for a rigid guideway). */
-static double first_frequency(const struct mg_scene *sc)
-{
-	enum mg_status st;
-	struct mg_girder *g = mg_girder_create(sc, 0, &st);
-	double f = g && mg_girder_mode_count(g) > 0 ? mg_girder_frequency(g, 0) : 0.0;
-	mg_girder_destroy(g);
-	return f;
-}
-
 /* The guideway's line of the summary: the paper's spans, or girders and their supports. */
-static void print_guideway(const struct mg_scene *sc, const struct mg_derived *d)
+static void print_guideway(const struct mg_scene *sc, const struct bands *bd)
 {
 	const struct mg_guideway *g = &sc->guideway;
 	char lengths[48], girders[64] = "", supports[64] = "";
@@ -324,8 +336,8 @@ static void print_guideway(const struct mg_scene *sc, const struct mg_derived *d
 	else
 		snprintf(lengths, sizeof lengths, "%g m", g->span_length);
 	if (g->continuous > 1)
-		snprintf(girders, sizeof girders, " in %d girders of %d", mg_girder_count(sc),
-		         g->continuous);
+		snprintf(girders, sizeof girders, " in %d girder%s of %d", mg_girder_count(sc),
+		         mg_girder_count(sc) > 1 ? "s" : "", g->continuous);
 	bool rigid = true, same = true;
 	for (int j = 0; j <= g->n_spans; j++) {
 		rigid = rigid && isinf(mg_support_stiffness(sc, j));
@@ -337,11 +349,15 @@ static void print_guideway(const struct mg_scene *sc, const struct mg_derived *d
 	else if (!rigid)
 		snprintf(supports, sizeof supports, ", supports elastic (listed)");
 	bool paper = mg_guideway_is_paper(sc);
+	bool one = mg_bands_same(bd->b, bd->n) && bd->b[0].f1 == bd->b[bd->lowest].f1;
+	char which[48] = "";
+	if (!one)
+		snprintf(which, sizeof which, " (girder %d, the lowest)", bd->lowest + 1);
 	printf("guideway   %d spans x %s%s%s, EI %g kN*m^2, m %g t/m, c %g kN*s/m^2, f1 %.4g Hz%s, "
 	       "%d modes%s\n",
 	       g->n_spans, lengths, girders, supports, g->ei / 1e3, g->mass / 1e3, g->damping / 1e3,
-	       paper ? d->f1 : first_frequency(sc), paper ? "" : " (girder 1)", g->n_modes,
-	       paper ? "" : " a span");
+	       bd->b[bd->lowest].f1, which, g->n_modes, paper ? "" : " a span");
+	mg_print_bands(stdout, "", sc, bd->b, bd->n);
 }
 
 /* One line per car: its peaks and its ride. */
@@ -362,7 +378,8 @@ static void print_cars(const struct mg_summary *sum)
 }
 
 static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
-                          const struct mg_derived *d, const struct mg_summary *sum, double wall)
+                          const struct mg_derived *d, const struct mg_summary *sum, double wall,
+                          const struct bands *bd)
 {
 	const struct mg_event *ev = &sum->event;
 	const struct mg_peaks *pk = &sum->peaks;
@@ -371,7 +388,7 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 	const struct mg_vehicle *v = &sc->vehicle;
 	char name[32];
 	printf("scene      %s\n", o->scene.path ? o->scene.path : "(defaults)");
-	print_guideway(sc, d);
+	print_guideway(sc, bd);
 	if (sc->settlement.profile == MG_SETTLE_NONE)
 		printf("settlement none\n");
 	else {
@@ -435,8 +452,10 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 	int worst = mg_peaks_worst_car(pk);
 	const struct mg_car_peaks *cp = &pk->car[worst];
 	if (pk->n_cars > 1)
-		printf("  (car %d, the worst ride of the %d: the largest car body acceleration)\n",
-		       worst + 1, pk->n_cars);
+		printf(
+		    "  (car %d, the worst ride of the %d: the largest car body acceleration; x is "
+		    "car %d's front)\n",
+		    worst + 1, pk->n_cars, worst + 1);
 	print_peak("car body acceleration", &cp->body_acc, 1.0, "m/s^2");
 	print_peak("frame acceleration", &cp->frame_acc, 1.0, "m/s^2");
 	print_peak("minimum gap", &cp->gap_min, 1e3, "mm");
@@ -453,15 +472,20 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 	       c->wk_rms[2]);
 	printf("  Sperling W_z                %9.3f %9.3f %9.3f\n", c->sperling[0], c->sperling[1],
 	       c->sperling[2]);
-	double band;
-	int band_modes,
-	    band_of = mg_guideway_is_paper(sc) ? g->n_modes : g->n_modes * g->continuous;
-	mg_deck_band(sc, 0, &band, &band_modes);
+	char band[96];
+	const struct mg_girder_band *b0 = &bd->b[0];
+	if (!mg_bands_same(bd->b, bd->n))
+		snprintf(band, sizeof band, "each girder's modes up to its band above");
+	else
+		snprintf(band, sizeof band, "modes up to %.4g Hz, %d of %d%s", b0->deck_freq,
+		         b0->deck_modes, b0->modes,
+		         mg_guideway_is_paper(sc) ? ""
+		         : bd->n > 1              ? " of each girder"
+		                                  : " of the girder");
 	printf("\n  mid-span peaks: total deflection u = U + u_d (Eq. 16), its elastic part u_d, "
-	       "deck\n  acceleration a_deck (modes up to %.4g Hz, %d of %d%s: EN 1990 "
-	       "A2.4.4.2.1), and a_point\n  (every mode: a point-load value that grows with the "
-	       "modes, M-6.4)\n",
-	       band, band_modes, band_of, mg_guideway_is_paper(sc) ? "" : " of girder 1");
+	       "deck\n  acceleration a_deck (%s: EN 1990 A2.4.4.2.1), and a_point\n  (every mode: "
+	       "a point-load value that grows with the modes, M-6.4)\n",
+	       band);
 	printf("  %-5s %10s %10s %8s %8s %12s %8s %8s %11s\n", "span", "u [mm]", "u_d [mm]",
 	       "t [s]", "x [m]", "a_deck", "t [s]", "x [m]", "a_point");
 	printf("  %-5s %10s %10s %8s %8s %12s %8s %8s %11s\n", "", "", "", "", "", "[m/s^2]", "",
@@ -478,10 +502,18 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 		       u->value * 1e3, e->value * 1e3, e->at.t, e->at.x_front, a->value, a->at.t,
 		       a->at.x_front, ap->value);
 	}
-	printf("\n  signs: vehicle up +, guideway down +; x is the %s front%s; times and\n  "
-	       "positions of u_d and a_deck are those of their peaks\n",
-	       pk->n_cars > 1 ? "train's" : "car",
-	       v->layout == MG_LAYOUT_ENDS ? " (magnet 1)" : "");
+	const char *m1 = v->layout == MG_LAYOUT_ENDS ? " (magnet 1)" : "";
+	if (pk->n_cars > 1)
+		printf(
+		    "\n  signs: vehicle up +, guideway down +; x is the car's own front%s in the "
+		    "peak\n  table, the train's front (car 1's) in the span table; times and "
+		    "positions of\n  u_d and a_deck are those of their peaks\n",
+		    m1);
+	else
+		printf(
+		    "\n  signs: vehicle up +, guideway down +; x is the car front%s; times and\n  "
+		    "positions of u_d and a_deck are those of their peaks\n",
+		    m1);
 }
 
 int mg_cmd_run(int argc, char **argv)
@@ -582,24 +614,33 @@ int mg_cmd_run(int argc, char **argv)
 	const struct mg_event *ev = &sum.event;
 	struct mg_derived d;
 	mg_derive(&sc, &d);
+	struct mg_girder_band *band = mg_bands_of(&sc, "run");
+	if (!band) {
+		mg_out_close(&csv, false, err, sizeof err);
+		mg_out_close(&js, false, err, sizeof err);
+		return MG_EXIT_IO;
+	}
+	int n_bands = mg_girder_count(&sc);
+	struct bands bd = {band, n_bands, mg_girder_band_lowest(band, n_bands)};
 	int exit_code = mg_outcome_exit(ev->status);
 	if (!o.quiet)
-		print_summary(&o, &sc, &d, &sum, wall);
+		print_summary(&o, &sc, &d, &sum, wall, &bd);
 	else if (ev->status != MG_OK)
 		mg_print_outcome(stderr, ev); /* --quiet: stdout stays empty (or the files) */
 	if (o.csv)
-		csv_footer(csv.f, &o, &sc, ev);
+		csv_footer(csv.f, &o, &sc, ev, &bd);
 	if (o.csv && !mg_out_close(&csv, true, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		exit_code = MG_EXIT_IO;
 	}
 	if (o.json) {
-		write_json(js.f, o.scene.path, &sc, &d, &sum);
+		write_json(js.f, o.scene.path, &sc, &d, &sum, &bd);
 		if (!mg_out_close(&js, true, err, sizeof err)) {
 			fprintf(stderr, "maglev run: %s\n", err);
 			exit_code = MG_EXIT_IO;
 		}
 	}
+	free(band);
 	return exit_code;
 }
 

@@ -606,12 +606,20 @@ static void conclusions(struct study *st, FILE *rep)
 	        : a1 > a2                  ? "above"
 	                                   : "below",
 	        1e3 * h1, 100 * (1 - h1 / 0.015), 100 * (1 - h2 / 0.030));
+	struct mg_girder_band b; /* the departure span's, as maglev run reports it (M-9.4) */
+	const struct mg_scene *v1 = &st->veh[MG1];
+	char band[160] = "";
+	if (mg_girder_band(v1, mg_girder_of_span(v1, v1->guideway.n_spans), NULL, &b) == MG_OK)
+		snprintf(band, sizeof band,
+		         " = %.4g Hz, modes 1-%d of %d (f1 = %.4g Hz, f3 = %.4g Hz)", b.deck_freq,
+		         b.deck_modes, b.modes, b.f1, b.f3);
 	fprintf(rep,
 	        "Means are over the 10 km/h speed steps of each range; a_v,max is the car body's "
 	        "peak vertical acceleration at its midpoint, a_max the departure span's (span 12) "
-	        "peak mid-span deck acceleration, the modes up to max(30 Hz, 1.5 f1, f3) of EN "
+	        "peak mid-span deck acceleration, the modes up to max(30 Hz, 1.5 f1, f3)%s of EN "
 	        "1990 A2.4.4.2.1 (docs/model.md sec. 9.4: every mode's value does not converge "
-	        "under point loads).\n\n");
+	        "under point loads).\n\n",
+	        band);
 }
 
 /* The paper's figures as PNG (when the figures are built): false if one could not be drawn. */

@@ -93,15 +93,16 @@ static const struct mg_help commands[] = {
      "SCENE [--set section.key=value ...] [--csv FILE]\n"
      "[--json FILE] [--every N] [--quiet]",
      "run a scene: print the peak responses, write time histories (CSV) and the summary (JSON)",
-     "Runs the vehicle of SCENE over its guideway and prints what the run was (guideway, "
-     "vehicle, magnets, resolved controller gains), how it ended, and the peaks: car-body and "
-     "frame acceleration, minimum gap, largest coil current and voltage, each with its time, "
-     "the car's position and the other headline values at that instant; then ride comfort (ISO "
-     "2631-1 W_k rms and Sperling's W_z at the car body's middle and ends) and every span's "
-     "peak mid-span deflection and deck acceleration (the modes up to max(30 Hz, 1.5 f1, f3), "
-     "EN 1990 A2.4.4.2.1; the every-mode point-load value beside it). Files are written to a "
-     "temporary name and "
-     "renamed: an interrupted run writes nothing.",
+     "Runs the vehicle of SCENE over its guideway and prints what the run was (guideway, each "
+     "girder's f1, f3 and deck band from its own modes, vehicle, magnets, resolved controller "
+     "gains), how it ended, and the peaks: car-body and frame acceleration, minimum gap, "
+     "largest coil current and voltage, each with its time, the car's own front position and "
+     "the other headline values at that instant; then ride comfort (ISO 2631-1 W_k rms and "
+     "Sperling's W_z at the car body's middle and ends) and every span's peak mid-span "
+     "deflection and deck acceleration (its girder's modes up to max(30 Hz, 1.5 f1, f3), EN "
+     "1990 A2.4.4.2.1; the every-mode point-load value beside it), with the train's front "
+     "position. Files are written to a temporary name and renamed: an interrupted run writes "
+     "nothing.",
      {ARG_SCENE,
       OPT_SET,
       {"--csv FILE",
@@ -109,10 +110,12 @@ static const struct mg_help commands[] = {
        "x_front [m], car body and frame heave [m], pitch [rad] and their accelerations [m/s^2, "
        "rad/s^2], each magnet's gap [m], current [A], control error [A/m], voltage [V] and "
        "force [N], each span's mid-span deflection [m], deck acceleration [m/s^2] and "
-       "every-mode point-load acceleration [m/s^2]"},
+       "every-mode point-load acceleration [m/s^2]; after the rows, '#' lines: the scene, the "
+       "outcome, each girder's f1, f3 and deck band, the scene as run"},
       {"--json FILE",
-       "write the summary as JSON: derived values, the outcome, the peaks with their instants, "
-       "ride comfort, every span's peaks"},
+       "write the summary as JSON: derived values (f1 and the deck band of the girder with "
+       "the lowest f1), each girder's (girders), the outcome, the peaks with their instants "
+       "(x_train_front and the car's own x_car_front), ride comfort, every span's peaks"},
       {"--every N", "keep every Nth step in the CSV, and always the last (a whole number >= 1; "
                     "default 1)"},
       {"-q, --quiet", "print nothing but the outcome of a run that did not complete"}},
@@ -212,7 +215,8 @@ static const struct mg_help commands[] = {
       OPT_SET,
       {"--csv F.csv",
        "the shapes: girder, mode, f_n [Hz], x [m], phi [1/sqrt(kg)] (mass-normalised) and "
-       "phi scaled to 1, 40 points a span"},
+       "phi scaled to 1, at 40 uniform points on each span (its own length / 40 apart), "
+       "each support once"},
       {"--out F.png", "a figure of girder 1's first six shapes (needs the figures, cairo)"}},
      {"maglev modes scenes/transrapid-train.scene",
       "maglev modes default --set guideway.continuous=2 --csv shapes.csv"},

@@ -694,26 +694,3 @@ void mg_girder_static(const struct mg_girder *g, double x, double out[3])
 	out[2] = ((-6 + 12 * t) * w0 + (6 - 12 * t) * w1) / (l * l) +
 	         ((-4 + 6 * t) * t0 + (6 * t - 2) * t1) / l;
 }
-
-void mg_deck_band(const struct mg_scene *scene, int gi, double *freq, int *modes)
-{
-	if (mg_guideway_is_paper(scene)) {
-		struct mg_derived d;
-		mg_derive(scene, &d);
-		*freq = d.deck_freq;
-		*modes = d.deck_modes;
-		return;
-	}
-	enum mg_status st;
-	struct mg_girder *g = mg_girder_create(scene, gi, &st);
-	*freq = 30.0;
-	*modes = 0;
-	if (!g)
-		return;
-	double f1 = g->n_modes > 0 ? mg_girder_frequency(g, 0) : 0.0;
-	double f3 = g->n_modes > 2 ? mg_girder_frequency(g, 2) : 0.0;
-	*freq = fmax(30.0, fmax(1.5 * f1, f3));
-	while (*modes < g->n_modes && mg_girder_frequency(g, *modes) <= *freq * (1.0 + 1e-12))
-		(*modes)++;
-	mg_girder_destroy(g);
-}

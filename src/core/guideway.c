@@ -71,19 +71,6 @@ static void mode_constants(struct gw_type *t, int n, double c_per_mass, double v
 		}
 }
 
-/* EN 1990 A2.4.4.2.1(4): the modes up to max(30 Hz, 1.5 f1, f3) (M-9.4). */
-static void deck_band(struct gw_type *t)
-{
-	const struct mg_girder *g = t->g;
-	double f1 = g->n_modes > 0 ? mg_girder_frequency(g, 0) : 0.0;
-	double f3 = g->n_modes > 2 ? mg_girder_frequency(g, 2) : 0.0;
-	t->deck_freq = fmax(30.0, fmax(1.5 * f1, f3));
-	t->deck_modes = 0;
-	while (t->deck_modes < g->n_modes &&
-	       mg_girder_frequency(g, t->deck_modes) <= t->deck_freq * (1.0 + 1e-12))
-		t->deck_modes++;
-}
-
 static bool type_init(struct gw_type *t, const struct mg_girder *g, int stride, double c_per_mass,
                       double v, double T)
 {
@@ -120,7 +107,6 @@ static bool type_init(struct gw_type *t, const struct mg_girder *g, int stride, 
 			t->phi_mid[s * m1 + (size_t)n] = out[0];
 		}
 	}
-	deck_band(t);
 	return true;
 }
 
@@ -167,6 +153,21 @@ static bool alike(const struct mg_scene *scene, int a, int b)
 		    mg_support_stiffness(scene, fb - 1 + k))
 			return false;
 	return true;
+}
+
+/* EN 1990 A2.4.4.2.1(4): a_deck takes the modes up to max(30 Hz, 1.5 f1, f3) of the girder
+ * (M-9.4), as every face reports them. */
+static enum mg_status type_band(struct gw_type *t, const struct mg_scene *scene, int gi)
+{
+	t->deck_freq = 30.0;
+	t->deck_modes = 0;
+	if (t->nm == 0)
+		return MG_OK; /* a rigid guideway: no modes to take */
+	struct mg_girder_band band;
+	enum mg_status st = mg_girder_band(scene, gi, t->g, &band);
+	t->deck_freq = band.deck_freq;
+	t->deck_modes = band.deck_modes;
+	return st;
 }
 
 /* The girders, each taking the modes of the nearest earlier one alike (found once). */
@@ -221,9 +222,15 @@ struct mg_gway *gw_create(const struct mg_scene *scene, double speed, double dt,
 		int t = 0;
 		while (t < w->n_types && !girder_same_modes(w->type[t].g, w->girder[i]))
 			t++;
-		if (t == w->n_types && !type_init(&w->type[w->n_types++], w->girder[i], stride,
-		                                  w->c_per_mass, speed, dt)) {
+		bool fresh = t == w->n_types;
+		if (fresh && !type_init(&w->type[w->n_types++], w->girder[i], stride, w->c_per_mass,
+		                        speed, dt)) {
 			gw_destroy(w);
+			return NULL;
+		}
+		if (fresh && (st = type_band(&w->type[t], scene, i)) != MG_OK) {
+			gw_destroy(w);
+			*status = st;
 			return NULL;
 		}
 		w->type_of[i] = t;

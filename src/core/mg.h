@@ -238,10 +238,12 @@ struct mg_derived {
 	double spacing;       /* d = l/(K-1) (ends) or l/K (uniform), m */
 	double kp, ki;        /* resolved controller gains */
 	double gap_gain, rate_gain;
-	double f1;        /* first span frequency, Hz */
-	double deck_freq; /* EN 1990 A2.4.4.2.1(4) band of the deck acceleration:
-	                     max(30 Hz, 1.5 f1, f3), Hz (M-9.4) */
-	int deck_modes;   /* the modes of a span inside that band, 0..n_modes */
+	/* span 1 as the paper's simply supported span on rigid supports (M-2.1,
+	 * f_n = n^2 f1): the run's own only on the paper's guideway
+	 * (mg_guideway_is_paper); what a girder has is mg_girder_band()'s */
+	double f1;        /* pi/(2 L_1^2) sqrt(EI/m), Hz */
+	double deck_freq; /* max(30 Hz, 1.5 f1, 9 f1), Hz (M-9.4) */
+	int deck_modes;   /* the modes n^2 f1 <= deck_freq, 0..n_modes */
 	double t_end;     /* s */
 	int n_steps;
 	int cars;                      /* C */
@@ -317,12 +319,38 @@ void mg_girder_extent(const struct mg_girder *girder, double *x0, double *length
 void mg_girder_shape(const struct mg_girder *girder, int n, double x, double out[3]);
 /** The static line U (m, down), U' and U'' at x under the supports' settlements (M-6.6). */
 void mg_girder_static(const struct mg_girder *girder, double x, double out[3]);
-/**
- * The deck acceleration's band of girder gi (EN 1990 A2.4.4.2.1(4): the
- * modes up to max(30 Hz, 1.5 f1, f3), M-9.4): *freq in Hz and how many of
- * its modes are inside; for the paper's spans mg_derive()'s deck_freq.
+/* ---- each girder's f1 and deck band (src/core/girder_band.c, M-9.4) ---- */
+
+/*
+ * What every face reports of a girder's frequencies: the run's a_deck of its
+ * spans takes its modes up to deck_freq (docs/model.md sec. 9.4).
  */
-void mg_deck_band(const struct mg_scene *scene, int gi, double *freq, int *modes);
+struct mg_girder_band {
+	int girder;            /* 0-based */
+	int first_span, spans; /* its spans first_span .. first_span + spans - 1 (1-based) */
+	int modes;             /* the modes the run keeps of it, c n */
+	double f1, f3;         /* its first and third natural frequencies, Hz */
+	double deck_freq;      /* f_deck = max(30 Hz, 1.5 f1, f3), Hz (M-9.4) */
+	int deck_modes;        /* n_deck: its kept modes up to f_deck, 0..modes */
+};
+
+/** f_deck = max(30 Hz, 1.5 f1, f3) of EN 1990 A2.4.4.2.1(4), Hz, for f1, f3 in Hz (M-9.4). */
+double mg_deck_band_freq(double f1, double f3);
+/**
+ * Girder gi's band from its own modes: those of girder (girder gi of scene
+ * with the scene's modes, as the run made it) or, girder NULL, found here
+ * (the paper's spans in closed form, f_n = n^2 f1).  f1 and f3 are the
+ * girder's even when the run keeps fewer than three modes.  MG_OK, or
+ * MG_ERR_NOMEM / MG_ERR_LAPACK with *out's frequencies unset.
+ */
+enum mg_status mg_girder_band(const struct mg_scene *scene, int gi, const struct mg_girder *girder,
+                              struct mg_girder_band *out);
+/** Every girder's band into out[0 .. mg_girder_count(scene) - 1], girders alike found once. */
+enum mg_status mg_girder_bands(const struct mg_scene *scene, struct mg_girder_band *out);
+/** The index in bands[0 .. n - 1] of the lowest f1 (the first of equals). */
+int mg_girder_band_lowest(const struct mg_girder_band *bands, int n);
+/** True if girders a and b (0-based) have the same spans and supports: the same modes. */
+bool mg_girders_alike(const struct mg_scene *scene, int a, int b);
 
 /* ---- guideway modal integrator (M-6), usable on its own ---- */
 
@@ -495,8 +523,9 @@ void mg_sim_kick(struct mg_sim *sim, double heave_rate, double pitch_rate);
 /* The values of the headline channels of one car at one instant. */
 struct mg_snapshot {
 	double t;           /* s */
-	double x_front;     /* the train's front end, m */
+	double x_front;     /* the train's front end (car 1's), m */
 	int car;            /* 1-based: the car the values are of */
+	double x_car;       /* that car's own front end: x_front - mg_car_front(car), m */
 	double body_acc;    /* car body midpoint vertical acceleration, m/s^2, up */
 	double frame_acc;   /* levitation frame midpoint acceleration, m/s^2, up */
 	double gap_min;     /* smallest gap over the car's magnets, m */

@@ -48,6 +48,7 @@ void mg_snapshot_take(const struct mg_sim *sim, int car, struct mg_snapshot *s)
 	s->t = f->t;
 	s->x_front = f->x_front;
 	s->car = car + 1;
+	s->x_car = f->x_front - mg_car_front(mg_sim_scene(sim), car);
 	s->body_acc = f->car[car].body[2];
 	s->frame_acc = f->car[car].frame[2];
 	s->gap_min = INFINITY;

@@ -4,6 +4,7 @@
 #include <complex.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 /*
@@ -31,20 +32,37 @@ double mg_layout_factor(const struct mg_scene *s, double v)
 	return fabs(cos(0.5 * w * L / v)) * cabs(sum) / d.loads;
 }
 
+/* The guideway's f1 as the run's summary gives it: the lowest girder's (M-9.4), NAN if its modes
+ * could not be found. */
+static double guideway_f1(const struct mg_scene *s)
+{
+	int n = mg_girder_count(s);
+	struct mg_girder_band *b = calloc((size_t)n, sizeof *b);
+	double f1 = NAN;
+	if (b && mg_girder_bands(s, b) == MG_OK)
+		f1 = b[mg_girder_band_lowest(b, n)].f1;
+	free(b);
+	return f1;
+}
+
 int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct mg_resonance *out,
                         int max)
 {
 	struct rule {
 		const char *kind, *rule;
 		double length, freq; /* m, Hz */
+		bool layout;         /* a span f1 family: M-9.2b's factor applies */
 	} rules[8];
 	struct mg_derived d;
 	mg_derive(s, &d);
-	double L = s->guideway.span_length;
+	double L = s->guideway.span_length, f1 = guideway_f1(s);
 	int n = 0;
 	/* the magnets pass a point every d/v; the car meets a new span every L/v */
-	rules[n++] = (struct rule){"magnet passing = span f1", "f1 d/i", d.spacing, d.f1};
-	rules[n++] = (struct rule){"span passing = span f1", "f1 L/i", L, d.f1};
+	if (isfinite(f1)) {
+		rules[n++] =
+		    (struct rule){"magnet passing = span f1", "f1 d/i", d.spacing, f1, true};
+		rules[n++] = (struct rule){"span passing = span f1", "f1 L/i", L, f1, true};
+	}
 	struct mg_pole poles[8 + 2 * MG_MAX_MAGNETS];
 	char names[5][40];
 	bool seen[5] = {false};
@@ -57,7 +75,7 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 			seen[k] = true;
 			snprintf(names[k], sizeof names[k], "span passing = %s",
 			         mg_pole_kind_str(k));
-			rules[n++] = (struct rule){names[k], "f L/i", L, poles[i].freq};
+			rules[n++] = (struct rule){names[k], "f L/i", L, poles[i].freq, false};
 		}
 	int m = 0;
 	for (int r = 0; r < n; r++)
@@ -72,8 +90,9 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 				o->order = i;
 				o->freq = rules[r].freq;
 				o->speed = v;
-				o->layout =
-				    rules[r].length > 0 && r < 2 ? mg_layout_factor(s, v) : NAN;
+				o->layout = rules[r].length > 0 && rules[r].layout
+				                ? mg_layout_factor(s, v)
+				                : NAN;
 			}
 		}
 	return m;

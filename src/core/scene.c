@@ -309,7 +309,7 @@ void mg_derive(const struct mg_scene *s, struct mg_derived *d)
 	d->f1 = MG_PI / (2.0 * L1 * L1) * sqrt(g->ei / g->mass);
 	/* M-9.4: the deck acceleration takes the modes up to the greater of 30 Hz,
 	 * 1.5 f1 and f3 = 9 f1 (EN 1990 A2.4.4.2.1(4)); f_n = n^2 f1 */
-	d->deck_freq = fmax(30.0, fmax(1.5 * d->f1, 9.0 * d->f1));
+	d->deck_freq = mg_deck_band_freq(d->f1, 9.0 * d->f1);
 	d->deck_modes = 0;
 	while (d->deck_modes < g->n_modes &&
 	       (double)(d->deck_modes + 1) * (d->deck_modes + 1) * d->f1 <=

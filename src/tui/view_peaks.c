@@ -27,10 +27,10 @@ static void peak_row(int y, int x, int w, const char *name, const struct mg_peak
 		char d[24];
 		fmt_diff(d, sizeof d, p->value, q->value);
 		snprintf(line, sizeof line, "%-22s %13s %8.4f %8.2f %13s %s", name, v, p->at.t,
-		         p->at.x_front, pv, d);
+		         p->at.x_car, pv, d);
 	} else {
 		snprintf(line, sizeof line, "%-22s %-9s %14s %8.4f %8.2f", name, where, v, p->at.t,
-		         p->at.x_front);
+		         p->at.x_car);
 	}
 	term_put(y, x, w, R_NORMAL, line);
 }
@@ -79,8 +79,9 @@ static void peaks_draw(struct tui *t, struct rect r)
 	char out[200];
 	int y = r.y, bottom = r.y + r.h;
 	if (cars > 1)
-		term_putf(y++, r.x, r.w, R_HEADER, "run %d, car %d of %d ([ ] another): %s",
-		          t->run->id, car + 1, cars, run_outcome(t->run, out, sizeof out));
+		term_putf(y++, r.x, r.w, R_HEADER,
+		          "run %d, car %d of %d ([ ] another; x: its front): %s", t->run->id,
+		          car + 1, cars, run_outcome(t->run, out, sizeof out));
 	else
 		term_putf(y++, r.x, r.w, R_HEADER, "run %d: %s", t->run->id,
 		          run_outcome(t->run, out, sizeof out));

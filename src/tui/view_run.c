@@ -112,6 +112,32 @@ static void plot_run(struct canvas *cv, int layer, const struct tui *t, const st
 	}
 }
 
+/*
+ * A channel's peak: its own over the steps, but a span channel's is the run's
+ * (mg_peaks, as `maglev run` and the peaks view give it): the largest over
+ * the spans, the deck acceleration's taken at its crest between steps (M-9.4),
+ * not the steps' of the span under the car.
+ */
+static const struct mg_peak *span_peaks(const struct mg_peaks *p, int c)
+{
+	return c == CH_SPAN_U     ? p->span_deflection
+	       : c == CH_SPAN_UD  ? p->span_elastic
+	       : c == CH_SPAN_ACC ? p->span_deck_acc
+	                          : NULL;
+}
+
+static struct ch_peak channel_peak(const struct run_live *live, int c)
+{
+	const struct mg_peaks *p = &live->peaks;
+	const struct mg_peak *span = span_peaks(p, c);
+	int j = span ? mg_peaks_worst_span(p, span) : -1;
+	if (j < 0)
+		return live->ch[c];
+	const struct mg_peak *k = &span[j];
+	return (struct ch_peak){
+	    .v = k->value, .t = k->at.t, .x = k->at.x_front, .span = j + 1, .set = true};
+}
+
 static void draw_strip(struct tui *t, int c, struct rect r, const struct run_live *live,
                        const struct run_live *pin_live)
 {
@@ -120,16 +146,22 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 	/* title: what, unit, peak with its instant */
 	char title[200], peak[200] = "";
 	snprintf(title, sizeof title, "%s [%s] %s", ci->key, ci->unit, ci->label);
-	const struct ch_peak *pk = &live->ch[c];
+	struct ch_peak own = channel_peak(live, c), pinned = {0};
+	const struct ch_peak *pk = &own;
+	if (pin)
+		pinned = channel_peak(pin_live, c);
 	int m = marker_sample(t, run);
 	if (t->cursor >= 0 && m >= 0)
 		snprintf(peak, sizeof peak, "%.4g at %.3f s", run->s[m].v[c] * ci->scale,
 		         run->s[m].t);
+	else if (pk->set && span_peaks(&live->peaks, c) && pk->span > 0) /* the run's, named */
+		snprintf(peak, sizeof peak, "peak %.4g at %.3f s, span %d", pk->v * ci->scale,
+		         pk->t, pk->span);
 	else if (pk->set)
 		snprintf(peak, sizeof peak, "%s %.4g at %.3f s", ci->minimum ? "min" : "peak",
 		         pk->v * ci->scale, pk->t);
-	if (pin && pin_live->ch[c].set && pk->set && t->cursor < 0) {
-		double a = pk->v, b = pin_live->ch[c].v;
+	if (pin && pinned.set && pk->set && t->cursor < 0) {
+		double a = pk->v, b = pinned.v;
 		char d[64], df[24];
 		fmt_diff(df, sizeof df, a, b);
 		snprintf(d, sizeof d, "  pin %.4g %s", b * ci->scale, df);
