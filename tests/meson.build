@@ -36,6 +36,8 @@ test('cli', bash, args : [files('test_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('girders_cli', bash, args : [files('test_girders_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+test('summary', bash, args : [files('test_summary.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('csv', bash, args : [files('test_csv.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('attack', bash, args : [files('test_attack.sh'), maglev],

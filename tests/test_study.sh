@@ -32,6 +32,9 @@ check "as printed: MG-1 at 400 km/h touches at 0.72 s (the speed table's range h
 check "flux-gap completes every run" test "$(grep -c 'all 61 complete' "$tmp/study/report.md")" -eq 4
 check "conclusion (3) says MG-2 / MG-1 once when it is 1.000 at every speed" \
 	grep -q "MG-2 / MG-1 = 1.000 at every speed" "$tmp/study/report.md"
+# the departure span's band as maglev run gives it: Table 1's f1 = 6.481 Hz, f3 = 9 f1 (M-9.4)
+check "the report gives a_max's band: 58.33 Hz, modes 1-3 of 20" \
+	grep -q "max(30 Hz, 1.5 f1, f3) = 58.33 Hz, modes 1-3 of 20 (f1 = 6.481 Hz, f3 = 58.33 Hz)" "$tmp/study/report.md"
 check "TR06 with the published gains ends in contact" grep -q "^- flux-pi.*touches the rail" "$tmp/study/report.md"
 # with the figures built, the four figures the report names are there, each with its CSV
 # named; the paper's comparisons with and without settlement in one figure each

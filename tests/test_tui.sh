@@ -674,6 +674,50 @@ if [ -n "$threads" ]; then
 		test "$threads" -le 3
 fi
 
+# --- one number everywhere (docs/model.md sec. 9.4, 9.1b): the a_deck strip's peak is the
+# run's (the largest over the spans, taken between steps), on the default scene and on
+# continuous girders of 3 (settled); the peaks view of car 2 gives its own front; the sweep
+# view's span f1 is the girder's
+run_deck() { # SCENE ARGS...: maglev run's largest |a_deck| over the spans as "V at T s, span J"
+	"$maglev" run "$@" | "$py" -c "
+import re, sys
+rows = [l.split() for l in sys.stdin if re.match(r'^  \d+ +[-0-9.]+ +[-0-9.]+ +[0-9.]+ +[-0-9.]+ +[-0-9.]+ ', l)]
+r = max(rows, key=lambda r: abs(float(r[5])))
+print('peak %.4g at %.3f s, span %s' % (float(r[5]), float(r[6]), r[0]))"
+}
+for girders in 1 3; do
+	tui "deck_$girders" scenes/default.scene --set guideway.continuous=$girders --size 120x50 <<'EOF'
+wait
+EOF
+	want=$(run_deck scenes/default.scene --set guideway.continuous=$girders)
+	check_showing "a_deck strip, girders of $girders: the run's peak ($want)" "$tmp/deck_$girders.txt" \
+		has "$tmp/deck_$girders.txt" "$want"
+done
+"$maglev" run scenes/default.scene --set train.cars=2 --set run.speed=250km/h --json "$tmp/car2.json" -q
+tui car2 scenes/default.scene --set train.cars=2 --set run.speed=250km/h --size 120x40 <<'EOF'
+wait
+key 2 ]
+EOF
+for peak in body_acc:"car body acceleration" frame_acc:"frame acceleration" gap_min:"minimum gap"; do
+	# car 2's front is the train's, v t, less l + car_gap = 26 m
+	want=$("$py" -c "
+import json; p = json.load(open('$tmp/car2.json'))['cars'][1]['peaks']['${peak%%:*}']
+print('%.4f %8.2f' % (p['t'], 250 / 3.6 * p['t'] - 26.0))")
+	check_showing "peaks view, car 2: ${peak#*:} at car 2's own front, v t - 26 m ($want)" "$tmp/car2.txt" \
+		hasre "$tmp/car2.txt" "^${peak#*:} .* $want\$"
+done
+check_showing "peaks view, car 2: says x is its front" "$tmp/car2.txt" \
+	has "$tmp/car2.txt" "car 2 of 2 ([ ] another; x: its front)"
+tui sweep_girder scenes/default.scene --set guideway.spans=3 --set guideway.continuous=3 \
+	--set guideway.span_lengths=20,25,20 <<'EOF'
+key w C-u
+type 300:500:100
+key Enter
+wait
+EOF
+check_showing "sweep view, 20/25/20 m girder: span f1 8.2 Hz, the girder's (not 10.1)" "$tmp/sweep_girder.txt" \
+	hasre "$tmp/sweep_girder.txt" "│A span f1 8\.2 Hz \(f L/i\): 369"
+
 # --- whole screens against their goldens (tests/screens/): the layout, not single lines;
 # the run's wall time is the one thing that varies
 tui help_screen scenes/default.scene <<'EOF'
