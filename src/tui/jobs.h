@@ -54,7 +54,7 @@ extern struct channel_info channel_info[CH_COUNT];
 void channels_init(void);
 
 struct sample {
-	double t, x;        /* s; car front (magnet 1), m */
+	double t, x;        /* s; the train's front (car 1's magnet 1), m */
 	double v[CH_COUNT]; /* SI */
 	int span;           /* the span under the car's middle, 1-based */
 };
