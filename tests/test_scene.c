@@ -820,6 +820,53 @@ static void test_span_at(void)
 	}
 }
 
+/* M-2.2: the bowl and the parabola settle a support by its position x_j / x_N. */
+static void test_settlement_by_position(void)
+{
+	struct mg_scene s = mg_scene_default(); /* bowl, s_max = 0.1 m */
+	s.guideway.n_spans = 3;
+	s.guideway.span_lengths.n = 3;
+	s.guideway.span_lengths.v[0] = 20.0;
+	s.guideway.span_lengths.v[1] = 25.0;
+	s.guideway.span_lengths.v[2] = 20.0;
+	/* supports at 0, 20, 45, 65 m: by hand, 0.05 (1 - cos(2 pi 20/65)) = 67.730 mm */
+	double by_hand = 0.05 * (1.0 - cos(2.0 * MG_PI * 20.0 / 65.0));
+	double s1 = mg_support_settlement(&s, 1), s2 = mg_support_settlement(&s, 2);
+	mg_check(fabs(s1 - by_hand) < 1e-15 && fabs(s2 - by_hand) < 1e-15 &&
+	             fabs(by_hand - 0.0677302) < 1e-7 && mg_support_settlement(&s, 0) == 0.0 &&
+	             fabs(mg_support_settlement(&s, 3)) < 1e-17,
+	         "bowl on 20/25/20 m spans: the middle supports settle %.4f and %.4f mm "
+	         "(0.05 (1 - cos(2 pi 20/65)) = %.4f mm by position, not 75 mm by index)",
+	         1e3 * s1, 1e3 * s2, 1e3 * by_hand);
+	s.settlement.profile = MG_SETTLE_PARABOLA; /* 4 s_max (20/65)(45/65) */
+	double para = 0.4 * (20.0 / 65.0) * (45.0 / 65.0);
+	mg_check(fabs(mg_support_settlement(&s, 1) - para) < 1e-15,
+	         "parabola on 20/25/20 m spans: support 1 settles %.4f mm (by hand %.4f mm)",
+	         1e3 * mg_support_settlement(&s, 1), 1e3 * para);
+	/* and the run's settled line is that one: span 2 lies level at s_1 = s_2 */
+	s.settlement.profile = MG_SETTLE_BOWL;
+	s.guideway.n_modes = 0;
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(&s, &st);
+	double u = NAN;
+	if (sim)
+		mg_sim_midspan(sim, 2, &u, NULL, NULL);
+	mg_sim_destroy(sim);
+	mg_check(fabs(u - by_hand) < 1e-15, "the run's static line at span 2's middle: %.4f mm",
+	         1e3 * u);
+	/* identical spans: j / N, the numbers the paper's route always had */
+	struct mg_scene d = mg_scene_default();
+	bool same = true;
+	for (int j = 0; j <= d.guideway.n_spans; j++)
+		same = same && mg_support_settlement(&d, j) ==
+		                   0.1 * 0.5 * (1.0 - cos(2.0 * MG_PI * ((double)j / 12.0)));
+	d.guideway.span_length = 24.7; /* j L / (N L) would round differently from j / N */
+	for (int j = 0; j <= d.guideway.n_spans; j++)
+		same = same && mg_support_settlement(&d, j) ==
+		                   0.1 * 0.5 * (1.0 - cos(2.0 * MG_PI * ((double)j / 12.0)));
+	mg_check(same, "identical spans: the bowl at j / N, bit for bit");
+}
+
 /* An earlier scene's irregularity.a_v is read as roughness (a_v is the car body's
  * acceleration now), and written under its new name. */
 static void test_alias(void)
@@ -845,6 +892,7 @@ static void test_alias(void)
 int main(void)
 {
 	test_span_at();
+	test_settlement_by_position();
 	test_units();
 	test_good_scene();
 	test_bad_scene();

@@ -272,6 +272,8 @@ double mg_span_length_of(const struct mg_scene *scene, int j);
 double mg_support_x(const struct mg_scene *scene, int j);
 /** x_N, the length of the spans together, m. */
 double mg_route_length(const struct mg_scene *scene);
+/** Where support j = 0..N lies along the route, x_j / x_N (exactly j / N for identical spans). */
+double mg_support_fraction(const struct mg_scene *scene, int j);
 /** The shortest span, m. */
 double mg_shortest_span(const struct mg_scene *scene);
 /** Vertical stiffness of support j = 0..N, N/m; INFINITY for a rigid one. */
@@ -289,7 +291,8 @@ double mg_train_length(const struct mg_scene *scene);
 /** How far car c (0-based) runs behind the first car's front end (its own front), m. */
 double mg_car_front(const struct mg_scene *scene, int car);
 
-/** Support settlement s_j, j = 0..N, of a scene (m, positive down). */
+/** Support settlement s_j, j = 0..N, of a scene (m, positive down): the bowl and the parabola
+ * by the support's position x_j / x_N (M-2.2), the list by its index. */
 double mg_support_settlement(const struct mg_scene *scene, int j);
 
 /* ---- the modes of a continuous girder (src/core/girder.c, M-6.5-6.7) ---- */

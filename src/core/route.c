@@ -45,6 +45,15 @@ double mg_route_length(const struct mg_scene *s)
 	return mg_support_x(s, s->guideway.n_spans);
 }
 
+double mg_support_fraction(const struct mg_scene *s, int j)
+{
+	double L;
+	int N = s->guideway.n_spans;
+	if (uniform_spans(s, &L)) /* j L / (N L) without the two roundings: the paper's numbers */
+		return (double)j / N;
+	return mg_support_x(s, j) / mg_route_length(s);
+}
+
 double mg_shortest_span(const struct mg_scene *s)
 {
 	double m = mg_span_length_of(s, 1);

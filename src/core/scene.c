@@ -264,8 +264,7 @@ struct mg_cost mg_scene_cost(const struct mg_scene *s)
 double mg_support_settlement(const struct mg_scene *s, int j)
 {
 	const struct mg_settlement *st = &s->settlement;
-	int N = s->guideway.n_spans;
-	double xi = (double)j / N; /* support position over the route length */
+	double xi = mg_support_fraction(s, j); /* M-2.2: by position, on unequal spans too */
 	switch (st->profile) {
 	case MG_SETTLE_NONE: return 0.0;
 	case MG_SETTLE_BOWL: return st->max * 0.5 * (1.0 - cos(2.0 * MG_PI * xi));
