@@ -662,6 +662,42 @@ static void test_overview(void)
 	mg_gfx_destroy(g);
 }
 
+/* run.approach: the train starts 300 m before the route, and every view has it in the frame
+ * over track (the side view's deck under the car's middle is drawn, not sky). */
+static void test_approach(void)
+{
+	struct mg_scene sc = mg_test_scene("scenes/default.scene");
+	sc.run.approach = 300.0;
+	struct image im;
+	struct mg_gfx *g = gfx(320, 180, &im);
+	if (!g)
+		return;
+	struct mg_world *w = mg_world_create(g, &sc, 50.0, err, sizeof err);
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(&sc, &st);
+	struct mg_view_state vs;
+	state_of(w, sim, &vs);
+	const enum mg_view views[] = {MG_VIEW_SIDE, MG_VIEW_FOLLOW, MG_VIEW_SPAN};
+	int in = 0;
+	for (size_t i = 0; i < sizeof views / sizeof views[0]; i++) {
+		draw_quiet(g, w, views[i], &vs, &im);
+		in += car_in_frame(w, views[i], &vs, &im);
+	}
+	draw_quiet(g, w, MG_VIEW_SIDE, &vs, &im);
+	double mid = vs.x_front - 0.5 * sc.vehicle.length;
+	int c = (int)lround(col_of(w, MG_VIEW_SIDE, &vs, mid));
+	int r = (int)lround(row_of(w, MG_VIEW_SIDE, &vs, mid, mg_world_deck_y(w, mid), 0.0)) + 1;
+	bool deck = c >= 0 && c < im.w && r >= 0 && r < im.h && !is_sky(at(&im, c, r));
+	mg_check(vs.x_front == -300.0 && in == 3 && deck,
+	         "approach 300 m: the train at x_front = %.0f m is in the side, follow and span "
+	         "frames (%d of 3), over a girder in the side view",
+	         vs.x_front, in);
+	mg_sim_destroy(sim);
+	mg_world_destroy(w);
+	free(im.px);
+	mg_gfx_destroy(g);
+}
+
 int main(void)
 {
 	test_scale_constant();
@@ -671,5 +707,6 @@ int main(void)
 	test_piers_grounded();
 	test_span_camera();
 	test_overview();
+	test_approach();
 	return mg_check_done();
 }

@@ -81,6 +81,94 @@ static void test_far_apart(void)
 		    c + 1, err[c] / size, peak[c], peak1);
 }
 
+/*
+ * Car 2 of an uncoupled train on a rigid guideway (guideway.modes = 0: car 1
+ * leaves nothing behind) against car 1 shifted by the car spacing (l + g)/v:
+ * the largest difference of their states (STATES) over the first `window`
+ * seconds of car 1 and over the whole run, each over the largest state.
+ */
+static void entry_difference(const struct mg_scene *scene, double window, double *early,
+                             double *whole, double *size)
+{
+	int K = scene->vehicle.n_magnets;
+	double spacing = scene->vehicle.length + scene->train.car_gap;
+	int shift = (int)lround(spacing / (scene->run.speed * scene->run.dt));
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(scene, &st);
+	int n = mg_sim_derived(sim)->n_steps;
+	double(*one)[STATES] = malloc(sizeof *one * (size_t)(n + 1));
+	double(*two)[STATES] = malloc(sizeof *two * (size_t)(n + 1));
+	int steps = 0;
+	while (steps < n && mg_sim_step(sim) <= MG_DONE) {
+		car_state(mg_sim_frame(sim), 0, K, one[steps]);
+		car_state(mg_sim_frame(sim), 1, K, two[steps]);
+		steps++;
+	}
+	mg_sim_destroy(sim);
+	*early = *whole = *size = 0.0;
+	for (int i = 0; i + shift < steps; i++)
+		for (int q = 0; q < STATES; q++) {
+			double d = fabs(two[i + shift][q] - one[i][q]);
+			*whole = fmax(*whole, d);
+			if ((i + 1) * scene->run.dt <= window)
+				*early = fmax(*early, d);
+			*size = fmax(*size, fabs(one[i][q]) * (q < 3)); /* of the accelerations */
+		}
+	free(one);
+	free(two);
+}
+
+/* Uncoupled cars on a rigid, settled guideway, irregularity off. */
+static struct mg_scene rigid_pair(double speed, double dt, double approach)
+{
+	struct mg_scene s = mg_test_scene("scenes/default.scene"); /* the 100 mm bowl */
+	s.guideway.n_modes = 0;
+	s.irregularity.enabled = false;
+	s.train.cars = 2;
+	s.run.speed = speed;
+	s.run.dt = dt;
+	s.run.approach = approach;
+	s.run.tolerance = 1e-13; /* the steps' unbalance (M-7.4) 1000 times below the default */
+	return s;
+}
+
+/*
+ * M-1: with run.approach the train starts at rest on level track before the
+ * first support, and the first car reaches the support moving, as every car
+ * behind it does.  v dt = 1/8 m, exact in binary, so the positions carry no
+ * rounding.
+ */
+static void test_approach(void)
+{
+	double early, whole, size;
+	struct mg_scene s = rigid_pair(128.0, 1.0 / 1024.0, 10.0); /* cars 26 m = 208 steps apart */
+	entry_difference(&s, 0.5, &early, &whole, &size);
+	mg_check(whole < 1e-9 * size,
+	         "approach 10 m: car 2 = car 1 shifted by (l + g)/v over the whole run, within "
+	         "%.1e of the largest acceleration",
+	         whole / size);
+
+	/* the train starts at rest at x = -a and stays so on the level approach; t_end grows by a/v
+	 */
+	s = mg_test_scene("scenes/default.scene"); /* rough rail: it begins at the first support */
+	s.run.approach = 50.0;
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(&s, &st);
+	const struct mg_derived *d = mg_sim_derived(sim);
+	double want_end = (50.0 + 300.0 + 25.0) / s.run.speed, still = 0.0;
+	bool start = mg_sim_frame(sim)->x_front == -50.0;
+	for (int i = 0; i < 400 && mg_sim_step(sim) == MG_OK; i++) { /* 0.4 s: 44 m of travel */
+		const struct mg_frame *f = mg_sim_frame(sim);
+		still = fmax(still, fmax(fabs(f->car[0].body[2]), fabs(f->car[0].frame[2])));
+		still = fmax(still, fabs(f->gap[0] - s.vehicle.gap));
+	}
+	mg_check(start && still == 0.0 && fabs(d->t_end - want_end) < 1e-12 * want_end,
+	         "approach 50 m: the front starts at x = -50 m, the car at rest on the approach "
+	         "(largest |a| or gap change %.1e in 0.4 s), t_end = (a + N L + l)/v = %.6f s",
+	         still, d->t_end);
+	mg_sim_destroy(sim);
+}
+
 /* Forces at the front and rear end of car c's body from its equations (M-3.1). */
 static void end_forces(const struct mg_scene *s, const struct mg_frame *f, int c, double *front,
                        double *rear)
@@ -191,6 +279,7 @@ static void test_energy(void)
 int main(void)
 {
 	test_far_apart();
+	test_approach();
 	test_coupler_balance();
 	test_energy();
 	return mg_check_done();

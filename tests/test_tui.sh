@@ -224,6 +224,15 @@ check_showing "tune: and by simulation" "$tmp/tune_dialog.txt" has "$tmp/tune_di
 check_showing "tune: a applies the gains from the poles" "$tmp/tune.txt" \
 	has "$tmp/tune.txt" "tune from poles: controller.gap_gain = 18.5491 1/m"
 
+# --- run.approach: the position axis and the route strip begin at -approach
+tui approach scenes/default.scene --set run.approach=200 <<'EOF'
+wait
+key a
+EOF
+check_showing "approach: the run takes a/v longer" "$tmp/approach.txt" hasre "$tmp/approach.txt" '^run 1 completed: 4725 steps'
+check_showing "approach: the position axis runs from -200 m to 325 m" "$tmp/approach.txt" \
+	hasre "$tmp/approach.txt" 'x \[m\] +-200 .*0.*325 *$'
+
 # --- compare: pin a run, overlay the next, difference in peaks
 tui compare scenes/default.scene <<'EOF'
 wait

@@ -162,7 +162,8 @@ struct mg_irregularity {
 struct mg_run {
 	double speed;     /* v, m/s */
 	double dt;        /* s */
-	double t_end;     /* s; NAN = auto, (N L + l)/v */
+	double t_end;     /* s; NAN = auto, (a + N L + l)/v */
+	double approach;  /* a, m: the train's front starts at x = -a (M-1) */
 	double tolerance; /* scaled unbalance norm, 1 (M-7.4) */
 	int max_iter;
 	double gravity; /* g, m/s^2 */

@@ -190,11 +190,11 @@ out:
 static void scene_range(const struct mg_scene *s, double *from, double *to)
 {
 	double L = mg_span_length_of(s, s->guideway.n_spans), l = mg_train_length(s);
-	*from = -l - 1.0;
+	*from = -l - s->run.approach - 1.0; /* the train's rear at the start */
 	*to = mg_route_length(s) + l + 0.5 * L + 1.0;
-	/* an explicit t_end may run the car further (its front is at v t) */
+	/* an explicit t_end may run the car further (its front is at v t - a) */
 	if (!isnan(s->run.t_end))
-		*to = fmax(*to, s->run.speed * (s->run.t_end + s->run.dt) + 1.0);
+		*to = fmax(*to, s->run.speed * (s->run.t_end + s->run.dt) - s->run.approach + 1.0);
 }
 
 /* The scene's irregularity with an auto position resolved: the route's middle. */

@@ -228,11 +228,12 @@ struct mg_cost mg_scene_cost(const struct mg_scene *s)
 	double K = s->vehicle.n_magnets * cars, N = g->n_spans, l = mg_train_length(s);
 	double nm = g->n_modes * (double)(g->continuous < 1 ? 1 : g->continuous);
 	double route_x = mg_route_length(s), span = route_x / N;
-	double t_end = isnan(s->run.t_end) ? (route_x + l) / s->run.speed : s->run.t_end;
+	double a = s->run.approach;
+	double t_end = isnan(s->run.t_end) ? (a + route_x + l) / s->run.speed : s->run.t_end;
 	c.steps = fmax(1.0, ceil(t_end / s->run.dt - 1e-9));
 
-	/* the rail: -l - 1 to N L + l + L/2 + 1 (rail.c), one node per lambda_min/16 */
-	double route = route_x + 2.0 * l + 0.5 * span + 2.0;
+	/* the rail: -a - l - 1 to N L + l + L/2 + 1 (rail.c), one node per lambda_min/16 */
+	double route = a + route_x + 2.0 * l + 0.5 * span + 2.0;
 	if (!isnan(s->run.t_end))
 		route = fmax(route, s->run.speed * (s->run.t_end + s->run.dt) + l + 2.0);
 	bool lab = ir->profile != MG_IRR_PSD;
@@ -328,7 +329,9 @@ void mg_derive(const struct mg_scene *s, struct mg_derived *d)
 		                   ? 2.0 * c->heave_damping * d->frame_mass * w / (2.0 * d->weight)
 		                   : c->rate_gain;
 	}
-	/* the last magnet leaves the last span; for one car on identical spans (N L + l)/v */
-	d->t_end = isnan(s->run.t_end) ? (d->route + d->train_length) / s->run.speed : s->run.t_end;
+	/* the last magnet leaves the last span; for one car on identical spans (a + N L + l)/v */
+	d->t_end = isnan(s->run.t_end)
+	               ? (s->run.approach + d->route + d->train_length) / s->run.speed
+	               : s->run.t_end;
 	d->n_steps = (int)fmax(1.0, ceil(d->t_end / s->run.dt - 1e-9)); /* a step at least */
 }

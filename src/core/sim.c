@@ -74,7 +74,8 @@ static void vehicle_matrices(struct mg_sim *s)
 			                 0.25 * s->T * s->T * s->stiff[i][j];
 }
 
-/* Hovering at h0 over the approach, which lies at s_0: every car level, every coil at rest. */
+/* Hovering at h0 over the approach, which lies at s_0: every car level, every coil at rest,
+ * the train's front at x = -run.approach (M-1). */
 static void rest_state(struct mg_sim *s)
 {
 	const struct mg_derived *d = &s->d;
@@ -86,7 +87,7 @@ static void rest_state(struct mg_sim *s)
 		int car = k / s->Kc, in = k % s->Kc;
 		s->chi[k] = d->chi[in];
 		s->dof[k] = NV * car;
-		s->x[k] = -(mg_car_front(&s->scene, car) + d->offset[in]);
+		s->x[k] = -(mg_car_front(&s->scene, car) + d->offset[in]) - s->scene.run.approach;
 		s->gam[k] = g0;
 		s->h[k] = s->scene.vehicle.gap;
 		s->volt[k] = s->bias;

@@ -99,6 +99,10 @@ static struct mg_hud_box info_panel(struct pass *p, const struct mg_hud *d, floa
 		char(*s)[3][128] = k ? widest : now;
 		double t = k ? fmax(d->t_end, d->t) : d->t,
 		       x = k ? fmax(d->x_last, d->x_front) : d->x_front;
+		char a[32], b[32]; /* the widest x: the furthest, or the start on a long approach */
+		if (k && snprintf(a, sizeof a, "%.1f", fmin(d->x_first, d->x_front)) >
+		             snprintf(b, sizeof b, "%.1f", x))
+			x = fmin(d->x_first, d->x_front);
 		const char *where = k ? "departure" : d->where;
 		double v = d->speed * 3.6;
 		snprintf(s[0][0], 128, "t = %.3f s   v = %.0f km/h", t, v);

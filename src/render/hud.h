@@ -12,6 +12,7 @@ struct mg_hud {
 	double speed;             /* m/s */
 	double x_front;           /* m */
 	double x_last;            /* m, the largest x_front of the run (sizes the panel) */
+	double x_first;           /* m, the least (negative on an approach, run.approach) */
 	const char *where;        /* what the car front is on: mg_span_name() of mg_span_at() */
 	double exag;              /* magnification of the drawing */
 	double h0;                /* m */

@@ -46,6 +46,7 @@ struct history {
 	size_t cap;
 	double acc_peak; /* m/s^2, the largest |acc| */
 	double x_last;   /* m, the furthest x_front */
+	double x_first;  /* m, the least x_front (0, or -run.approach at the start) */
 };
 
 static double least_gap(const struct mg_frame *f, int loads)
@@ -66,6 +67,7 @@ static void record(struct history *h, const struct mg_sim *sim, int loads)
 	h->gap[h->n] = least_gap(f, loads);
 	h->acc_peak = fmax(h->acc_peak, fabs(h->acc[h->n]));
 	h->x_last = fmax(h->x_last, f->x_front);
+	h->x_first = fmin(h->x_first, f->x_front);
 	h->n++;
 }
 
@@ -307,6 +309,7 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	    .speed = m->scene->run.speed,
 	    .x_front = vs.x_front,
 	    .x_last = m->h.x_last,
+	    .x_first = m->h.x_first,
 	    .where = mg_span_name(m->scene, mg_span_at(m->scene, vs.x_front), where, sizeof where),
 	    .exag = cfg->exaggerate,
 	    .h0 = m->scene->vehicle.gap,

@@ -311,7 +311,8 @@ struct mg_world *mg_world_create(struct mg_gfx *g, const struct mg_scene *scene,
 		w->chi[k] = d.chi[k];
 	w->pier_height = fmax(8.0, exag * s_max + 4.0);
 	w->ground_y = -(GIRDER_DEPTH + BEARING) - w->pier_height;
-	w->x_min = -d.train_length - 0.3 * w->span_len;
+	w->approach = scene->run.approach;
+	w->x_min = -w->approach - d.train_length - 0.3 * w->span_len;
 	w->x_max = d.route + d.train_length + 0.3 * w->span_len;
 	if (!static_profiles(w, scene))
 		goto nomem;
@@ -477,8 +478,9 @@ static void draw_girder(struct mg_world *w, double x0, double len, const float *
 	draw_mesh(w, &w->girder, m, white);
 }
 
-/* The girders: the route's spans by the profile, rigid ones beyond it at the end levels. */
-static void draw_girders(struct mg_world *w, const struct mg_view_state *s, int n_app)
+/* The girders: the route's spans by the profile, rigid ones beyond it at the end levels,
+ * n_app[0] before the route and n_app[1] after it. */
+static void draw_girders(struct mg_world *w, const struct mg_view_state *s, const int n_app[2])
 {
 	w->gl->Uniform1f(w->prog->exag, (float)w->exag);
 	w->gl->Uniform1i(w->prog->deflect, 1);
@@ -496,7 +498,7 @@ static void draw_girders(struct mg_world *w, const struct mg_view_state *s, int 
 			w->level[2 * i] = level;
 			w->level[2 * i + 1] = 0.0f;
 		}
-		for (int k = 0; k < n_app; k++) {
+		for (int k = 0; k < n_app[side]; k++) {
 			double x0 = side ? route + k * L : -(k + 1) * L;
 			draw_girder(w, x0 + JOINT, L - 2 * JOINT, w->level);
 		}
@@ -590,10 +592,12 @@ static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
 
 static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, bool elevation)
 {
-	int n_app = (int)ceil(((w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len) /
-	                      w->span_len);
+	/* the train's length beyond each end, and the approach it starts on (run.approach) */
+	double reach = (w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len;
+	int n_app[2] = {(int)ceil((w->approach + reach) / w->span_len),
+	                (int)ceil(reach / w->span_len)};
 	draw_girders(w, s, n_app);
-	for (int j = -n_app; j <= w->n_spans + n_app; j++)
+	for (int j = -n_app[0]; j <= w->n_spans + n_app[1]; j++)
 		draw_pier(w, s, j);
 	/* ground: in the elevation a slab whose front face is the earth band; seen in
 	 * perspective, a plain that reaches past the camera, so no edge of it shows */

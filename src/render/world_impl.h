@@ -57,6 +57,7 @@ struct mg_world {
 	double gap_drawn; /* exag h0, m */
 	double pier_height, ground_y;
 	double x_min, x_max; /* the drawn route, approach and departure included */
+	double approach;     /* run.approach, m: the train starts with its front at -approach */
 	struct mesh girder, box, body;
 	float level[PROFILE]; /* a rigid girder's profile, beyond the route */
 };

@@ -83,8 +83,9 @@ struct tui_run *run_create(const struct mg_scene *scene, int id, int car)
 		r->pic_every = 1;
 	r->pic_cap = steps / r->pic_every + 2;
 	r->pic = malloc((size_t)r->pic_cap * sizeof *r->pic);
-	/* from the train's rear at the start to its front at the end, whole spans of margin */
-	double lo = -r->derived.train_length, hi = r->derived.route + r->derived.train_length;
+	/* from the train's rear at the start (on run.approach) to its front at the end */
+	double lo = -scene->run.approach - r->derived.train_length,
+	       hi = r->derived.route + r->derived.train_length;
 	r->pic_x0 = lo;
 	r->pic_dx = (hi - lo) / (PIC_POINTS - 1);
 	if (!r->s || !r->pic) {

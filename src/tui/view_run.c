@@ -24,6 +24,16 @@ static double axis_of(const struct tui *t, const struct sample *s)
 	return t->by_position ? s->x : s->t;
 }
 
+/* Where the train's front is over a run, m: from -run.approach to v t_end - run.approach. */
+static void front_range(const struct tui_run *r, double *lo, double *hi)
+{
+	double a = r->scene.run.approach;
+	*lo = 0.0 - a; /* +0 without an approach: the axis reads 0, not -0 */
+	*hi = r->scene.run.speed * r->derived.t_end - a;
+	if (!(*hi > *lo))
+		*hi = r->derived.route + r->derived.train_length;
+}
+
 /* The axis spans the run and, when one is pinned, the pinned run too (runs of other lengths). */
 static void axis_range(const struct tui *t, const struct tui_run *r, double *x0, double *x1)
 {
@@ -33,8 +43,10 @@ static void axis_range(const struct tui *t, const struct tui_run *r, double *x0,
 	for (int i = 0; i < 2; i++) {
 		if (!both[i])
 			continue;
-		double t_end = both[i]->derived.t_end;
-		*x1 = fmax(*x1, t->by_position ? both[i]->scene.run.speed * t_end : t_end);
+		double t_end = both[i]->derived.t_end, lo, hi;
+		front_range(both[i], &lo, &hi);
+		*x0 = fmin(*x0, t->by_position ? lo : 0.0);
+		*x1 = fmax(*x1, t->by_position ? hi : t_end);
 	}
 	if (!(*x1 > *x0))
 		*x1 = *x0 + 1.0;
@@ -55,9 +67,8 @@ static int marker_sample(const struct tui *t, const struct tui_run *r)
 static void draw_route(struct tui *t, int y, int x, int w, const struct tui_run *r)
 {
 	const struct mg_scene *s = &r->scene;
-	double end = s->run.speed * r->derived.t_end;
-	if (!(end > 0))
-		end = r->derived.route + r->derived.train_length;
+	double start, end;
+	front_range(r, &start, &end);
 	term_put(y, x, LABEL_W, R_DIM, "route");
 	int px = x + LABEL_W, pw = w - LABEL_W;
 	if (pw < 4)
@@ -65,7 +76,7 @@ static void draw_route(struct tui *t, int y, int x, int w, const struct tui_run 
 	for (int i = 0; i < pw; i++)
 		term_cell(y, px + i, R_REF, tui_glyph(G_HLINE));
 	for (int j = 0; j <= s->guideway.n_spans; j++) {
-		int c = (int)lround(mg_support_x(s, j) / end * (pw - 1));
+		int c = (int)lround((mg_support_x(s, j) - start) / (end - start) * (pw - 1));
 		if (c >= 0 && c < pw)
 			term_cell(y, px + c, R_REF, tui_glyph(G_SUPPORT));
 	}
@@ -74,7 +85,8 @@ static void draw_route(struct tui *t, int y, int x, int w, const struct tui_run 
 		return;
 	double front = r->s[m].x;
 	double l = r->derived.train_length; /* the whole train */
-	int c0 = (int)floor((front - l) / end * (pw - 1)), c1 = (int)floor(front / end * (pw - 1));
+	int c0 = (int)floor((front - l - start) / (end - start) * (pw - 1)),
+	    c1 = (int)floor((front - start) / (end - start) * (pw - 1));
 	for (int c = c0 < 0 ? 0 : c0; c <= c1 && c < pw; c++)
 		term_cell(y, px + c, R_MARKER, tui_glyph(G_CAR));
 }
@@ -180,7 +192,7 @@ static void draw_axis(struct tui *t, int y, int x, int w, const struct tui_run *
 	if (t->by_position) {
 		const struct mg_scene *s = &r->scene;
 		for (int j = 0; j <= s->guideway.n_spans; j++) {
-			int c = (int)lround(mg_support_x(s, j) / (x1 - x0) * (pw - 1));
+			int c = (int)lround((mg_support_x(s, j) - x0) / (x1 - x0) * (pw - 1));
 			if (c >= 0 && c < pw)
 				term_cell(y, px + c, R_REF, tui_glyph(G_TICK));
 		}
