@@ -223,7 +223,7 @@ static double forced_girder(const struct mg_scene *s, double v, double dt, doubl
 			f1[k] = P * (1.0 + 0.2 * sin(om * t1 + k));
 			d1[k] = P * 0.2 * om * cos(om * t1 + k);
 		}
-		gw_prepare(w, NL, x1, girder, phi, phix);
+		gw_prepare(w, NL, x1, NULL, girder, phi, phix);
 		gw_begin(w, NL, x0, f0, d0);
 		gw_trial(w, f1, d1);
 		gw_commit(w, NL, f1, phi);

@@ -309,8 +309,15 @@ static void test_golden(void)
 			break;
 	}
 	mg_sim_destroy(sim);
-	/* Update only for an intended change of the physics, and say so in the commit. */
-	const uint64_t golden = 0x2e9c9975f51455e5ull;
+	/* Update only for an intended change of the physics, and say so in the commit.
+	 * 231dfc91fed1eb4d (was 2e9c9975f51455e5): a magnet at a support takes the span it
+	 * enters (M-7.6).  At 400 km/h and 1 ms, v dt = 1/9 m and magnets 1 and 8 reach a
+	 * support every 225 steps; their positions, sums of the steps, fell 7e-14 to 4e-12 m
+	 * short of it in 5 of the 25 landings (steps 225: magnet 1 at support 1 and magnet 8
+	 * at support 0; 450: magnet 8 at support 1; 2700: magnet 1 at support 12; 2925:
+	 * magnet 8 at support 12), which took the slope of the span being left.  Every step
+	 * before 225 is the same bits. */
+	const uint64_t golden = 0x231dfc91fed1eb4dull;
 	mg_check(h == golden, "golden hash of the default run: %016llx (want %016llx)",
 	         (unsigned long long)h, (unsigned long long)golden);
 }

@@ -32,20 +32,23 @@ static void car_state(const struct mg_frame *f, int car, int K, double out[STATE
 		out[3 + k] = k < K ? f->gap[car * K + k] : 0.0;
 }
 
-static void test_far_apart(void)
+static void test_far_apart(int continuous)
 {
 	struct mg_scene one = mg_test_scene("scenes/default.scene");
 	one.guideway.n_spans = 4;
 	one.guideway.damping = 2e5;
-	/* v dt = 1/8 m, exact in binary: every car's magnets meet each support at the
-	 * same step as the single car's (the settled spans' slope starts at x = 0, and a
-	 * position rounded to 1e-11 m past it would feel it a step early) */
-	one.run.speed = 128.0;
-	one.run.dt = 1.0 / 1024.0;
+	one.guideway.continuous = continuous; /* 2: the girders' path (M-6.7) */
+	/* v dt = 0.1 m, not exact in binary, divides the span and the cars' spacing: the
+	 * magnets of every car reach each support at a step, their summed positions a
+	 * rounding to either side of it, and take the span they enter (M-7.6); the
+	 * single car too starts on the approach, and reaches x = 0 as the others do */
+	one.run.speed = 100.0;
+	one.run.dt = 1e-3;
+	one.run.approach = 10.0;
 	struct mg_scene three = one;
 	three.train.cars = 3;
-	three.train.car_gap = 575.0; /* car fronts 600 m = 4800 steps apart */
-	int shift = 4800, K = one.vehicle.n_magnets;
+	three.train.car_gap = 575.0; /* car fronts 600 m = 6000 steps apart */
+	int shift = 6000, K = one.vehicle.n_magnets;
 	enum mg_status st;
 	struct mg_sim *a = mg_sim_create(&one, &st);
 	int n = mg_sim_derived(a)->n_steps;
@@ -76,9 +79,10 @@ static void test_far_apart(void)
 	for (int c = 0; c < 3; c++)
 		mg_check(
 		    err[c] < 1e-9 * size && fabs(peak[c] - peak1) < 1e-9 * peak1,
-		    "3 uncoupled cars 575 m apart: car %d crossing alone = the single car, worst "
-		    "difference %.1e of the largest state, body peak %.6f vs %.6f m/s^2",
-		    c + 1, err[c] / size, peak[c], peak1);
+		    "continuous %d: 3 uncoupled cars 575 m apart: car %d crossing alone = the "
+		    "single "
+		    "car, worst difference %.1e of the largest state, body peak %.6f vs %.6f m/s^2",
+		    continuous, c + 1, err[c] / size, peak[c], peak1);
 }
 
 /*
@@ -133,20 +137,43 @@ static struct mg_scene rigid_pair(double speed, double dt, double approach)
 }
 
 /*
- * M-1: with run.approach the train starts at rest on level track before the
- * first support, and the first car reaches the support moving, as every car
- * behind it does.  v dt = 1/8 m, exact in binary, so the positions carry no
- * rounding.
+ * M-2.2, M-7.6: the run starts with magnet 1 of car 1 on the first support,
+ * where the bowl's first slope begins, its gap loop at rest as though on the
+ * level approach; every later car reaches that support at a step and takes
+ * the span it enters there.  With run.approach the first car too starts on
+ * level track and reaches the support as the others do: car 2 is car 1
+ * shifted, on simple spans and on girders (continuous, or of unequal spans),
+ * also where v dt divides the spans and the cars' spacing and the summed
+ * positions fall a rounding to either side of the supports.
  */
 static void test_approach(void)
 {
 	double early, whole, size;
-	struct mg_scene s = rigid_pair(128.0, 1.0 / 1024.0, 10.0); /* cars 26 m = 208 steps apart */
+	struct mg_scene s = rigid_pair(100.0, 1e-3, 0.0); /* cars 26 m = 260 steps apart */
 	entry_difference(&s, 0.5, &early, &whole, &size);
-	mg_check(whole < 1e-9 * size,
-	         "approach 10 m: car 2 = car 1 shifted by (l + g)/v over the whole run, within "
-	         "%.1e of the largest acceleration",
-	         whole / size);
+	mg_check(early > 1e-2 * size,
+	         "approach 0: car 1 starts on the first span's slope, unlike car 2: a start "
+	         "transient of %.3g m/s^2 (%.2g of the largest acceleration) in its first 0.5 s",
+	         early, early / size);
+	const char *what[] = {"simple spans", "girders of 2 spans", "unequal spans"};
+	for (int c = 0; c < 3; c++) {
+		for (int speed = 0; speed < 2; speed++) {
+			/* 100 m/s: v dt = 0.1 m; 128 m/s: 1/8 m, exact in binary */
+			s = rigid_pair(speed ? 128.0 : 100.0, speed ? 1.0 / 1024.0 : 1e-3, 10.0);
+			s.guideway.continuous = c == 1 ? 2 : 1;
+			if (c == 2) {
+				s.guideway.span_lengths.n = s.guideway.n_spans;
+				for (int j = 0; j < s.guideway.n_spans; j++)
+					s.guideway.span_lengths.v[j] = j % 2 ? 25.0 : 20.0;
+			}
+			entry_difference(&s, 0.5, &early, &whole, &size);
+			mg_check(
+			    whole < 1e-9 * size,
+			    "approach 10 m, %s, v dt = %g m: car 2 = car 1 shifted by (l + g)/v "
+			    "over the whole run, within %.1e of the largest acceleration",
+			    what[c], s.run.speed * s.run.dt, whole / size);
+		}
+	}
 
 	/* the train starts at rest at x = -a and stays so on the level approach; t_end grows by a/v
 	 */
@@ -278,7 +305,8 @@ static void test_energy(void)
 
 int main(void)
 {
-	test_far_apart();
+	test_far_apart(1);
+	test_far_apart(2);
 	test_approach();
 	test_coupler_balance();
 	test_energy();

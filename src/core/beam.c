@@ -489,7 +489,7 @@ MG_HOT static void propagate(const struct mg_beam *b, const double *restrict q,
 }
 
 void beam_begin(struct mg_beam *b, int nl, const double *x0, const double *f0, const double *fd0,
-                const double *s0, const double *c0)
+                const double *s0, const double *c0, const int *span0)
 {
 	int nm = b->n_modes, N = b->n_spans;
 	double L = b->span_length, T = b->dt, v = b->speed;
@@ -525,7 +525,8 @@ void beam_begin(struct mg_beam *b, int nl, const double *x0, const double *f0, c
 				}
 				sk = b->work[0];
 				ck = b->work[1];
-			} else if (s0 && xa > 0.0) { /* starts at x0: the caller's shapes */
+			} else if (s0 && xa > 0.0 && (!span0 || span0[k] == j)) {
+				/* starts at x0 on the caller's span: the caller's shapes */
 				sk = s0 + (size_t)k * nm;
 				ck = c0 + (size_t)k * nm;
 			} else { /* a whole load keeps them, in its entry's storage */
@@ -619,7 +620,8 @@ MG_HOT static void add_scaled(int nm, double load, const double *restrict s, dou
 		a[n] += load * s[n];
 }
 
-void beam_commit(struct mg_beam *b, int nl, const double *x1, const double *f1, const double *s1)
+void beam_commit(struct mg_beam *b, int nl, const double *x1, const double *f1, const double *s1,
+                 const int *span1)
 {
 	int nm = b->n_modes, N = b->n_spans;
 	if (nm == 0)
@@ -634,12 +636,10 @@ void beam_commit(struct mg_beam *b, int nl, const double *x1, const double *f1, 
 	}
 	for (int k = 0; k < nl; k++) {
 		double x = x1[k];
-		if (x <= 0.0 || x >= N * L)
-			continue;
-		int j = (int)floor(x / L);
+		int j = span1 ? span1[k] : x <= 0.0 || x >= N * L ? -1 : (int)floor(x / L);
 		if (j >= N)
 			j = N - 1;
-		if (!b->active[j])
+		if (j < 0 || !b->active[j])
 			continue;
 		const double *sk = b->work[0];
 		if (s1)
@@ -659,9 +659,9 @@ void mg_beam_step(struct mg_beam *b, int n, const double *x0, const double *f0, 
 		x1[k] = x0[k] + b->speed * b->dt;
 		rate[k] = (f1[k] - f0[k]) / b->dt; /* linear in time unless rates are given */
 	}
-	beam_begin(b, nl, x0, f0, fd0 ? fd0 : rate, NULL, NULL);
+	beam_begin(b, nl, x0, f0, fd0 ? fd0 : rate, NULL, NULL, NULL);
 	beam_trial(b, f1, fd1 ? fd1 : rate);
-	beam_commit(b, nl, x1, f1, NULL);
+	beam_commit(b, nl, x1, f1, NULL, NULL);
 }
 
 void mg_beam_eval(const struct mg_beam *b, double x, double *u, double *u_t, double *u_x,

@@ -285,6 +285,27 @@ struct gw_place gw_locate(const struct mg_gway *w, double x)
 	return p;
 }
 
+struct gw_place gw_place_on(const struct mg_gway *w, int span, double x)
+{
+	struct gw_place p = {-1, 0, 0.0};
+	const struct mg_girder *last = w->girder[w->n_girders - 1];
+	if (span < 1 || span >= last->first_span + last->n_seg)
+		return p;
+	int lo = 0, hi = w->n_girders - 1; /* the last girder that starts at or before span */
+	while (lo < hi) {
+		int mid = (lo + hi + 1) / 2;
+		if (w->girder[mid]->first_span <= span)
+			lo = mid;
+		else
+			hi = mid - 1;
+	}
+	const struct mg_girder *g = w->girder[lo];
+	p.girder = lo;
+	p.seg = span - g->first_span;
+	p.xi = x - g->x0 - g->seg_x[p.seg]; /* rounded as girder_segment() does */
+	return p;
+}
+
 static const struct gw_type *type_at(const struct mg_gway *w, int girder)
 {
 	return &w->type[w->type_of[girder]];
@@ -335,12 +356,13 @@ MG_HOT static void weights(const struct gw_type *t, int nm, int seg, const doubl
 	}
 }
 
-void gw_prepare(struct mg_gway *w, int n, const double *x1, int *girder1, double *phi1,
-                double *phix1)
+void gw_prepare(struct mg_gway *w, int n, const double *x1, const int *on1, int *girder1,
+                double *phi1, double *phix1)
 {
 	int nm = w->nm;
 	for (int k = 0; k < n; k++) {
-		struct gw_place p = gw_locate(w, x1[k]), c = w->cur[k];
+		struct gw_place p = on1 ? gw_place_on(w, on1[k], x1[k]) : gw_locate(w, x1[k]);
+		struct gw_place c = w->cur[k];
 		w->next[k] = p;
 		girder1[k] = p.girder;
 		double *f = phi1 + (size_t)k * nm, *fx = phix1 + (size_t)k * nm;
@@ -662,6 +684,20 @@ void gw_static(const struct mg_gway *w, double x, double *u, double *u_x)
 		return;
 	}
 	struct gw_place p = gw_locate(w, x);
+	double out[3];
+	mg_girder_static(w->girder[p.girder], x, out);
+	*u = out[0];
+	*u_x = out[1];
+}
+
+void gw_static_on(const struct mg_gway *w, int span, double x, double *u, double *u_x)
+{
+	struct gw_place p = gw_place_on(w, span, x);
+	if (p.girder < 0) {
+		gw_static(w, x, u, u_x);
+		return;
+	}
+	/* a girder's line is smooth over its inner supports (M-6.6): the segment x picks serves */
 	double out[3];
 	mg_girder_static(w->girder[p.girder], x, out);
 	*u = out[0];

@@ -12,6 +12,7 @@
  * is below the tolerance.  Nothing is allocated after mg_sim_create().
  */
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -87,7 +88,9 @@ static void rest_state(struct mg_sim *s)
 		int car = k / s->Kc, in = k % s->Kc;
 		s->chi[k] = d->chi[in];
 		s->dof[k] = NV * car;
-		s->x[k] = -(mg_car_front(&s->scene, car) + d->offset[in]) - s->scene.run.approach;
+		s->x[k] = s->x_start[k] =
+		    -(mg_car_front(&s->scene, car) + d->offset[in]) - s->scene.run.approach;
+		s->span0[k] = -1;
 		s->gam[k] = g0;
 		s->h[k] = s->scene.vehicle.gap;
 		s->volt[k] = s->bias;
@@ -135,8 +138,13 @@ static struct mg_sim *sim_create(const struct mg_scene *scene, const struct mg_r
 	s->vmax = scene->controller.voltage_limit;
 	/* computed in the order the residual computes R0 gamma h, so rest is exact */
 	s->bias = scene->vehicle.resistance * d->gamma0 * scene->vehicle.gap;
-	for (int j = 0; j <= s->N; j++)
+	for (int j = 0; j <= s->N; j++) {
 		s->settle[j] = mg_support_settlement(scene, j);
+		s->support_x[j] = mg_support_x(scene, j);
+	}
+	/* M-7.6: x_start + v t and x_j are each within a few roundings of their extent */
+	s->at_support =
+	    8.0 * DBL_EPSILON * (s->N + 2) * (d->route + d->train_length + scene->run.approach);
 
 	if (!girders) {
 		s->beam = mg_beam_create_max(&scene->guideway, s->v, s->T, s->K);
@@ -266,13 +274,14 @@ void mg_sim_kick(struct mg_sim *s, double heave_rate, double pitch_rate)
 static void prepare_girders(struct mg_sim *s)
 {
 	int K = s->K;
-	double T = s->T, v = s->v;
+	double T = s->T, v = s->v, t1 = (s->step + 1) * T;
 	s->n_touched = 0;
 	for (int k = 0; k < K; k++) {
 		double x = s->x[k] + v * T;
 		s->x1[k] = x;
+		s->on1[k] = sim_span_of(s, k, t1);
 		double u, u_x;
-		sim_static_line(s, x, &u, &u_x);
+		sim_static_line_on(s, s->on1[k], x, &u, &u_x);
 		s->u_fix[k] = u;
 		s->ud_fix[k] = v * u_x;
 		s->u_dyn[k] = s->ud_dyn[k] = 0.0;
@@ -284,7 +293,7 @@ static void prepare_girders(struct mg_sim *s)
 		s->touched_k[0] = 0;
 		return;
 	}
-	gw_prepare(s->gw, K, s->x1, s->span1, s->shape_s, s->shape_x);
+	gw_prepare(s->gw, K, s->x1, s->on1, s->span1, s->shape_s, s->shape_x);
 	int k_last = -1;
 	for (int k = 0; k < K; k++) {
 		int j = s->span1[k];
@@ -308,7 +317,7 @@ static void prepare_step(struct mg_sim *s)
 		return;
 	}
 	int K = s->K, nm = s->nm;
-	double T = s->T, v = s->v, L = s->L;
+	double T = s->T, v = s->v, L = s->L, t1 = (s->step + 1) * T;
 	s->n_touched = 0;
 	double theta[MG_MAX_LOADS];
 	int k_first = K,
@@ -316,16 +325,16 @@ static void prepare_step(struct mg_sim *s)
 	for (int k = 0; k < K; k++) {
 		double x = s->x[k] + v * T;
 		s->x1[k] = x;
+		int on = s->on1[k] = sim_span_of(s, k, t1);
 		double u, u_x;
-		sim_static_line(s, x, &u, &u_x);
+		sim_static_line_on(s, on, x, &u, &u_x);
 		s->u_fix[k] = u;
 		s->ud_fix[k] = v * u_x;
 		s->u_dyn[k] = s->ud_dyn[k] = 0.0;
 		mg_rail_eval(s->shared_rail, x, &s->r1[k], &s->r1x[k]);
 		s->span1[k] = -1;
-		if (nm > 0 && x > 0.0 && x < s->N * L) {
-			int j = (int)floor(x / L);
-			j = j < s->N ? j : s->N - 1;
+		if (nm > 0 && on >= 1 && on <= s->N) {
+			int j = on - 1; /* theta may be a rounding below 0 at a support */
 			s->span1[k] = j;
 			theta[k] = MG_PI * (x - j * L) / L;
 			k_first = k < k_first ? k : k_first;
@@ -350,7 +359,7 @@ static void prepare_step(struct mg_sim *s)
 		}
 	}
 	if (nm > 0)
-		beam_begin(s->beam, K, s->x, s->G, s->Gd, s->shape_s0, s->shape_c0);
+		beam_begin(s->beam, K, s->x, s->G, s->Gd, s->shape_s0, s->shape_c0, s->span0);
 }
 
 /* Two doubles in one SIMD register (a GCC/Clang vector extension: element-wise
@@ -717,8 +726,9 @@ static void accept(struct mg_sim *s, const double *X, double *hprev)
 	if (s->gw)
 		gw_commit(s->gw, K, s->G, s->shape_s);
 	else if (s->nm > 0)
-		beam_commit(s->beam, K, s->x1, s->G, s->shape_s);
+		beam_commit(s->beam, K, s->x1, s->G, s->shape_s, s->span1);
 	memcpy(s->x, s->x1, sizeof(double) * (size_t)K);
+	memcpy(s->span0, s->span1, sizeof(int) * (size_t)K);
 	double *swap = s->shape_s0;
 	s->shape_s0 = s->shape_s;
 	s->shape_s = swap;

@@ -32,6 +32,40 @@ void sim_static_line(const struct mg_sim *s, double x, double *u, double *u_x)
 	*u_x = slope;
 }
 
+int sim_span_of(const struct mg_sim *s, int k, double t)
+{
+	double x = s->x_start[k] + s->v * t, tol = s->at_support;
+	int lo = 0, hi = s->N + 1; /* the first support at or past x - tol (N + 1: none) */
+	while (lo < hi) {
+		int mid = (lo + hi) / 2;
+		if (s->support_x[mid] >= x - tol)
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	if (lo <= s->N && s->support_x[lo] <= x + tol)
+		return lo + 1; /* at support lo: on the span it enters */
+	return lo;             /* between supports lo - 1 and lo */
+}
+
+void sim_static_line_on(const struct mg_sim *s, int span, double x, double *u, double *u_x)
+{
+	if (span < 1 ||
+	    span > s->N) { /* the approach and departure lie at the end supports' level */
+		*u = s->settle[span < 1 ? 0 : s->N];
+		*u_x = 0.0;
+		return;
+	}
+	if (s->gw) {
+		gw_static_on(s->gw, span, x, u, u_x);
+		return;
+	}
+	int j = span - 1;
+	double slope = (s->settle[j + 1] - s->settle[j]) / s->L;
+	*u = s->settle[j] + slope * (x - j * s->L);
+	*u_x = slope;
+}
+
 void mg_sim_midspan(const struct mg_sim *s, int span, double *u, double *deck, double *point)
 {
 	const struct mg_beam *b = s->beam;

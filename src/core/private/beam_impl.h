@@ -100,10 +100,13 @@ void beam_shapes_many(int nm, int count, const double *theta, double *s, double 
  * load on the route, how its forces f0 and rates fd0 (N/s) at t, and f1, fd1 at t + dt, enter the
  * spans it touches.  x0: load positions at t, m; s0, c0: n x n_modes mode
  * shapes (beam_shapes) at x0 on its span, or NULL to compute them; the beam
- * reads them until beam_commit, so they must not change before.
+ * reads them until beam_commit, so they must not change before.  span0: the
+ * span (0-based, -1 off the spans) the caller took each load to be on at x0
+ * (a load at a support is on the span it enters, M-7.6), or NULL; its shapes
+ * serve only a piece on that span.
  */
 void beam_begin(struct mg_beam *b, int n, const double *x0, const double *f0, const double *fd0,
-                const double *s0, const double *c0);
+                const double *s0, const double *c0, const int *span0);
 /**
  * Trial state for forces f1 and rates fd1 at t + dt (after beam_begin): q1, v1
  * of the loaded spans; read it with beam_trial_q() and beam_trial_v().
@@ -115,8 +118,12 @@ void beam_trial(struct mg_beam *b, const double *f1, const double *fd1);
  */
 void beam_entry_response(const struct mg_beam *b, int i, double g1, double tg1d, double *q,
                          double *v);
-/** Accepts the last trial state; x1: load positions at t + dt, f1 forces there, s1 shapes or NULL.
+/**
+ * Accepts the last trial state; x1: load positions at t + dt, f1 forces there, s1 shapes or
+ * NULL, span1 the span (0-based, -1 off the spans) of each load at x1, or NULL for the span
+ * under x1.
  */
-void beam_commit(struct mg_beam *b, int n, const double *x1, const double *f1, const double *s1);
+void beam_commit(struct mg_beam *b, int n, const double *x1, const double *f1, const double *s1,
+                 const int *span1);
 
 #endif

@@ -88,12 +88,17 @@ struct mg_gway *gw_create(const struct mg_scene *scene, double speed, double dt,
 void gw_destroy(struct mg_gway *w);
 /** Where x (route) is: girder and segment, or girder -1 off the girders. */
 struct gw_place gw_locate(const struct mg_gway *w, double x);
+/** The place of x taken on span (1-based; girder -1 for 0 or past the last span): its girder,
+ * segment and xi from the segment's start (negative if x lies a little before it). */
+struct gw_place gw_place_on(const struct mg_gway *w, int span, double x);
 /**
  * The loads' places at t + dt (x1): girder1[k] (-1 off the girders), and the
  * shapes phi (1/sqrt(kg)) and phi' there, n x nm each, for the modal sums.
+ * on1: the span (1-based) each load is taken to be on (M-7.6), or NULL for
+ * the span under x1.
  */
-void gw_prepare(struct mg_gway *w, int n, const double *x1, int *girder1, double *phi1,
-                double *phix1);
+void gw_prepare(struct mg_gway *w, int n, const double *x1, const int *on1, int *girder1,
+                double *phi1, double *phix1);
 /** Starts the step from the loads at x0 (their places of the last commit), forces f0, rates fd0.
  */
 void gw_begin(struct mg_gway *w, int n, const double *x0, const double *f0, const double *fd0);
@@ -106,6 +111,8 @@ void gw_entry_response(const struct mg_gway *w, int i, double g1, double tg1d, d
 void gw_commit(struct mg_gway *w, int n, const double *f1, const double *phi1);
 /** The static line U (m, down) and U' at x: the girders', the track's level beyond them. */
 void gw_static(const struct mg_gway *w, double x, double *u, double *u_x);
+/** gw_static() at x on span (1..N), the line of that span's girder (x may lie a little off it). */
+void gw_static_on(const struct mg_gway *w, int span, double x, double *u, double *u_x);
 /** Dynamic deflection (m, down) and its slope at x from the modal state now. */
 void gw_eval(const struct mg_gway *w, double x, double *u, double *u_x);
 /** Span j's (1-based) mid-span u_d, deck (the EN band's modes) and every-mode accelerations. */

@@ -21,7 +21,10 @@ struct mg_sim {
 	struct mg_gway *gw;   /* or continuous, elastic, unequal girders (M-6.7) */
 	struct mg_rail *rail; /* owned, or NULL when shared_rail is used */
 	const struct mg_rail *shared_rail;
-	double settle[MG_MAX_SPANS + 1]; /* support settlements s_j, m, down */
+	double settle[MG_MAX_SPANS + 1];    /* support settlements s_j, m, down */
+	double support_x[MG_MAX_SPANS + 1]; /* support positions x_j, m */
+	double
+	    at_support; /* M-7.6: a magnet this near a support is at it, m (positions' rounding) */
 	double mid_static[MG_MAX_SPANS]; /* static line at each span's middle, m, down */
 	int K, N, nm,
 	    n; /* magnets of the train, spans, modes (per span or girder), unknowns nv + K */
@@ -40,10 +43,12 @@ struct mg_sim {
 	int dof[MG_MAX_LOADS];    /* its car's frame heave DOF, 4 c */
 
 	/* magnets at t */
-	double x[MG_MAX_LOADS];   /* positions, m */
-	double gam[MG_MAX_LOADS]; /* i/h, A/m */
-	double z[MG_MAX_LOADS];   /* integral of e (with anti-windup), A s/m */
-	double w[MG_MAX_LOADS];   /* dz/dt */
+	double x_start[MG_MAX_LOADS]; /* positions at t = 0, m */
+	double x[MG_MAX_LOADS];       /* positions, m: sums of the steps v T */
+	int span0[MG_MAX_LOADS];      /* span1 of the last step: the span at x */
+	double gam[MG_MAX_LOADS];     /* i/h, A/m */
+	double z[MG_MAX_LOADS];       /* integral of e (with anti-windup), A s/m */
+	double w[MG_MAX_LOADS];       /* dz/dt */
 	double e[MG_MAX_LOADS];
 	double volt[MG_MAX_LOADS];
 	double h[MG_MAX_LOADS], hd[MG_MAX_LOADS];
@@ -53,6 +58,7 @@ struct mg_sim {
 
 	/* per-step work at t + T */
 	double x1[MG_MAX_LOADS];
+	int on1[MG_MAX_LOADS];       /* the span (1..N; 0 approach, N + 1 departure) by M-7.6 */
 	int span1[MG_MAX_LOADS];     /* 0-based span (girder for gw), -1 off the spans */
 	double *shape_s, *shape_c;   /* K * nm mode shapes at x1 */
 	double *shape_x;             /* K * nm: their slopes beta_n cos(beta_n xi) at x1, 1/m */
@@ -87,5 +93,14 @@ struct mg_sim {
 
 /** Static settlement line U(x) (m, down) and its slope: Eq. 19, or the girders' (M-6.6). */
 void sim_static_line(const struct mg_sim *s, double x, double *u, double *u_x);
+/**
+ * M-7.6: the span magnet k is on at time t, 1..N (0 before the route, N + 1
+ * past it).  A magnet at a support (within at_support of it, by its position
+ * x_start + v t, whose rounding does not grow with the steps) is on the span
+ * it enters, whatever side of the support its summed position x has fallen.
+ */
+int sim_span_of(const struct mg_sim *s, int k, double t);
+/** sim_static_line() at x on span (1..N; 0 the approach, N + 1 the departure). */
+void sim_static_line_on(const struct mg_sim *s, int span, double x, double *u, double *u_x);
 
 #endif
