@@ -32,20 +32,23 @@ static void car_state(const struct mg_frame *f, int car, int K, double out[STATE
 		out[3 + k] = k < K ? f->gap[car * K + k] : 0.0;
 }
 
-static void test_far_apart(void)
+static void test_far_apart(int continuous)
 {
 	struct mg_scene one = mg_test_scene("scenes/default.scene");
 	one.guideway.n_spans = 4;
 	one.guideway.damping = 2e5;
-	/* v dt = 1/8 m, exact in binary: every car's magnets meet each support at the
-	 * same step as the single car's (the settled spans' slope starts at x = 0, and a
-	 * position rounded to 1e-11 m past it would feel it a step early) */
-	one.run.speed = 128.0;
-	one.run.dt = 1.0 / 1024.0;
+	one.guideway.continuous = continuous; /* 2: the girders' path (M-6.7) */
+	/* v dt = 0.1 m, not exact in binary, divides the span and the cars' spacing: the
+	 * magnets of every car reach each support at a step, their summed positions a
+	 * rounding to either side of it, and take the span they enter (M-7.6); the
+	 * single car too starts on the approach, and reaches x = 0 as the others do */
+	one.run.speed = 100.0;
+	one.run.dt = 1e-3;
+	one.run.approach = 10.0;
 	struct mg_scene three = one;
 	three.train.cars = 3;
-	three.train.car_gap = 575.0; /* car fronts 600 m = 4800 steps apart */
-	int shift = 4800, K = one.vehicle.n_magnets;
+	three.train.car_gap = 575.0; /* car fronts 600 m = 6000 steps apart */
+	int shift = 6000, K = one.vehicle.n_magnets;
 	enum mg_status st;
 	struct mg_sim *a = mg_sim_create(&one, &st);
 	int n = mg_sim_derived(a)->n_steps;
@@ -76,9 +79,121 @@ static void test_far_apart(void)
 	for (int c = 0; c < 3; c++)
 		mg_check(
 		    err[c] < 1e-9 * size && fabs(peak[c] - peak1) < 1e-9 * peak1,
-		    "3 uncoupled cars 575 m apart: car %d crossing alone = the single car, worst "
-		    "difference %.1e of the largest state, body peak %.6f vs %.6f m/s^2",
-		    c + 1, err[c] / size, peak[c], peak1);
+		    "continuous %d: 3 uncoupled cars 575 m apart: car %d crossing alone = the "
+		    "single "
+		    "car, worst difference %.1e of the largest state, body peak %.6f vs %.6f m/s^2",
+		    continuous, c + 1, err[c] / size, peak[c], peak1);
+}
+
+/*
+ * Car 2 of an uncoupled train on a rigid guideway (guideway.modes = 0: car 1
+ * leaves nothing behind) against car 1 shifted by the car spacing (l + g)/v:
+ * the largest difference of their states (STATES) over the first `window`
+ * seconds of car 1 and over the whole run, each over the largest state.
+ */
+static void entry_difference(const struct mg_scene *scene, double window, double *early,
+                             double *whole, double *size)
+{
+	int K = scene->vehicle.n_magnets;
+	double spacing = scene->vehicle.length + scene->train.car_gap;
+	int shift = (int)lround(spacing / (scene->run.speed * scene->run.dt));
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(scene, &st);
+	int n = mg_sim_derived(sim)->n_steps;
+	double(*one)[STATES] = malloc(sizeof *one * (size_t)(n + 1));
+	double(*two)[STATES] = malloc(sizeof *two * (size_t)(n + 1));
+	int steps = 0;
+	while (steps < n && mg_sim_step(sim) <= MG_DONE) {
+		car_state(mg_sim_frame(sim), 0, K, one[steps]);
+		car_state(mg_sim_frame(sim), 1, K, two[steps]);
+		steps++;
+	}
+	mg_sim_destroy(sim);
+	*early = *whole = *size = 0.0;
+	for (int i = 0; i + shift < steps; i++)
+		for (int q = 0; q < STATES; q++) {
+			double d = fabs(two[i + shift][q] - one[i][q]);
+			*whole = fmax(*whole, d);
+			if ((i + 1) * scene->run.dt <= window)
+				*early = fmax(*early, d);
+			*size = fmax(*size, fabs(one[i][q]) * (q < 3)); /* of the accelerations */
+		}
+	free(one);
+	free(two);
+}
+
+/* Uncoupled cars on a rigid, settled guideway, irregularity off. */
+static struct mg_scene rigid_pair(double speed, double dt, double approach)
+{
+	struct mg_scene s = mg_test_scene("scenes/default.scene"); /* the 100 mm bowl */
+	s.guideway.n_modes = 0;
+	s.irregularity.enabled = false;
+	s.train.cars = 2;
+	s.run.speed = speed;
+	s.run.dt = dt;
+	s.run.approach = approach;
+	s.run.tolerance = 1e-13; /* the steps' unbalance (M-7.4) 1000 times below the default */
+	return s;
+}
+
+/*
+ * M-2.2, M-7.6: the run starts with magnet 1 of car 1 on the first support,
+ * where the bowl's first slope begins, its gap loop at rest as though on the
+ * level approach; every later car reaches that support at a step and takes
+ * the span it enters there.  With run.approach the first car too starts on
+ * level track and reaches the support as the others do: car 2 is car 1
+ * shifted, on simple spans and on girders (continuous, or of unequal spans),
+ * also where v dt divides the spans and the cars' spacing and the summed
+ * positions fall a rounding to either side of the supports.
+ */
+static void test_approach(void)
+{
+	double early, whole, size;
+	struct mg_scene s = rigid_pair(100.0, 1e-3, 0.0); /* cars 26 m = 260 steps apart */
+	entry_difference(&s, 0.5, &early, &whole, &size);
+	mg_check(early > 1e-2 * size,
+	         "approach 0: car 1 starts on the first span's slope, unlike car 2: a start "
+	         "transient of %.3g m/s^2 (%.2g of the largest acceleration) in its first 0.5 s",
+	         early, early / size);
+	const char *what[] = {"simple spans", "girders of 2 spans", "unequal spans"};
+	for (int c = 0; c < 3; c++) {
+		for (int speed = 0; speed < 2; speed++) {
+			/* 100 m/s: v dt = 0.1 m; 128 m/s: 1/8 m, exact in binary */
+			s = rigid_pair(speed ? 128.0 : 100.0, speed ? 1.0 / 1024.0 : 1e-3, 10.0);
+			s.guideway.continuous = c == 1 ? 2 : 1;
+			if (c == 2) {
+				s.guideway.span_lengths.n = s.guideway.n_spans;
+				for (int j = 0; j < s.guideway.n_spans; j++)
+					s.guideway.span_lengths.v[j] = j % 2 ? 25.0 : 20.0;
+			}
+			entry_difference(&s, 0.5, &early, &whole, &size);
+			mg_check(
+			    whole < 1e-9 * size,
+			    "approach 10 m, %s, v dt = %g m: car 2 = car 1 shifted by (l + g)/v "
+			    "over the whole run, within %.1e of the largest acceleration",
+			    what[c], s.run.speed * s.run.dt, whole / size);
+		}
+	}
+
+	/* the train starts at rest at x = -a and stays so on the level approach; t_end grows by a/v
+	 */
+	s = mg_test_scene("scenes/default.scene"); /* rough rail: it begins at the first support */
+	s.run.approach = 50.0;
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(&s, &st);
+	const struct mg_derived *d = mg_sim_derived(sim);
+	double want_end = (50.0 + 300.0 + 25.0) / s.run.speed, still = 0.0;
+	bool start = mg_sim_frame(sim)->x_front == -50.0;
+	for (int i = 0; i < 400 && mg_sim_step(sim) == MG_OK; i++) { /* 0.4 s: 44 m of travel */
+		const struct mg_frame *f = mg_sim_frame(sim);
+		still = fmax(still, fmax(fabs(f->car[0].body[2]), fabs(f->car[0].frame[2])));
+		still = fmax(still, fabs(f->gap[0] - s.vehicle.gap));
+	}
+	mg_check(start && still == 0.0 && fabs(d->t_end - want_end) < 1e-12 * want_end,
+	         "approach 50 m: the front starts at x = -50 m, the car at rest on the approach "
+	         "(largest |a| or gap change %.1e in 0.4 s), t_end = (a + N L + l)/v = %.6f s",
+	         still, d->t_end);
+	mg_sim_destroy(sim);
 }
 
 /* Forces at the front and rear end of car c's body from its equations (M-3.1). */
@@ -190,7 +305,9 @@ static void test_energy(void)
 
 int main(void)
 {
-	test_far_apart();
+	test_far_apart(1);
+	test_far_apart(2);
+	test_approach();
 	test_coupler_balance();
 	test_energy();
 	return mg_check_done();

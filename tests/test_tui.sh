@@ -224,6 +224,15 @@ check_showing "tune: and by simulation" "$tmp/tune_dialog.txt" has "$tmp/tune_di
 check_showing "tune: a applies the gains from the poles" "$tmp/tune.txt" \
 	has "$tmp/tune.txt" "tune from poles: controller.gap_gain = 18.5491 1/m"
 
+# --- run.approach: the position axis and the route strip begin at -approach
+tui approach scenes/default.scene --set run.approach=200 <<'EOF'
+wait
+key a
+EOF
+check_showing "approach: the run takes a/v longer" "$tmp/approach.txt" hasre "$tmp/approach.txt" '^run 1 completed: 4725 steps'
+check_showing "approach: the position axis runs from -200 m to 325 m" "$tmp/approach.txt" \
+	hasre "$tmp/approach.txt" 'x \[m\] +-200 .*0.*325 *$'
+
 # --- compare: pin a run, overlay the next, difference in peaks
 tui compare scenes/default.scene <<'EOF'
 wait
@@ -693,20 +702,33 @@ fi
 # run's (the largest over the spans, taken between steps), on the default scene and on
 # continuous girders of 3 (settled); the peaks view of car 2 gives its own front; the sweep
 # view's span f1 is the girder's
-run_deck() { # SCENE ARGS...: maglev run's largest |a_deck| over the spans as "V at T s, span J"
+run_deck() { # SCENE ARGS...: maglev run's largest |a_deck| over the spans as "V T J"
 	"$maglev" run "$@" | "$py" -c "
 import re, sys
 rows = [l.split() for l in sys.stdin if re.match(r'^  \d+ +[-0-9.]+ +[-0-9.]+ +[0-9.]+ +[-0-9.]+ +[-0-9.]+ ', l)]
 r = max(rows, key=lambda r: abs(float(r[5])))
-print('peak %.4g at %.3f s, span %s' % (float(r[5]), float(r[6]), r[0]))"
+print(r[5], r[6], r[0])"
+}
+# the strip gives 4 digits, the run's table 4 decimals: the same number when they differ by
+# no more than half a unit of the last digit of each
+same_deck() { # SCREEN "V T J"
+	"$py" -c "
+import re, sys
+v, t, j = sys.argv[2].split()
+m = re.search(r'peak (-?[0-9.]+) at ([0-9.]+) s, span ([0-9]+)', open(sys.argv[1]).read())
+if not m:
+    sys.exit(1)
+sv, st, sj = m.groups()
+tol = 0.5 * 10.0 ** -len(sv.split('.')[1]) + 0.5e-4 + 1e-12
+sys.exit(0 if abs(float(sv) - float(v)) <= tol and abs(float(st) - float(t)) <= 5e-4 + 1e-12 and sj == j else 1)" "$1" "$2"
 }
 for girders in 1 3; do
 	tui "deck_$girders" scenes/default.scene --set guideway.continuous=$girders --size 120x50 <<'EOF'
 wait
 EOF
 	want=$(run_deck scenes/default.scene --set guideway.continuous=$girders)
-	check_showing "a_deck strip, girders of $girders: the run's peak ($want)" "$tmp/deck_$girders.txt" \
-		has "$tmp/deck_$girders.txt" "$want"
+	check_showing "a_deck strip, girders of $girders: the run's peak (V t span: $want)" \
+		"$tmp/deck_$girders.txt" same_deck "$tmp/deck_$girders.txt" "$want"
 done
 "$maglev" run scenes/default.scene --set train.cars=2 --set run.speed=250km/h --json "$tmp/car2.json" -q
 tui car2 scenes/default.scene --set train.cars=2 --set run.speed=250km/h --size 120x40 <<'EOF'
