@@ -8,7 +8,8 @@ cc = meson.get_compiler('c')
 fs = import('fs')
 # Same input, same bits: no contraction into FMA, so every build and the
 # sanitizer build compute the golden run identically (test_golden in tests/test_sim.c).
-add_project_arguments('-ffp-contract=off', '-D_POSIX_C_SOURCE=200809L', language : 'c')
+add_project_arguments('-ffp-contract=off', '-D_POSIX_C_SOURCE=200809L', '-Wmissing-prototypes', '-Wshadow',
+  language : 'c')
 
 # -Dfuzz=true: every library carries libFuzzer's coverage hooks (tests/fuzz)
 if get_option('fuzz')

@@ -189,13 +189,13 @@ static void mode_init(struct beam_mode *md, int n, const struct mg_guideway *g, 
 	/* per Hermite datum d and phase part (cos: load sin phi, sin: cos phi) */
 	for (int d = 0; d < 4; d++)
 		for (int p = 0; p < 2; p++) {
-			double q = 0.0, v = 0.0;
+			double q = 0.0, qdot = 0.0;
 			for (int j = 0; j < 4; j++) {
 				q += beam_hermite[d][j] * rq[2 * j + p];
-				v += beam_hermite[d][j] * rv[2 * j + p];
+				qdot += beam_hermite[d][j] * rv[2 * j + p];
 			}
 			md->hq[d][p] = q;
-			md->hv[d][p] = v;
+			md->hv[d][p] = qdot;
 		}
 }
 

@@ -45,17 +45,6 @@ void mg_channel_name(const struct mg_channel *c, const struct mg_scene *scene, i
 	instance(c->name, "car%d_%s", c, scene, i, buf, len);
 }
 
-void mg_channel_symbol(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
-                       size_t len)
-{
-	instance(c->symbol, "%d:%s", c, scene, i, buf, len);
-}
-
-void mg_channel_label(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
-                      size_t len)
-{
-	instance(c->label, "car %d, %s", c, scene, i, buf, len);
-}
 #pragma GCC diagnostic pop
 
 /* The mid-span value of span i (0-based): 0 deflection u, 1 deck, 2 every-mode

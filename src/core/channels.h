@@ -37,13 +37,9 @@ extern const struct mg_channel mg_channels[MG_CH_COUNT];
 /** How many values the channel has in a run of scene: 1, C, C - 1, C K or N. */
 int mg_channel_count(const struct mg_channel *c, const struct mg_scene *scene);
 /** Its i-th name in a run of scene ("gap_3" for i = 2, "car2_body_acc" for i = 1 of
- * a train, "body_acc" of one car), symbol or label into buf. */
+ * a train, "body_acc" of one car) into buf. */
 void mg_channel_name(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
                      size_t len);
-void mg_channel_symbol(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
-                       size_t len);
-void mg_channel_label(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
-                      size_t len);
 /** Its i-th value at the sim's current step (SI). */
 double mg_channel_value(enum mg_channel_id id, const struct mg_sim *sim, int i);
 

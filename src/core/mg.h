@@ -490,18 +490,10 @@ enum mg_status mg_sim_step(struct mg_sim *sim);
 const struct mg_frame *mg_sim_frame(const struct mg_sim *sim);
 const struct mg_derived *mg_sim_derived(const struct mg_sim *sim);
 const struct mg_event *mg_sim_event(const struct mg_sim *sim);
-const struct mg_beam *mg_sim_beam(const struct mg_sim *sim);
 const struct mg_scene *mg_sim_scene(const struct mg_sim *sim);
 int mg_sim_magnets(const struct mg_sim *sim);
 /** True once the run has reached t_end. */
 bool mg_sim_done(const struct mg_sim *sim);
-
-/**
- * The spans' modal coordinates now (m, down), span-major: q[j * n_modes + n]
- * is mode n+1 of span j+1, for drawing the deflected girders.  Returns the
- * count N n; copies at most max of them into q (q may be NULL to ask).
- */
-size_t mg_sim_modal_state(const struct mg_sim *sim, double *q, size_t max);
 
 /**
  * Mid-span deflection u (m, down) of span j (1-based) and its acceleration

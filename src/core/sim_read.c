@@ -107,16 +107,6 @@ int mg_sim_span_under(const struct mg_sim *s, int car)
 	return j < 1 ? 1 : j > s->N ? s->N : j;
 }
 
-size_t mg_sim_modal_state(const struct mg_sim *s, double *q, size_t max)
-{
-	if (s->gw)
-		return 0; /* girders: mg_sim_deflection() */
-	size_t n = (size_t)s->N * (size_t)s->nm;
-	if (q && n)
-		memcpy(q, s->beam->q, (n < max ? n : max) * sizeof *q);
-	return n;
-}
-
 double mg_sim_midspan_static(const struct mg_sim *s, int span)
 {
 	return s->mid_static[span - 1];
@@ -149,10 +139,6 @@ const struct mg_derived *mg_sim_derived(const struct mg_sim *s)
 const struct mg_event *mg_sim_event(const struct mg_sim *s)
 {
 	return &s->event;
-}
-const struct mg_beam *mg_sim_beam(const struct mg_sim *s)
-{
-	return s->beam;
 }
 const struct mg_scene *mg_sim_scene(const struct mg_sim *s)
 {

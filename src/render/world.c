@@ -345,11 +345,6 @@ void mg_world_destroy(struct mg_world *w)
 	free(w);
 }
 
-double mg_world_exaggeration(const struct mg_world *w)
-{
-	return w->exag;
-}
-
 /* From the static profiles (world_impl.h). */
 double mg_world_settlement_at(const struct mg_world *w, double x)
 {

@@ -105,8 +105,6 @@ size_t mg_world_profile_size(const struct mg_world *w);
 void mg_world_sample_x(const struct mg_world *w, int j, double *x);
 /** The guideway of sim now as a profile (mg_world_profile_size() floats). */
 void mg_world_profile(const struct mg_world *w, const struct mg_sim *sim, float *profile);
-/** The drawn magnification. */
-double mg_world_exaggeration(const struct mg_world *w);
 
 /** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond. */
 struct mg_rgba mg_gap_color(double h_over_h0);

@@ -117,8 +117,8 @@ void format_value(const struct mg_param *p, double v, char *buf, size_t len)
 }
 
 /* The table's [min, max] (or (min, max] with MG_P_GT_MIN) for v, got is the text. */
-int check_range(const struct mg_param *p, double v, const char *got, int gotlen, char *why,
-                size_t whylen)
+static int check_range(const struct mg_param *p, double v, const char *got, int gotlen, char *why,
+                       size_t whylen)
 {
 	char bound[64];
 	bool gt = p->flags & MG_P_GT_MIN;
@@ -176,8 +176,8 @@ static void bare_hint(const struct mg_param *p, double v, const char *b, int n, 
  * in SI (files and --set); a bare SI number out of range says what it was
  * taken as and how to write what was probably meant.
  */
-int parse_real_in(const struct mg_param *p, const char *text, const char *bare_unit, double *out,
-                  char *why, size_t whylen)
+static int parse_real_in(const struct mg_param *p, const char *text, const char *bare_unit,
+                         double *out, char *why, size_t whylen)
 {
 	int n;
 	const char *b = trim(text, &n);

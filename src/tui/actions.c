@@ -182,10 +182,10 @@ static void render_done(struct tui *t, const char *text)
 	char why[400], dir[1024], view[16] = "side";
 	snprintf(dir, sizeof dir, "%s", text);
 	char *sp = strrchr(dir, ' ');
-	static const char *const views[] = {"side", "follow", "span", "overview"};
+	static const char *const cameras[] = {"side", "follow", "span", "overview"};
 	bool named = false;
-	for (size_t i = 0; sp && i < sizeof views / sizeof views[0]; i++)
-		named = named || !strcmp(sp + 1, views[i]);
+	for (size_t i = 0; sp && i < sizeof cameras / sizeof cameras[0]; i++)
+		named = named || !strcmp(sp + 1, cameras[i]);
 	if (named) {
 		snprintf(view, sizeof view, "%s", sp + 1);
 		while (sp > dir && sp[-1] == ' ')

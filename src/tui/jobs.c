@@ -697,7 +697,7 @@ static void *loop_thread(void *arg)
 		struct mg_derived d;
 		mg_derive(&lj->scene, &d);
 		const double nominal[5] = {0.0, d.kp, d.ki, d.gap_gain, d.rate_gain};
-		double one = 1.0;
+		double unit_gain = 1.0;
 		for (int g = 0; g < LOCUS_GAINS && lj->st == MG_OK; g++) {
 			struct mg_scene s = lj->scene;
 			s.controller.kp =
@@ -709,8 +709,8 @@ static void *loop_thread(void *arg)
 			                    &s.controller.gap_gain, &s.controller.rate_gain};
 			*field[lj->locus_gain] = lj->gains[g] * nominal[lj->locus_gain];
 			lj->st =
-			    mg_loop_locus(&s, lj->flexible, &one, 1, lj->re + (size_t)g * lj->n,
-			                  lj->im + (size_t)g * lj->n);
+			    mg_loop_locus(&s, lj->flexible, &unit_gain, 1,
+			                  lj->re + (size_t)g * lj->n, lj->im + (size_t)g * lj->n);
 		}
 	}
 	/* where the rightmost pole crosses the axis, nearest the nominal gain */

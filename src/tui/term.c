@@ -801,16 +801,6 @@ void term_fill(int y, int x, int w, enum term_role role, char c)
 		term_cell(y, x + i, role, (unsigned char)c);
 }
 
-void term_recolor(int y, int x, int w, enum term_role role)
-{
-	if (y < 0 || y >= LINES)
-		return;
-	if (x + w > COLS)
-		w = COLS - x;
-	if (w > 0)
-		mvchgat(y, x, w, T.attr[role], T.pair[role], NULL);
-}
-
 void term_cursor(int y, int x)
 {
 	if (y < 0) {

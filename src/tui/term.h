@@ -136,8 +136,6 @@ int term_putf(int y, int x, int w, enum term_role role, const char *fmt, ...)
 void term_fill(int y, int x, int w, enum term_role role, char c);
 /** One cell holding the Unicode code point cp (ASCII only when !term_utf8()). */
 void term_cell(int y, int x, enum term_role role, unsigned cp);
-/** Re-colours w cells without changing their text. */
-void term_recolor(int y, int x, int w, enum term_role role);
 /** Shows the cursor at (y, x), or hides it when y < 0. */
 void term_cursor(int y, int x);
 /** Sends the drawn screen to the terminal. */

@@ -241,12 +241,12 @@ static void draw_axis(struct tui *t, int y, int x, int w, const struct tui_run *
 	for (double v = ceil(x0 / step) * step; v < x1; v += step) {
 		char lab[32];
 		snprintf(lab, sizeof lab, "%.4g", fabs(v) < 1e-9 * step ? 0.0 : v);
-		int c = (int)lround((v - x0) / (x1 - x0) * (pw - 1)), w = (int)strlen(lab);
-		int from = c - w / 2;
-		if (from <= left || from + w >= right)
+		int c = (int)lround((v - x0) / (x1 - x0) * (pw - 1)), lw = (int)strlen(lab);
+		int from = c - lw / 2;
+		if (from <= left || from + lw >= right)
 			continue;
-		term_put(y, px + from, w, R_DIM, lab);
-		left = from + w + 1;
+		term_put(y, px + from, lw, R_DIM, lab);
+		left = from + lw + 1;
 	}
 }
 
