@@ -5,6 +5,7 @@
 # name : [suite, timeout in s]
 c_tests = {
   'scene' : ['unit', 60],
+  'scene_edit' : ['unit', 60],
   'beam' : ['unit', 60],
   'girder' : ['unit', 60],
   'girder_shapes' : ['unit', 120],

@@ -125,6 +125,32 @@ void mg_param_get_text(const struct mg_scene *scene, const struct mg_param *p, c
  */
 int mg_scene_write(const char *path, const struct mg_scene *scene, char *err, size_t errlen);
 
+/**
+ * The scene file text (named name in messages) edited as a person would edit
+ * it to say *scene: only the keys whose value differs from what the text
+ * says are touched.  A key the text sets gets its new value on its own line
+ * (what leads to the value and a trailing comment kept; a list's old
+ * continuation lines dropped, comments among them kept); a key it does not
+ * set goes after the last key of its [section] (or after the header of an
+ * empty one), or into a new [section] at the end.  Every other line, and
+ * each line's end (LF, CRLF), is kept byte for byte; added lines take the
+ * file's usual line end.  The result is read back and must give *scene.
+ * Returns the new text (malloc'd, the caller frees it) with the number of
+ * keys edited in *changed (may be NULL), or NULL with the reason in err
+ * (the text does not read as a scene, out of memory).
+ */
+char *mg_scene_edit_text(const char *text, const char *name, const struct mg_scene *scene,
+                         int *changed, char *err, size_t errlen);
+
+/**
+ * Writes *scene to the file to as the file from edited in place
+ * (mg_scene_edit_text; from may be to), through mg_file_open() as
+ * mg_scene_write() does: to is whole or as it was.  from NULL or "": no file
+ * to keep, mg_scene_write().  Returns 0, or -1 with "PATH: REASON" in err.
+ */
+int mg_scene_save(const char *from, const char *to, const struct mg_scene *scene, int *changed,
+                  char *err, size_t errlen);
+
 /** The text of mg_scene_write() to an open stream, flushed.  Returns 0, or -1 if a write failed. */
 int mg_scene_write_stream(FILE *f, const struct mg_scene *scene);
 

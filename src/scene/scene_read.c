@@ -139,6 +139,8 @@ struct reader {
 	const struct mg_param *pending; /* list key that continues, or NULL */
 	bool pending_bad;
 	struct mg_list list; /* its values so far */
+
+	struct scene_lines *lines; /* where each key and section is, if asked (scene_edit.c) */
 };
 
 static void line_error(struct reader *r, const char *fmt, ...)
@@ -259,6 +261,9 @@ static void classify_line(struct reader *r, char *buf, bool too_long, bool nul)
 		snprintf(r->section, sizeof r->section, "%.*s", n, name);
 		if ((size_t)n < sizeof r->section && section_known(r->section)) {
 			r->section_state = SECTION_KNOWN;
+			for (int i = 0; r->lines && i < mg_param_count; i++)
+				if (strcmp(mg_params[i].section, r->section) == 0)
+					r->lines->header[i] = r->lineno;
 			return;
 		}
 		r->section_state = SECTION_UNKNOWN;
@@ -351,6 +356,8 @@ static void list_line(struct reader *r, const char *value)
 	const char *b = trim(value, &n);
 	bool more = n > 0 && b[n - 1] == ',';
 	char why[WHY_MAX];
+	if (r->lines)
+		r->lines->last[r->pending - mg_params] = r->lineno;
 	if (list_append(r->pending, b, more ? n - 1 : n, NULL, &r->list, why, sizeof why)) {
 		line_error(r, "%s: %s", r->pending->name, why);
 		r->pending_bad = true;
@@ -397,6 +404,8 @@ static int on_pair(void *user, const char *section, const char *name, const char
 		return 1;
 	}
 	r->line[i] = r->lineno;
+	if (r->lines)
+		r->lines->first[i] = r->lines->last[i] = r->lineno;
 	if (p->kind == MG_KIND_LIST) {
 		memset(&r->list, 0, sizeof r->list);
 		r->pending = p;
@@ -507,6 +516,17 @@ int mg_scene_read_string(const char *text, const char *name, struct mg_scene *sc
 	struct reader r;
 	reader_init(&r, name, scene, diags);
 	r.text = text;
+	return read_source(&r);
+}
+
+int scene_read_lines(const char *text, const char *name, struct mg_scene *scene,
+                     struct mg_diags *diags, struct scene_lines *lines)
+{
+	struct reader r;
+	reader_init(&r, name, scene, diags);
+	memset(lines, 0, sizeof *lines);
+	r.text = text;
+	r.lines = lines;
 	return read_source(&r);
 }
 

@@ -14,6 +14,8 @@
 /* Like a scene file, a script is a regular file of at most 1 MiB: /dev/zero, a FIFO or a
  * folder would spin, block or read as nothing.  A longer line is an error at its line. */
 enum { SCRIPT_MAX_BYTES = 1 << 20, SCRIPT_MAX_LINE = 2047 };
+/* the largest screen a script may ask for (the dump's buffer) */
+enum { RESIZE_MAX_COLS = 1000, RESIZE_MAX_ROWS = 500 };
 
 static const struct {
 	const char *name;
@@ -130,6 +132,26 @@ static int *type_keys(const char *text, int *n_keys, char *why, size_t len)
 	return keys;
 }
 
+/* "COLS ROWS" of a resize into c->a, c->b; 0, or -1 with the limit broken said in err. */
+static int resize_args(const char *rest, struct script_cmd *c, const char *path, int lineno,
+                       char *err, size_t errlen)
+{
+	char tail;
+	if (sscanf(rest, "%d %d %c", &c->a, &c->b, &tail) != 2) {
+		snprintf(err, errlen, "%s:%d: resize COLS ROWS: two whole numbers (got '%s')", path,
+		         lineno, rest);
+		return -1;
+	}
+	if (c->a < 1 || c->a > RESIZE_MAX_COLS || c->b < 1 || c->b > RESIZE_MAX_ROWS) {
+		snprintf(err, errlen,
+		         "%s:%d: resize COLS ROWS: at most %d columns and %d rows, at least 1 "
+		         "(got %d columns, %d rows)",
+		         path, lineno, RESIZE_MAX_COLS, RESIZE_MAX_ROWS, c->a, c->b);
+		return -1;
+	}
+	return 0;
+}
+
 int script_load(const char *path, struct script *s, char *err, size_t errlen)
 {
 	memset(s, 0, sizeof *s);
@@ -197,10 +219,9 @@ int script_load(const char *path, struct script *s, char *err, size_t errlen)
 		} else if (strncmp(p, "dump", wl) == 0 && wl == 4 && *rest) {
 			c.op = SC_DUMP;
 			c.arg = strdup(rest);
-		} else if (strncmp(p, "resize", wl) == 0 && wl == 6 &&
-		           sscanf(rest, "%d %d", &c.a, &c.b) == 2 && c.a >= 1 && c.b >= 1 &&
-		           c.a <= 1000 && c.b <= 500) {
+		} else if (strncmp(p, "resize", wl) == 0 && wl == 6) {
 			c.op = SC_RESIZE;
+			rc = resize_args(rest, &c, path, lineno, err, errlen);
 		} else if (strncmp(p, "sleep", wl) == 0 && wl == 5 &&
 		           sscanf(rest, "%d", &c.a) == 1) {
 			c.op = SC_SLEEP;

@@ -42,4 +42,14 @@ int list_append(const struct mg_param *p, const char *text, int n, const char *b
 /** The name of choice index in "a|b|c": true with *name, *len. */
 bool choice_name(const char *choices, int index, const char **name, int *len);
 
+/* Where a scene text sets each key (lines from 1; 0: not in the text). */
+struct scene_lines {
+	int first[MG_N_PARAMS];  /* the key's line */
+	int last[MG_N_PARAMS];   /* its last continuation line (a list), else first */
+	int header[MG_N_PARAMS]; /* the last [section] header of its section */
+};
+/** mg_scene_read_string() that also says where each key is (*lines). */
+int scene_read_lines(const char *text, const char *name, struct mg_scene *scene,
+                     struct mg_diags *diags, struct scene_lines *lines);
+
 #endif
