@@ -57,8 +57,12 @@ test('study', bash, args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the terminal explorer, read from its dumped screen (only when it is built)
 if tui_dep.found()
+  # a LAPACK whose dgesv fails (LD_PRELOAD): the girder's modes fail in the explorer
+  fail_dgesv = shared_module('fail_dgesv', 'fail_dgesv.c', dependencies : [lapacke_dep])
   test('tui', bash, args : [files('test_tui.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+  test('tui_save', bash, args : [files('test_tui_save.sh'), maglev, fail_dgesv],
+    suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   # in a real terminal (tmux; skipped without it): resize, idle CPU, the tty given back
   test('tui_terminal', bash, args : [files('test_tui_terminal.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120, is_parallel : false)

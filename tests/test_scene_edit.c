@@ -134,6 +134,34 @@ static void test_in_place(void)
 	           bare_want, 2);
 }
 
+/* a list longer than any one value's text (201 supports): its last value alone changed */
+static void test_long_list(void)
+{
+	static char text[4096], set[4096];
+	int n = snprintf(text, sizeof text,
+	                 "[guideway]\nspans = 200\n[settlement]\nprofile = list\n"
+	                 "supports = 0 mm,");
+	int m = snprintf(set, sizeof set, "settlement.supports=0 mm");
+	for (int i = 1; i <= 200; i++) {
+		n += snprintf(text + n, sizeof text - (size_t)n, "%s%d mm%s",
+		              i % 10 ? " " : "\n    ", i, i < 200 ? "," : "\n");
+		m += snprintf(set + m, sizeof set - (size_t)m, ", %d mm", i < 200 ? i : 250);
+	}
+	const char *const sets[] = {set};
+	struct mg_scene s = edited(text, sets, 1);
+	char err[600] = "";
+	int changed = -1;
+	char *got = mg_scene_edit_text(text, "long", &s, &changed, err, sizeof err);
+	mg_check(got && changed == 1, "201 supports, the last changed: 1 key edited (got %d) %s",
+	         changed, err);
+	struct mg_scene back = mg_scene_default();
+	struct mg_diags d;
+	mg_diags_init(&d);
+	mg_check(got && mg_scene_read_string(got, "back", &back, &d) == 0 && same_scene(&back, &s),
+	         "201 supports: reads back as the edited scene");
+	free(got);
+}
+
 /* mg_scene_save: the file replaced by its edited text, and nothing else left in its folder */
 static void test_save_file(void)
 {
@@ -178,6 +206,7 @@ static void test_save_file(void)
 int main(void)
 {
 	test_in_place();
+	test_long_list();
 	test_save_file();
 	return mg_check_done();
 }

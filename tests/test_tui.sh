@@ -178,7 +178,7 @@ key 2
 wait
 EOF
 check_showing "save: says where, and that maglev run reads it" "$tmp/saved_run.txt" \
-	has "$tmp/saved_run.txt" "saved $tmp/saved.scene: \`maglev run"
+	has "$tmp/saved_run.txt" "saved $tmp/saved.scene (1 key edited in place): \`maglev run"
 check_showing "save: the title names the file, not modified" "$tmp/saved_run.txt" \
 	hasre "$tmp/saved_run.txt" "^ maglev $tmp/saved.scene  "
 "$maglev" run "$tmp/saved.scene" >"$tmp/saved.out" 2>&1

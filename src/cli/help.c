@@ -387,7 +387,8 @@ static const struct mg_help commands[] = {
      "Opens the terminal explorer (80x19 and up; ? lists every key): every scene key by "
      "section with its unit, edited with any unit; each accepted edit reruns the scene in the "
      "background and its plots grow as it runs; the peak table, the peaks against speed, "
-     "stability, Ziegler-Nichols tuning, saving a scene, rendering. SCENE defaults to "
+     "stability, Ziegler-Nichols tuning, saving a scene (only its changed keys, comments "
+     "kept; a shipped scene as a copy in the working folder), rendering. SCENE defaults to "
      "scenes/default.scene in the current folder if there is one, else to the defaults of "
      "maglev params.",
      {{"SCENE", "as for maglev run (optional)"},

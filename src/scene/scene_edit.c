@@ -173,6 +173,19 @@ static void new_key(struct text *out, const struct mg_scene *scene, const struct
 	puts_text(out, eol);
 }
 
+/* p says the same in a and b: a list value by value, anything else by its text. */
+static bool same_value(const struct mg_scene *a, const struct mg_scene *b, const struct mg_param *p)
+{
+	if (p->kind == MG_KIND_LIST) {
+		const struct mg_list *la = cfield_of(a, p), *lb = cfield_of(b, p);
+		return la->n == lb->n && memcmp(la->v, lb->v, (size_t)la->n * sizeof la->v[0]) == 0;
+	}
+	char ta[VALUE_MAX], tb[VALUE_MAX];
+	mg_param_get_text(a, p, ta, sizeof ta);
+	mg_param_get_text(b, p, tb, sizeof tb);
+	return strcmp(ta, tb) == 0;
+}
+
 /* Where the edit puts what: for each key, whether it changed and after which line a new one goes.
  */
 struct plan {
@@ -186,10 +199,7 @@ static void make_plan(const struct mg_scene *was, const struct mg_scene *scene,
 {
 	memset(plan, 0, sizeof *plan);
 	for (int i = 0; i < mg_param_count; i++) {
-		char a[4 * VALUE_MAX], b[4 * VALUE_MAX];
-		mg_param_get_text(was, &mg_params[i], a, sizeof a);
-		mg_param_get_text(scene, &mg_params[i], b, sizeof b);
-		plan->changed[i] = strcmp(a, b) != 0;
+		plan->changed[i] = !same_value(was, scene, &mg_params[i]);
 		plan->n_changed += plan->changed[i];
 		if (!plan->changed[i] || at->first[i])
 			continue;
@@ -270,12 +280,9 @@ static bool reads_back(const char *text, const char *name, const struct mg_scene
 	}
 	free(d);
 	for (int i = 0; i < mg_param_count; i++) {
-		char a[4 * VALUE_MAX], b[4 * VALUE_MAX];
-		mg_param_get_text(&back, &mg_params[i], a, sizeof a);
-		mg_param_get_text(scene, &mg_params[i], b, sizeof b);
-		if (strcmp(a, b) != 0) {
-			snprintf(err, errlen, "%s: edited in place, %s would read %.60s, not %.60s",
-			         name, mg_params[i].name, a, b);
+		if (!same_value(&back, scene, &mg_params[i])) {
+			snprintf(err, errlen, "%s: edited in place, %s would not read as it is",
+			         name, mg_params[i].name);
 			return false;
 		}
 	}

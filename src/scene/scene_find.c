@@ -1,4 +1,5 @@
 /* Finding and opening scenes as people name them (scene_find.h). */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "scene_find.h"
 
 #include <errno.h>
@@ -43,6 +44,26 @@ int mg_scene_dirs(char dirs[MG_SCENE_DIRS][MG_PATH_MAX])
 			snprintf(dirs[n++], MG_PATH_MAX, "%s/scenes", MG_SOURCE_ROOT);
 	}
 	return n;
+}
+
+bool mg_scene_in_scene_dirs(const char *path)
+{
+	char folder[MG_PATH_MAX], real[MG_PATH_MAX], dirs[MG_SCENE_DIRS][MG_PATH_MAX];
+	const char *slash = strrchr(path, '/');
+	if (!slash)
+		snprintf(folder, sizeof folder, ".");
+	else
+		snprintf(folder, sizeof folder, "%.*s", slash == path ? 1 : (int)(slash - path),
+		         path);
+	if (!realpath(folder, real))
+		return false;
+	int n = mg_scene_dirs(dirs);
+	for (int d = 0; d < n; d++) {
+		char shipped[MG_PATH_MAX];
+		if (realpath(dirs[d], shipped) && strcmp(shipped, real) == 0)
+			return true;
+	}
+	return false;
 }
 
 static bool is_file(const char *path)

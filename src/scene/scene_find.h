@@ -36,6 +36,14 @@ int mg_scene_dirs(char dirs[MG_SCENE_DIRS][MG_PATH_MAX]);
  */
 int mg_scene_open(struct mg_scene_args *args, struct mg_scene *scene, struct mg_diags *diags);
 
+/**
+ * True if path (which need not exist) is in one of the scene folders
+ * (mg_scene_dirs: $MAGLEV_DATA/scenes, the installed ones, the source
+ * tree's), by the real path of its folder: a shipped scene, not the user's
+ * to write over, whatever name reached it.
+ */
+bool mg_scene_in_scene_dirs(const char *path);
+
 /** This program's own file (/proc/self/exe), or fallback if that cannot be read. */
 void mg_self_exe(char *buf, size_t len, const char *fallback);
 

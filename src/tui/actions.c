@@ -5,6 +5,7 @@
 #include "app.h"
 #include "atomic_file.h"
 #include "canvas.h"
+#include "scene_find.h"
 #include "scene_io.h"
 #include "script.h"
 #include "tui.h"
@@ -32,21 +33,74 @@ void tui_prompt(struct tui *t, const char *label, const char *text,
 	t->mode = MODE_PROMPT;
 }
 
-static void save_done(struct tui *t, const char *path)
+/*
+ * Writes the scene to path as its own file edited in place (mg_scene_save:
+ * only the changed keys, its comments and layout kept), or every key when
+ * it has no file; then the file is the scene's.
+ */
+static void save_write(struct tui *t, const char *path)
 {
-	char err[600];
-	if (!*path) {
-		tui_message(t, R_WARN, "not saved: no file name");
-		return;
-	}
-	if (mg_scene_write(path, &t->scene, err, sizeof err) != 0) {
+	char err[1200];
+	struct stat st;
+	const char *from =
+	    *t->path && stat(t->path, &st) == 0 && S_ISREG(st.st_mode) ? t->path : NULL;
+	int changed = 0;
+	if (mg_scene_save(from, path, &t->scene, &changed, err, sizeof err) != 0) {
 		tui_message(t, R_ERROR, "not saved: %s", err);
 		return;
 	}
 	snprintf(t->path, sizeof t->path, "%s", path);
+	t->installed = false; /* a file of the user's now: save_done refused the program's own */
 	t->baseline = t->scene;
 	t->modified = false;
-	tui_message(t, R_GOOD, "saved %s: `maglev run %s` gives this run", path, path);
+	if (from)
+		tui_message(t, R_GOOD,
+		            "saved %s (%d key%s edited in place): `maglev run %s` gives "
+		            "this run",
+		            path, changed, changed == 1 ? "" : "s", path);
+	else
+		tui_message(t, R_GOOD, "saved %s: `maglev run %s` gives this run", path, path);
+}
+
+/* The name typed: never into the program's scene folders; an existing file only after y. */
+static void save_done(struct tui *t, const char *path)
+{
+	if (!*path) {
+		tui_message(t, R_WARN, "not saved: no file name");
+		return;
+	}
+	if (mg_scene_in_scene_dirs(path)) {
+		tui_message(t, R_ERROR,
+		            "not saved: the shipped scenes' folder is never written (%s): save "
+		            "under another name",
+		            path);
+		return;
+	}
+	struct stat st;
+	if (stat(path, &st) != 0) {
+		save_write(t, path);
+		return;
+	}
+	if (S_ISDIR(st.st_mode)) {
+		tui_message(t, R_ERROR, "not saved: %s is a folder", path);
+		return;
+	}
+	snprintf(t->confirm_text, sizeof t->confirm_text, "%s", path);
+	snprintf(t->prompt, sizeof t->prompt, "%s exists: replace it (y/n)? ", path);
+	t->prompt_done = save_write;
+	t->mode = MODE_CONFIRM;
+}
+
+/* A name for a copy in the working folder: ./NAME, else ./STEM-2.scene, -3, ... */
+static void free_name(const char *path, char *buf, size_t len)
+{
+	const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+	int stem = (int)strlen(base);
+	if (stem > 6 && strcmp(base + stem - 6, ".scene") == 0)
+		stem -= 6;
+	snprintf(buf, len, "./%.*s.scene", stem, base);
+	for (int k = 2; k < 1000 && access(buf, F_OK) == 0; k++)
+		snprintf(buf, len, "./%.*s-%d.scene", stem, base, k);
 }
 
 static void open_done(struct tui *t, const char *path)
@@ -74,6 +128,7 @@ static void open_done(struct tui *t, const char *path)
 	snprintf(what, sizeof what, "open %s", path);
 	tui_commit(t, &s, what);
 	snprintf(t->path, sizeof t->path, "%s", path);
+	t->installed = mg_scene_in_scene_dirs(path);
 	t->baseline = s;
 	t->modified = false;
 	tui_message(t, R_GOOD, "opened %s   u: back to the scene before", path);
@@ -249,8 +304,18 @@ static void act_prev_view(struct tui *t)
 	set_view(t, (enum view_id)((t->view + VIEW_COUNT - 1) % VIEW_COUNT));
 }
 
+/* Offers the scene's own file, or for a shipped one a new name here, said in the prompt. */
 static void act_save(struct tui *t)
 {
+	if (t->installed && *t->path) {
+		char offer[1024], label[sizeof t->prompt];
+		free_name(t->path, offer, sizeof offer);
+		const char *base = strrchr(t->path, '/') ? strrchr(t->path, '/') + 1 : t->path;
+		snprintf(label, sizeof label,
+		         "save a copy (%s is shipped, not written) as: ", base);
+		tui_prompt(t, label, offer, save_done);
+		return;
+	}
 	tui_prompt(t, "save scene as: ", *t->path ? t->path : "explorer.scene", save_done);
 }
 
@@ -473,7 +538,7 @@ const struct binding tui_bindings[] = {
     {'u', "u", "undo", tui_act_undo, -1},
     {'U', "U C-r", "redo", tui_act_redo, -1},
     {TK_CTRL('r'), NULL, NULL, tui_act_redo, -1},
-    {'s', "s", "save (for maglev run)", act_save, -1},
+    {'s', "s", "save, comments kept", act_save, -1},
     {'o', "o", "open a scene file", act_open, -1},
     {' ', "Space", "pause / go on", act_pause, -1},
     {TK_ESC, "Esc", "cancel the run", act_cancel, -1},

@@ -7,6 +7,7 @@
 #include "app.h"
 #include "atomic_file.h"
 #include "canvas.h"
+#include "scene_find.h"
 #include "scene_io.h"
 #include "script.h"
 #include "tui.h"
@@ -68,6 +69,16 @@ static void prompt_key(struct tui *t, int key)
 	}
 }
 
+static void confirm_key(struct tui *t, int key)
+{
+	t->mode = MODE_NORMAL;
+	t->msg[0] = '\0';
+	if (key == 'y' || key == 'Y')
+		t->prompt_done(t, t->confirm_text);
+	else
+		tui_message(t, R_DIM, "cancelled: nothing written (s saves under another name)");
+}
+
 static void handle_key(struct tui *t, int key)
 {
 	if (key == TK_QUIT) {
@@ -89,6 +100,7 @@ static void handle_key(struct tui *t, int key)
 	case MODE_PROMPT: prompt_key(t, key); return;
 	case MODE_MENU: tui_menu_key(t, key); return;
 	case MODE_DIALOG: tui_dialog_key(t, key); return;
+	case MODE_CONFIRM: confirm_key(t, key); return;
 	case MODE_NORMAL: break;
 	}
 	t->msg[0] = '\0';
@@ -310,7 +322,8 @@ enum mg_tui_end mg_tui_run(const struct mg_tui_options *o, int *signal)
 		rc = MG_TUI_REFUSED;
 		goto out;
 	}
-	t->installed = o->installed;
+	/* a scene of the program's own folders, by name or by path, is not the user's */
+	t->installed = o->installed || (o->scene_path && mg_scene_in_scene_dirs(o->scene_path));
 	t->baseline = t->scene;
 	if (o->scene_path)
 		snprintf(t->path, sizeof t->path, "%s", o->scene_path);

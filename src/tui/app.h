@@ -71,10 +71,11 @@ int le_cut(const char *text, int max_bytes);
 
 enum mode {
 	MODE_NORMAL,
-	MODE_EDIT,   /* a parameter's value is being typed in its row */
-	MODE_PROMPT, /* a line at the bottom: file names, the sweep range, the render folder */
-	MODE_MENU,   /* the channel menu */
-	MODE_DIALOG, /* the tuning result */
+	MODE_EDIT,    /* a parameter's value is being typed in its row */
+	MODE_PROMPT,  /* a line at the bottom: file names, the sweep range, the render folder */
+	MODE_MENU,    /* the channel menu */
+	MODE_DIALOG,  /* the tuning result */
+	MODE_CONFIRM, /* a question at the bottom: y does it, any other key does not */
 };
 
 struct undo_entry {
@@ -148,8 +149,9 @@ struct tui {
 	enum mode mode;
 	struct line_edit edit;
 	const struct mg_param *edit_param;
-	char prompt[80];
+	char prompt[1200]; /* the prompt's label, or MODE_CONFIRM's question */
 	void (*prompt_done)(struct tui *t, const char *text);
+	char confirm_text[1024]; /* what a y in MODE_CONFIRM passes to prompt_done */
 	int menu_sel;
 
 	char msg[400];
@@ -207,6 +209,12 @@ void tui_dialog_draw(struct tui *t, struct rect body);
 void tui_dialog_key(struct tui *t, int key);
 /** The terminal is below the 80x19 the explorer needs (frame.c). */
 bool tui_too_small(void);
+/**
+ * text in the box r, wrapped at blanks (a word wider than the box is cut);
+ * what does not fit in r.h lines ends the last one with a marker ("…", or
+ * "..." in ASCII).  Returns the lines used (frame.c).
+ */
+int tui_put_wrapped(struct rect r, enum term_role role, const char *text);
 /** Draws the whole screen: frame, panel, view, overlay (frame.c). */
 void tui_draw(struct tui *t);
 

@@ -158,6 +158,11 @@ static void draw_status(struct tui *t, int y, int cols)
 static void draw_message(struct tui *t, int y, int cols)
 {
 	term_fill(y, 0, cols, R_NORMAL, ' ');
+	if (t->mode == MODE_CONFIRM) {
+		int x = term_put(y, 0, cols, R_WARN, t->prompt);
+		term_cursor(y, x < cols ? x : cols - 1);
+		return;
+	}
 	if (t->mode == MODE_PROMPT) {
 		int x = term_put(y, 0, cols, R_HEADER, t->prompt);
 		le_draw(&t->edit, y, x, cols - x);
@@ -178,6 +183,46 @@ static void draw_message(struct tui *t, int y, int cols)
 				term_putf(y, 0, cols, R_DIM, "%s: %s", p->name, p->help);
 		}
 	}
+}
+
+/* The bytes of text's first n characters (UTF-8), or all of it. */
+static int chars_bytes(const char *text, int n)
+{
+	int b = 0;
+	for (int c = 0; text[b] && c < n; c++)
+		do
+			b++;
+		while ((text[b] & 0xC0) == 0x80);
+	return b;
+}
+
+int tui_put_wrapped(struct rect r, enum term_role role, const char *text)
+{
+	const char *mark = term_utf8() ? "\u2026" : "...";
+	int mark_w = term_utf8() ? 1 : 3, lines = 0;
+	const char *p = text;
+	while (*p && lines < r.h && r.w > mark_w) {
+		p += strspn(p, " ");
+		if (!*p)
+			break;
+		int fit = chars_bytes(p, r.w), cut = fit;
+		if (p[fit] && p[fit] != ' ') { /* break at the last blank that fits */
+			while (cut > 0 && p[cut] != ' ')
+				cut--;
+			if (cut == 0)
+				cut = fit;
+		}
+		char line[1024];
+		bool last = lines == r.h - 1 && p[cut + strspn(p + cut, " ")];
+		if (last) /* more than fits: the marker says so */
+			cut = chars_bytes(p, r.w - mark_w);
+		snprintf(line, sizeof line, "%.*s%s", cut, p, last ? mark : "");
+		term_put(r.y + lines++, r.x, r.w, role, line);
+		p += cut;
+		if (last)
+			break;
+	}
+	return lines;
 }
 
 bool tui_too_small(void)
@@ -266,7 +311,7 @@ void tui_draw(struct tui *t)
 		tui_dialog_draw(t, body);
 	draw_status(t, rows - 1, cols);
 	draw_message(t, rows - 2, cols);
-	if (t->mode != MODE_EDIT && t->mode != MODE_PROMPT)
+	if (t->mode != MODE_EDIT && t->mode != MODE_PROMPT && t->mode != MODE_CONFIRM)
 		term_cursor(-1, 0);
 	term_flush();
 	/* speed: the first plot of the run an edit started */

@@ -7,7 +7,7 @@
  *     wait                    until the run, sweep and tuning in progress have finished
  *     wait render             ... and the render
  *     dump FILE               the screen as text
- *     resize COLS ROWS        the terminal changes size
+ *     resize COLS ROWS        the terminal changes size (1x1 to 1000x500)
  *     sleep MS
  *
  * Key names: Up Down Left Right Home End PgUp PgDn Enter Esc Tab BTab

@@ -50,6 +50,13 @@ static void refresh(const struct tui *t)
 /* Girder gi's first shapes, one strip each, scaled to 1, with f_n and the shape's name. */
 static void draw_shapes(struct tui *t, struct rect r)
 {
+	if (!cache.g && cache.st != MG_OK) { /* in its own column, wrapped: the poles are beside */
+		char why[300];
+		snprintf(why, sizeof why, "the girder's modes: not computed: %s",
+		         mg_status_str(cache.st));
+		tui_put_wrapped(r, R_ERROR, why);
+		return;
+	}
 	if (!cache.g) {
 		term_put(r.y, r.x, r.w, R_DIM,
 		         t->scene.guideway.n_modes ? "the girder's modes: not computed"
@@ -178,9 +185,6 @@ static void draw_poles(struct rect r)
 static void modes_draw(struct tui *t, struct rect r)
 {
 	refresh(t);
-	if (cache.st != MG_OK)
-		term_putf(r.y, r.x, r.w, R_ERROR, "the girder's modes: %s",
-		          mg_status_str(cache.st));
 	int lw = r.w * 11 / 20;
 	draw_shapes(t, (struct rect){r.y, r.x, r.h, lw - 1});
 	draw_poles((struct rect){r.y, r.x + lw + 1, r.h, r.w - lw - 1});
