@@ -32,6 +32,14 @@ foreach name, how : c_tests
   test(name, exe, suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
 endforeach
 
+# M-4.5: the refusals (unit) and the convergence study that sets their thresholds (slow)
+test_resolution = executable('test_resolution', 'test_resolution.c', link_with : harness,
+  dependencies : [scene_dep])
+test('resolution', test_resolution, suite : 'unit', workdir : meson.project_source_root(),
+  timeout : 60)
+test('resolution_convergence', test_resolution, args : ['--convergence'], suite : 'slow',
+  workdir : meson.project_source_root(), timeout : 300)
+
 bash = find_program('bash')
 subdir('fuzz')
 test('cli', bash, args : [files('test_cli.sh'), maglev],

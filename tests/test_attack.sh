@@ -36,7 +36,7 @@ check "merge m.csv /dev/zero: refused at once, exit 2, nothing written" bash -c 
 
 # ---- 7. a second Ctrl-C leaves no temporary file; a sweep keeps whole rows
 # (the first signal during a long rail synthesis, the second 0.3 s later)
-big=(--set irregularity.waves=100000 --set irregularity.wavelength_min=0.02m)
+big=(--set irregularity.waves=100000 --set irregularity.wavelength_min=0.02m --set run.dt=0.02ms)
 mkdir -p "$tmp/twice"
 "$maglev" run "$scene" "${big[@]}" --csv "$tmp/twice/r.csv" --json "$tmp/twice/r.json" -q 2>/dev/null &
 pid=$!

@@ -156,7 +156,8 @@ if [ -r /proc/self/status ] && ! ldd "$maglev" 2>/dev/null | grep -q libasan; th
 	}
 	kb=$(peak_kb "$maglev" run "$scene" --set guideway.spans=200 \
 		--set "guideway.span_length=250 m" --set "irregularity.wavelength_min=0.1 m" \
-		--set irregularity.waves=64 --set run.speed=1000km/h --set guideway.modes=0 --quiet)
+		--set irregularity.waves=64 --set run.speed=1000km/h --set guideway.modes=0 \
+		--set run.dt=0.07ms --set run.t_end=1s --quiet) # 5.1 steps a 0.1 m wave (M-4.5)
 	# 50 km at 6.25 mm: 8e6 nodes, 128 MB of table
 	check "a 128 MB rail table: peak resident set ${kb} kB, above 128 MB, below 1 GiB" \
 		test "${kb:-0}" -gt 125000 -a "${kb:-0}" -lt 1048576

@@ -665,7 +665,7 @@ check_showing "a script's dump onto the scene: the scene untouched" "" cmp -s sc
 # ~20 s, and before the fix the process took ~100 s to end; ten times what it needs, ten
 # times below what it guards against.
 "$maglev" check scenes/default.scene --set irregularity.waves=100000 \
-	--set irregularity.wavelength_min=0.02m --write "$tmp/rich.scene" >/dev/null
+	--set irregularity.wavelength_min=0.02m --set run.dt=0.02ms --write "$tmp/rich.scene" >/dev/null
 cat >"$tmp/rich5.keys" <<EOF
 key /
 type run.speed

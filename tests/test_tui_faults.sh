@@ -414,7 +414,7 @@ check "then q: exit 0, terminal restored" restored 0
 # bound, 2 s (times valgrind's slow-down): quitting takes milliseconds here, the synthesis
 # ~20 s, and before the fix `maglev run` took 19 s to stop, the explorer 100 s to quit.
 "$maglev" check scenes/default.scene --set irregularity.waves=100000 \
-	--set irregularity.wavelength_min=0.02m --write "$tmp/rich.scene" >/dev/null
+	--set irregularity.wavelength_min=0.02m --set run.dt=0.02ms --write "$tmp/rich.scene" >/dev/null
 launch 80x24 "${utf8[@]}" -- tui "$tmp/rich.scene"
 opened && find_pid
 goto_row run.speed Right Right Right Right Right

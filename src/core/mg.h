@@ -189,7 +189,7 @@ struct mg_scene mg_scene_default(void);
 /* One problem found in a scene by mg_scene_check(). */
 struct mg_problem {
 	const char *key; /* "section.key", static storage */
-	char message[160];
+	char message[256];
 };
 
 /**
@@ -219,6 +219,15 @@ struct mg_cost {
 #define MG_LIMIT_BYTES (1024.0 * 1024.0 * 1024.0) /* 1 GiB per run */
 #define MG_LIMIT_SECONDS 600.0                    /* 10 minutes per run */
 #define MG_LIMIT_STEPS 5e7                        /* time steps per run */
+
+/*
+ * M-4.5: the fewest time steps over the shortest feature of the rail, below which
+ * the step aliases it (docs/model.md sec. 4.5, chosen by tests/test_rail.c's
+ * convergence test): a bump's length b, a step's rise b, the PSD's wavelength_min.
+ */
+#define MG_STEPS_PER_BUMP 16.0
+#define MG_STEPS_PER_RISE 8.0
+#define MG_STEPS_PER_WAVELENGTH 5.0
 
 /** The estimated cost of running scene (a scene whose fields are each in range). */
 struct mg_cost mg_scene_cost(const struct mg_scene *scene);

@@ -123,6 +123,49 @@ static int check_train(const struct mg_scene *s, struct mg_problem *out, int n, 
 	return n;
 }
 
+/* x rounded down to 3 significant digits, so that the dt a message asks for is enough. */
+static double floor3(double x)
+{
+	double unit = pow(10.0, floor(log10(x)) - 2.0);
+	return floor(x / unit * (1.0 + 1e-12)) * unit;
+}
+
+/*
+ * M-4.5: the rail is read where the magnets are at each step, v dt apart; a
+ * disturbance shorter than a few steps falls between them (aliased, or missed
+ * whole), so it is refused with the dt that resolves it.
+ */
+static int check_resolution(const struct mg_scene *s, struct mg_problem *out, int n, int max)
+{
+	const struct mg_irregularity *ir = &s->irregularity;
+	double v = s->run.speed, dt = s->run.dt, travel = v * dt;
+	if (!ir->enabled || !(travel > 0.0))
+		return n;
+	const char *key, *what;
+	double feature, need;
+	if (ir->profile == MG_IRR_PSD) {
+		if (ir->roughness == 0.0)
+			return n;
+		key = "irregularity.wavelength_min", what = "the PSD's shortest wave";
+		feature = ir->wavelength_min, need = MG_STEPS_PER_WAVELENGTH;
+	} else {
+		if (ir->height == 0.0)
+			return n;
+		bool bump = ir->profile == MG_IRR_BUMP;
+		key = "irregularity.length", what = bump ? "the bump" : "the step's rise";
+		feature = ir->length, need = bump ? MG_STEPS_PER_BUMP : MG_STEPS_PER_RISE;
+	}
+	double steps = feature / travel;
+	if (steps >= need * (1.0 - 1e-9))
+		return n;
+	return add_problem(out, n, max, key,
+	                   "%s (%g m) is %.3g steps long (v dt = %.3g m at run.speed %g km/h, "
+	                   "run.dt %g ms), fewer than the %g that resolve it: needs "
+	                   "run.dt <= %g ms at this speed",
+	                   what, feature, steps, travel, v * 3.6, dt * 1e3, need,
+	                   floor3(feature / (need * v)) * 1e3);
+}
+
 int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 {
 	int n = 0;
@@ -202,6 +245,7 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 		    "the vehicle would move %g m per step, more than half a span: choose "
 		    "dt < %g s",
 		    r->speed * r->dt, 0.5 * shortest / r->speed);
+	n = check_resolution(s, out, n, max);
 	n = check_route(s, out, n, max);
 	n = check_train(s, out, n, max);
 	if (s->controller.law == MG_LAW_FLUX_GAP && s->controller.heave_damping <= 0.0 &&
