@@ -48,6 +48,8 @@ test('girders_cli', bash, args : [files('test_girders_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('summary', bash, args : [files('test_summary.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+test('resolution_cli', bash, args : [files('test_resolution.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('csv', bash, args : [files('test_csv.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('attack', bash, args : [files('test_attack.sh'), maglev],

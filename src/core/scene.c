@@ -159,11 +159,11 @@ static int check_resolution(const struct mg_scene *s, struct mg_problem *out, in
 	if (steps >= need * (1.0 - 1e-9))
 		return n;
 	return add_problem(out, n, max, key,
-	                   "%s (%g m) is %.3g steps long (v dt = %.3g m at run.speed %g km/h, "
-	                   "run.dt %g ms), fewer than the %g that resolve it: needs "
-	                   "run.dt <= %g ms at this speed",
-	                   what, feature, steps, travel, v * 3.6, dt * 1e3, need,
-	                   floor3(feature / (need * v)) * 1e3);
+	                   "%s (%g m) is %.3g steps long, fewer than %g: needs run.dt <= %g ms at "
+	                   "this speed (v dt = %.3g m at run.speed %g km/h, run.dt %g ms: the "
+	                   "step aliases it)",
+	                   what, feature, steps, need, floor3(feature / (need * v)) * 1e3, travel,
+	                   v * 3.6, dt * 1e3);
 }
 
 int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
