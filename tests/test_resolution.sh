@@ -24,10 +24,10 @@ need='needs run\.dt <= 0\.0562 ms at this speed'
 check "dt 0.05 ms: the bump is resolved, the scene is valid" \
 	exit_code 0 "$maglev" check "$tmp/bump.scene"
 check "run at dt 1 ms: exit 2" \
-	exit_code 2 "$maglev" run "$tmp/bump.scene" --set "run.dt=1 ms" -q
+	exit_code 2 "$maglev" run "$tmp/bump.scene" --set "run.dt=1 ms"
 check "run at dt 1 ms: the bump's key at its line, the dt it needs" \
 	grep -Eq "bump\.scene:4: irregularity\.length: the bump \(0\.1 m\) is 0\.9 steps long, fewer than 16: $need" "$tmp/err"
-check "run at dt 1 ms: nothing ran" eval "! grep -q completed '$tmp/out'"
+check "run at dt 1 ms: nothing ran (no result line)" eval "! grep -q '^result' '$tmp/out'"
 check "the 100 mm x 11 mm bump at 1 ms: refused, needs 0.00618 ms" \
 	eval "'$maglev' run '$tmp/bump.scene' --set 'run.dt=1 ms' --set 'irregularity.length=11 mm' \
 	--set 'irregularity.height=100 mm' -q 2>&1 | grep -q '^--set: irregularity.length: .*needs run.dt <= 0.00618 ms'"
