@@ -67,7 +67,7 @@ check "merge: a shard given twice: refused" bash -c \
 check "merge: the output is one of the shards: refused, the shard whole" bash -c \
 	"cp '$tmp/s1.csv' '$tmp/keep.csv'; ! '$maglev' merge '$tmp/s1.csv' '$tmp/s1.csv' '$tmp/s2.csv' 2>/dev/null && cmp -s '$tmp/s1.csv' '$tmp/keep.csv'"
 edit() { sed "$1" "$tmp/s1.csv" >"$tmp/e.csv"; ! cmp -s "$tmp/e.csv" "$tmp/s1.csv"; }
-for e in 's/^0,83.3333333333333,/0,86.1111111111111,/' '2s/completed/contact/' '2s/,[0-9.]*,/,abc,/3' '2s/,[0-9.]*,/,nan,/5'; do
+for e in 's/^0,83.3333333333333,/0,86.1111111111111,/' '3s/completed/contact/' '3s/,[0-9.]*,/,abc,/3' '3s/,[0-9.]*,/,nan,/5'; do
 	check "merge: an edited shard ($e): refused" bash -c \
 		"edit() { sed \"\$1\" '$tmp/s1.csv' >'$tmp/e.csv'; ! cmp -s '$tmp/e.csv' '$tmp/s1.csv'; }; edit '$e' && ! '$maglev' merge '$tmp/m3.csv' '$tmp/e.csv' '$tmp/s2.csv' 2>'$tmp/err' && [ ! -e '$tmp/m3.csv' ]"
 done
@@ -77,7 +77,7 @@ sed -i 's/^ei = .*/ei = 2.6e7 kN*m^2/' "$tmp/copy.scene"
 (cd "$tmp" && "$maglev" sweep ./copy.scene "${short[@]}" --speed 300:500:50 --shard 2/2 --csv s2b.csv -q)
 check "merge: a scene edited between shards (ei): another sweep, refused" bash -c \
 	"! '$maglev' merge '$tmp/m5.csv' '$tmp/s1.csv' '$tmp/s2b.csv' 2>'$tmp/err' && grep -q 'another scene, overrides or axes' '$tmp/err'"
-grep -v '^#' "$tmp/s2.csv" | head -c -20 >"$tmp/cut.csv" # the last row cut mid-way
+sed '/^# maglev sweep end/,$d' "$tmp/s2.csv" | head -c -20 >"$tmp/cut.csv" # the last row cut mid-way
 check "merge: a row cut short says so (not '66 fields of 66')" bash -c \
 	"! '$maglev' merge '$tmp/m6.csv' '$tmp/s1.csv' '$tmp/cut.csv' 2>'$tmp/err' && grep -q 'cut short (no end of line)' '$tmp/err'"
 

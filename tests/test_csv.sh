@@ -57,8 +57,8 @@ check "sweep CSV: pandas read_csv(comment='#') and numpy genfromtxt(names=True) 
 	"$py" "$tmp/read.py" sweep "$tmp/sw.csv"
 check "run CSV: both readers load every step; t and x_front tell every step apart" \
 	"$py" "$tmp/read.py" run "$tmp/run.csv" "$steps"
-check "sweep CSV: the header is the first line, the sweep's '#' lines after the rows" \
-	bash -c "head -1 '$tmp/sw.csv' | grep -q '^run,run.speed \[m/s\],vehicle.gap \[m\],outcome,' && tail -n +2 '$tmp/sw.csv' | grep -q '^# maglev sweep runs=9'"
+check "sweep CSV: the header is the first line (its last column the check), the sweep's identity the second" \
+	bash -c "head -1 '$tmp/sw.csv' | grep -q '^run,run.speed \[m/s\],vehicle.gap \[m\],outcome,.*,check$' && sed -n 2p '$tmp/sw.csv' | grep -q '^# maglev sweep runs=9 shard=1/1 id=[0-9a-f]\{16\} params=[0-9a-f]\{16\} over='"
 
 # the run's CSV carries its scene: its listing, "# " taken off, reruns it to the same peaks
 sed -n '/^# the scene as run/,$ { /^# the scene as run/d; s/^# //p }' "$tmp/run.csv" >"$tmp/again.scene"

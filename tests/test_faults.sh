@@ -173,6 +173,20 @@ if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=256k tmpfs "$full" 2>/dev/null; 
 	check "full disk: study leaves no report" test ! -e "$full/study/report.md"
 	check "full disk: no temporary file" no_temp "$full"
 	check "full disk: nothing else was left" test "$(ls -A "$full" | tr '\n' ' ')" = "filler old.csv t.scene "
+	# a sweep that fills the disk keeps its finished rows, resumable (issue 21): 8 KiB freed
+	sw=(sweep "$scene" --set guideway.spans=4 --speed 100:700:40 -q)
+	"$maglev" "${sw[@]}" --csv "$tmp/sw_ref.csv"
+	truncate -s $(($(stat -c %s "$full/filler") - 8192)) "$full/filler"
+	"$maglev" "${sw[@]}" --csv "$full/sw.csv" 2>"$tmp/err"
+	rc=$?
+	n=$(grep -c '^[0-9]' "$full/sw.csv" 2>/dev/null)
+	check "full disk mid-sweep: exit 1 ($rc), says the whole rows are kept" bash -c \
+		"[ $rc -eq 1 ] && grep -q '$full/sw.csv: write failed: No space left on device after $n of 16 rows: the $n whole rows are kept' '$tmp/err'"
+	check "full disk mid-sweep: the file holds $n whole rows, no temporary file" bash -c \
+		"$(declare -f whole_csv no_temp); [ '$n' -ge 3 ] && [ '$n' -lt 16 ] && whole_csv '$full/sw.csv' && no_temp '$full'"
+	rm -f "$full/filler"
+	check "full disk mid-sweep: space freed, --resume gives the uninterrupted sweep's bytes" bash -c \
+		"'$maglev' ${sw[*]} --csv '$full/sw.csv' --resume && cmp '$full/sw.csv' '$tmp/sw_ref.csv'"
 	umount "$full" && mounts=("${mounts[@]/$full/}")
 else
 	skip "full disk on a file system (needs root to mount a tiny tmpfs): only /dev/full was tried"

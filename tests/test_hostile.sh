@@ -115,7 +115,7 @@ check "SIGHUP (an ssh drop) of a run: exit 130, no CSV, no temporary file" bash 
 	"[ $rc -eq 130 ] && ! test -e '$tmp/hup.csv' && test -z \"\$(find '$tmp' -name 'hup.csv.tmp.*')\""
 "$maglev" sweep "$scene" --set guideway.spans=1 --speed 300:500:100 --shard 1/2 --csv "$tmp/s1.csv" -q
 "$maglev" sweep "$scene" --set guideway.spans=1 --speed 300:500:100 --shard 2/2 --csv "$tmp/s2.csv" -q
-sed '2 s/$/,junk/' "$tmp/s2.csv" >"$tmp/s2bad.csv" # the first row
+sed '3 s/$/,junk/' "$tmp/s2.csv" >"$tmp/s2bad.csv" # the first row (line 2: the sweep's identity)
 check "merge of a shard with a corrupt row: refused with file and line, exit 2" bash -c \
 	"! '$maglev' merge '$tmp/m.csv' '$tmp/s1.csv' '$tmp/s2bad.csv' 2>'$tmp/err' && grep -q 's2bad.csv:[0-9]*: not a whole row' '$tmp/err' && [ ! -e '$tmp/m.csv' ]"
 cp "$scene" "$tmp/t.scene"

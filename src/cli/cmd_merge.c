@@ -2,15 +2,17 @@
  * maglev merge OUT SHARD...: the shards of a sweep split over a cluster
  * (`sweep --shard K/N`) joined into the file one machine writes, byte for
  * byte.  Nothing is taken on trust: every shard must name the same sweep
- * (its id: the resolved scene, overrides and axes, not the scene's path),
- * hold whole rows whose run index belongs to its shard and whose swept
- * values are the grid's, and match the checksum of its rows; together the
- * shards must hold every run once.  OUT may not be one of the shards.
+ * (its identity line before the rows, sweep_file.h: the resolved scene,
+ * overrides and axes, not the scene's path), hold whole rows, each with its
+ * check, whose run index belongs to its shard and whose swept values are the
+ * grid's; together the shards must hold every run once.  OUT may not be one
+ * of the shards.  A file `sweep --resume` wrote is a shard like any other.
  */
 #include "cli.h"
 #include "csv_in.h"
 #include "output.h"
 #include "sweep.h"
+#include "sweep_file.h"
 #include "units.h"
 
 #include <inttypes.h>
@@ -27,7 +29,7 @@ struct row {
 struct footer {
 	long runs;
 	int shard_k, shard_n;
-	uint64_t id, rows;
+	uint64_t id, params;
 	struct mg_axis ax[2];
 	int n_axes;
 	const char *rest; /* from " over=" on, within the line */
@@ -37,7 +39,7 @@ struct merge {
 	const char *shard; /* the file being read */
 	char *header;      /* the first shard's */
 	int header_fields;
-	char *footer_line; /* the first shard's '#' sweep line */
+	char *footer_line; /* the first shard's identity line */
 	struct footer first;
 	char **refs; /* the first shard's other '#' lines */
 	size_t n_refs;
@@ -52,24 +54,19 @@ static int by_index(const void *a, const void *b)
 	return (x->index > y->index) - (x->index < y->index);
 }
 
-/* Fields of one line (the sweep writes no quoted commas). */
-static int csv_fields(const char *line)
-{
-	int n = 1;
-	for (const char *p = line; *p; p++)
-		n += *p == ',';
-	return n;
-}
-
-/* "# maglev sweep runs=N shard=K/N id=H rows=H over=... scene=..." */
+/* "# maglev sweep runs=N shard=K/N id=H params=H over=... scene=..." */
 static bool parse_footer(const char *line, struct footer *f)
 {
 	memset(f, 0, sizeof *f);
-	int used = 0;
-	if (sscanf(line, "# maglev sweep runs=%ld shard=%d/%d id=%" SCNx64 " rows=%" SCNx64 "%n",
-	           &f->runs, &f->shard_k, &f->shard_n, &f->id, &f->rows, &used) != 5)
+	struct mg_sweep_ident id;
+	if (!mg_sweep_ident_parse(line, &id))
 		return false;
-	f->rest = line + used;
+	f->runs = id.runs;
+	f->shard_k = id.shard_k;
+	f->shard_n = id.shard_n;
+	f->id = id.id;
+	f->params = id.params;
+	f->rest = id.rest;
 	const char *p = f->rest;
 	while (f->n_axes < 2 && strncmp(p, " over=", 6) == 0) {
 		char spec[256];
@@ -114,7 +111,7 @@ static const char *row_problem(const struct merge *m, const struct footer *f, co
 		return why;
 	}
 	const char *p = end + 1;
-	for (int field = 1; field < m->header_fields; field++) {
+	for (int field = 1; field < m->header_fields - 1; field++) { /* the last: the check */
 		size_t n = strcspn(p, ",\n");
 		if (field <= f->n_axes) {
 			char want[64];
@@ -184,12 +181,15 @@ static int read_shard(struct merge *m, const char *path)
 	long len;
 	char *header = NULL, *footer_line = NULL;
 	size_t first_row = m->n_rows;
-	uint64_t rows_hash = MG_FNV_START;
+	long end_rows = -1; /* "# maglev sweep end rows=N" */
 	while (code == MG_EXIT_OK && (len = mg_csv_next(&in)) >= 0) {
 		const char *line = in.line;
 		if (line[0] == '#') {
-			if (strncmp(line, "# maglev sweep ", 15) == 0 && !footer_line)
+			if (strncmp(line, MG_SWEEP_IDENT, strlen(MG_SWEEP_IDENT)) == 0 &&
+			    !footer_line)
 				footer_line = strdup(line);
+			else if (strncmp(line, MG_SWEEP_END, strlen(MG_SWEEP_END)) == 0)
+				end_rows = strtol(line + strlen(MG_SWEEP_END), NULL, 10);
 			else if (!m->header && strncmp(line, "# reference", 11) == 0) {
 				char **more = realloc(m->refs, (m->n_refs + 1) * sizeof *m->refs);
 				if (!more || !(more[m->n_refs] = strdup(line)))
@@ -203,6 +203,15 @@ static int read_shard(struct merge *m, const char *path)
 			header = strdup(line);
 			continue;
 		}
+		if (!footer_line) {
+			fprintf(stderr,
+			        "maglev merge: %s:%ld: no '# maglev sweep' line before the rows "
+			        "(written "
+			        "by an older maglev, or edited): its rows cannot be verified\n",
+			        path, in.lineno);
+			code = MG_EXIT_USAGE;
+			break;
+		}
 		if (!in.ended) {
 			fprintf(
 			    stderr,
@@ -211,8 +220,8 @@ static int read_shard(struct merge *m, const char *path)
 			code = MG_EXIT_USAGE;
 			break;
 		}
-		int fields = csv_fields(line);
-		int want = m->header ? m->header_fields : csv_fields(header);
+		int fields = mg_sweep_fields(line);
+		int want = m->header ? m->header_fields : mg_sweep_fields(header);
 		if (fields != want) {
 			fprintf(stderr,
 			        "maglev merge: %s:%ld: not a whole row of this sweep (%d fields, "
@@ -224,8 +233,8 @@ static int read_shard(struct merge *m, const char *path)
 		/* rows are checked once the footer is known: keep them for now */
 		if (!add_row(m, -1, line, (size_t)len))
 			code = MG_EXIT_IO;
-		m->rows[m->n_rows - 1].index = in.lineno; /* its line, until checked */
-		rows_hash = mg_fnv1a(rows_hash, m->rows[m->n_rows - 1].text, (size_t)len + 1);
+		else
+			m->rows[m->n_rows - 1].index = in.lineno; /* its line, until checked */
 	}
 	if (code == MG_EXIT_OK && len == -2)
 		code = MG_EXIT_USAGE;
@@ -239,7 +248,7 @@ static int read_shard(struct merge *m, const char *path)
 	}
 	if (code == MG_EXIT_OK && !m->header) {
 		m->header = strdup(header);
-		m->header_fields = csv_fields(header);
+		m->header_fields = mg_sweep_fields(header);
 		m->footer_line = strdup(footer_line);
 		/* first.rest points into the line kept, not into this function's copy */
 		if (m->footer_line)
@@ -259,18 +268,25 @@ static int read_shard(struct merge *m, const char *path)
 			code = MG_EXIT_USAGE;
 		}
 	}
-	if (code == MG_EXIT_OK && rows_hash != f.rows) {
+	if (code == MG_EXIT_OK && end_rows >= 0 && end_rows != (long)(m->n_rows - first_row)) {
 		fprintf(stderr,
-		        "maglev merge: %s: its rows are not those the sweep wrote (their "
-		        "checksum differs: the file was edited or damaged)\n",
-		        path);
+		        "maglev merge: %s: %zu rows, its end line says %ld (rows were removed or "
+		        "added)\n",
+		        path, m->n_rows - first_row, end_rows);
 		code = MG_EXIT_USAGE;
 	}
 	/* each row: its run belongs here, its values are the grid's, its fields are numbers */
 	for (size_t r = first_row; code == MG_EXIT_OK && r < m->n_rows; r++) {
 		char why[256];
 		long index, lineno = m->rows[r].index;
-		const char *bad = row_problem(m, &f, m->rows[r].text, &index, why, sizeof why);
+		char *text = m->rows[r].text;
+		size_t n = strlen(text);
+		text[n - 1] = '\0'; /* its check is of the line without its newline */
+		const char *bad =
+		    mg_sweep_row_verify(text, f.id, m->header_fields, why, sizeof why);
+		text[n - 1] = '\n';
+		if (!bad)
+			bad = row_problem(m, &f, text, &index, why, sizeof why);
 		if (!bad && m->seen[index])
 			bad = "a run given twice";
 		if (bad) {
@@ -297,14 +313,11 @@ static int write_merged(const struct merge *m, const char *out_path)
 		return MG_EXIT_IO;
 	}
 	fprintf(out.f, "%s\n", m->header);
-	uint64_t h = MG_FNV_START;
-	for (size_t i = 0; i < m->n_rows; i++) {
+	fprintf(out.f, MG_SWEEP_IDENT "%ld shard=1/1 id=%016" PRIx64 " params=%016" PRIx64 "%s\n",
+	        m->first.runs, m->first.id, m->first.params, m->first.rest);
+	for (size_t i = 0; i < m->n_rows; i++)
 		fputs(m->rows[i].text, out.f);
-		h = mg_fnv1a(h, m->rows[i].text, strlen(m->rows[i].text));
-	}
-	fprintf(out.f,
-	        "# maglev sweep runs=%ld shard=1/1 id=%016" PRIx64 " rows=%016" PRIx64 "%s\n",
-	        m->first.runs, m->first.id, h, m->first.rest);
+	fprintf(out.f, MG_SWEEP_END "%zu\n", m->n_rows);
 	for (size_t i = 0; i < m->n_refs; i++)
 		fprintf(out.f, "%s\n", m->refs[i]);
 	if (!mg_out_close(&out, true, err, sizeof err)) {

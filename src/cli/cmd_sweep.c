@@ -10,6 +10,7 @@
 #include "pool.h"
 #include "scene_io.h"
 #include "sweep.h"
+#include "sweep_file.h"
 #include "sweep_resume.h"
 
 #include <errno.h>
@@ -67,7 +68,7 @@ static void csv_header(FILE *f, const struct mg_axis *ax, int n_axes, int N, int
 	}
 	for (int j = 1; j <= N; j++)
 		fprintf(f, ",deck_acc_%d [m/s^2],elastic_%d [m]", j, j);
-	fputc('\n', f);
+	fputs(",check\n", f); /* last, whatever columns come before it (sweep_file.h) */
 }
 
 static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_axis *ax,
@@ -127,7 +128,6 @@ static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_
 			        p->span_elastic[j].value + 0.0);
 		else
 			fputs(",,", f);
-	fputc('\n', f);
 }
 
 /*
@@ -150,20 +150,49 @@ struct row_writer {
 	bool final;   /* no batch to come: pass over the runs not run */
 	bool bar;     /* draw the progress bar (stderr is a terminal) */
 	int written, contacts;
-	int cars;      /* the most cars of any run: a train's columns */
-	uint64_t hash; /* of the rows written, for the '#' line (merge checks it) */
+	int cars;    /* the most cars of any run: a train's columns */
+	uint64_t id; /* the sweep's: each row's check starts from it (sweep_file.h) */
+	/* bytes of whole rows (and the lines before them) in the file; a write failed (a full
+	 * disk, a size limit): nothing more is written, the sweep stops, that many are kept */
+	long long good;
+	bool failed;
+	int error;                  /* the failed write's errno */
+	const struct mg_file *file; /* the output (NULL: standard output), for that errno */
+	int kept_written;           /* of the rows kept from an earlier file */
 	/* the bar over every batch: runs to do, done before this batch, since when */
 	int to_run, ran_before;
 	double t0;
 };
 
-/* One row, written whole and flushed, and folded into the hash. */
+/* One row, written whole and flushed.  A write that fails stops the sweep (its runs would
+ * be lost): the rows before it are kept (run_and_write). */
 static void put_row(struct row_writer *w, const char *text, size_t len)
 {
-	fwrite(text, 1, len, w->f);
-	fflush(w->f); /* whole rows reach the file as they finish */
-	w->hash = mg_fnv1a(w->hash, text, len);
+	if (w->failed)
+		return;
+	/* whole rows reach the file as they finish */
+	errno = 0;
+	if (fwrite(text, 1, len, w->f) != len || fflush(w->f) != 0 || ferror(w->f)) {
+		w->failed = true;
+		w->error = w->file && mg_file_error(w->file) ? mg_file_error(w->file) : errno;
+		mg_interrupted = -1; /* not a signal: stops the pool as Ctrl-C does */
+		return;
+	}
+	w->good += (long long)len;
 	w->written++;
+}
+
+/* A computed row (no newline) with its check and newline, then put_row. */
+static bool put_checked(struct row_writer *w, const char *text, size_t len)
+{
+	char *line = malloc(len + 19);
+	if (!line)
+		return false;
+	memcpy(line, text, len);
+	int n = snprintf(line + len, 19, ",%016" PRIx64 "\n", mg_sweep_row_check(w->id, text, len));
+	put_row(w, line, len + (size_t)n);
+	free(line);
+	return true;
 }
 
 static void write_rows(const struct mg_pool_progress *progress, void *user)
@@ -183,6 +212,7 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 			text[len] = '\n';
 			put_row(w, text, len + 1);
 			free(text);
+			w->kept_written += !w->failed;
 			continue;
 		}
 		if (slot == SLOT_LATER) {
@@ -202,8 +232,10 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 			break;
 		csv_row(m, w->todo[w->next], r, w->ax, w->n_axes, w->cars);
 		fclose(m);
-		put_row(w, text, len);
+		bool put = put_checked(w, text, len);
 		free(text);
+		if (!put)
+			break; /* out of memory: the row stays for the next tick */
 		w->contacts += r->sum.event.status == MG_ERR_CONTACT;
 	}
 	if (w->bar && progress) {
@@ -391,14 +423,13 @@ static int check_points(const struct sweep_args *a, const struct mg_scene *base,
 	return bad;
 }
 
-/* The '#' lines after the rows: the sweep's identity (the resolved scene and axes) and its
- * rows' checksum, which merge checks, then the reference speeds inside the range. */
-static void write_footer(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
-                         const struct grid *g, uint64_t rows_hash)
+/* The identity line before the rows (sweep_file.h): the resolved scene and the grid by
+ * hash, then the axes, the scene's path and the overrides as given. */
+static void write_ident(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
+                        const struct grid *g)
 {
-	int n_runs = g->n_runs;
-	fprintf(f, "# maglev sweep runs=%d shard=%d/%d id=%016" PRIx64 " rows=%016" PRIx64, n_runs,
-	        a->shard_k, a->shard_n, mg_sweep_id(base, a->ax, a->n_axes), rows_hash);
+	fprintf(f, MG_SWEEP_IDENT "%d shard=%d/%d id=%016" PRIx64 " params=%016" PRIx64, g->n_runs,
+	        a->shard_k, a->shard_n, mg_sweep_id(base, a->ax, a->n_axes), mg_sweep_params(base));
 	for (int k = 0; k < a->n_axes; k++) {
 		char spec[192];
 		mg_axis_spec(&a->ax[k], spec, sizeof spec);
@@ -411,6 +442,13 @@ static void write_footer(FILE *f, const struct sweep_args *a, const struct mg_sc
 		mg_comment_text(f, a->scene.sets[i]);
 	}
 	fputc('\n', f);
+}
+
+/* The '#' lines after the rows: their number, then the reference speeds inside the range. */
+static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
+                      const struct grid *g, int rows)
+{
+	fprintf(f, MG_SWEEP_END "%d\n", rows);
 	const struct mg_param *speed = mg_param_find("run.speed");
 	if (a->ax[0].p == speed || (a->n_axes > 1 && a->ax[1].p == speed))
 		reference_speeds(f, base, g->speed_lo, g->speed_hi);
@@ -458,9 +496,15 @@ static int read_kept(const struct sweep_args *a, const struct mg_scene *base, co
 		return MG_EXIT_OK;
 	char *header = header_text(a, base, g->cars);
 	struct point_values pv = {a, base};
-	struct mg_resume_want want = {
-	    header,     g->n_runs, a->shard_k, a->shard_n, mg_sweep_id(base, a->ax, a->n_axes),
-	    row_values, &pv};
+	struct mg_resume_want want = {.header = header,
+	                              .fields = header ? mg_sweep_fields(header) : 0,
+	                              .n_runs = g->n_runs,
+	                              .shard_k = a->shard_k,
+	                              .shard_n = a->shard_n,
+	                              .id = mg_sweep_id(base, a->ax, a->n_axes),
+	                              .params = mg_sweep_params(base),
+	                              .values = row_values,
+	                              .user = &pv};
 	bool missing = false;
 	bool ok = header && mg_resume_read(kept, a->csv_path, &want, &missing);
 	free(header);
@@ -486,6 +530,63 @@ static int fill_batch(const struct sweep_args *a, const struct mg_scene *base, c
 		w->slot[*from] = m++;
 	}
 	return m;
+}
+
+/* The header and the identity line (before the first row: a file cut anywhere says whose),
+ * flushed; their bytes, or -1 if they could not be written. */
+static long long write_top(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
+                           const struct grid *g)
+{
+	char *text = NULL;
+	size_t len = 0;
+	FILE *m = open_memstream(&text, &len);
+	if (!m)
+		return -1;
+	csv_header(m, a->ax, a->n_axes, base->guideway.n_spans, g->cars);
+	write_ident(m, a, base, g);
+	fclose(m);
+	bool ok = fwrite(text, 1, len, f) == len && fflush(f) == 0;
+	free(text);
+	return ok ? (long long)len : -1;
+}
+
+/*
+ * A write failed (a full disk, a file size limit): the whole rows written before it are
+ * kept as the file (resumable, as after Ctrl-C) if they are at least the rows an earlier
+ * file held, else the earlier file is left as it was.  Exit 1 either way.
+ */
+static int keep_after_failure(const struct sweep_args *a, struct mg_out *out,
+                              const struct row_writer *rw, const struct mg_resume *kept)
+{
+	const char *path = a->csv_path;
+	int e = path && mg_file_error(&out->file) ? mg_file_error(&out->file) : rw->error;
+	const char *why = strerror(e ? e : EIO);
+	if (!path) { /* standard output: what reached it is there */
+		fprintf(stderr,
+		        "maglev sweep: standard output: write failed: %s after %d of %d rows\n",
+		        why, rw->written, rw->n_todo);
+		return MG_EXIT_IO;
+	}
+	/* every row of the earlier file rewritten: the new file replaces it; else it is left
+	 * beside it, where --resume finds it (PATH.tmp.PID.N of a process gone) */
+	bool replace = rw->kept_written == kept->kept;
+	char err[512];
+	if (rw->written == 0) {
+		mg_out_close(out, false, err, sizeof err);
+		fprintf(stderr, "maglev sweep: %s: write failed: %s before any row (%s)\n", path,
+		        why, out->file.replacing ? "the file is as it was" : "nothing written");
+		return MG_EXIT_IO;
+	}
+	if (!mg_file_keep_prefix(&out->file, rw->good, replace, err, sizeof err)) {
+		fprintf(stderr, "maglev sweep: %s: write failed: %s; %s\n", path, why, err);
+		return MG_EXIT_IO;
+	}
+	fprintf(stderr,
+	        "maglev sweep: %s: write failed: %s after %d of %d rows: the %d whole rows are "
+	        "kept%s%s (maglev sweep ... --resume continues it)\n",
+	        path, why, rw->written, rw->n_todo, rw->written, replace ? "" : " in ",
+	        replace ? "" : out->file.tmp);
+	return MG_EXIT_IO;
 }
 
 /*
@@ -521,6 +622,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	if (!a->quiet)
 		say_estimate(seconds, to_run, a->jobs);
 	mg_catch_interrupts(); /* before the file exists, so that Ctrl-C never leaves it behind */
+	signal(SIGXFSZ, SIG_IGN); /* a file size limit: a failed write (EFBIG), rows kept */
 	if (a->csv_path) {
 		if (!mg_out_open(&out, a->csv_path, err, sizeof err)) {
 			fprintf(stderr, "maglev sweep: %s\n", err);
@@ -533,23 +635,28 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	/* the header is the first line (numpy's genfromtxt takes it for the names); the rows
 	 * follow as their runs finish, in order, each flushed whole (a second Ctrl-C keeps
 	 * them: mg_file_keep_on_signal) */
-	csv_header(f, a->ax, a->n_axes, base->guideway.n_spans, g->cars);
-	fflush(f);
+	long long good = write_top(f, a, base, g);
 	if (a->csv_path)
 		mg_file_keep_on_signal(&out.file);
 	struct row_writer rw = {.f = f,
 	                        .todo = g->todo,
 	                        .n_todo = g->n_todo,
-	                        .kept = kept->row,
+	                        .kept = (const char *const *)kept->row,
 	                        .slot = slot,
 	                        .batch = batch,
 	                        .ax = a->ax,
 	                        .n_axes = a->n_axes,
 	                        .cars = g->cars,
-	                        .hash = MG_FNV_START,
+	                        .id = mg_sweep_id(base, a->ax, a->n_axes),
+	                        .good = good > 0 ? good : 0,
+	                        .file = a->csv_path ? &out.file : NULL,
+	                        .failed = good < 0,
+	                        .error = good < 0 ? errno : 0,
 	                        .bar = !a->quiet && isatty(STDERR_FILENO),
 	                        .to_run = to_run,
 	                        .t0 = mg_now_s()};
+	if (rw.failed)
+		mg_interrupted = -1; /* the header did not reach the file: nothing is run */
 	int from = 0, used = 1;
 	for (;;) {
 		rw.stopped = false;
@@ -567,14 +674,19 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	rw.stopped = rw.final = true;
 	write_rows(NULL, &rw);
 	double wall = mg_now_s() - rw.t0;
-	write_footer(f, a, base, g, rw.hash);
+	if (!rw.failed)
+		write_end(f, a, base, g, rw.written);
 	free(slot);
 	free(batch);
 	const char *path = a->csv_path;
+	if (rw.failed || (path && ferror(f)))
+		return keep_after_failure(a, &out, &rw, kept);
 	if (path && !mg_out_close(&out, true, err, sizeof err)) {
 		fprintf(stderr, "maglev sweep: %s\n", err);
-		return MG_EXIT_IO; /* over an interruption too: nothing was kept */
+		return MG_EXIT_IO; /* the file is as it was */
 	}
+	if (path)
+		mg_resume_remove_leftovers(kept); /* their rows are in the file now */
 	if (!path)
 		fflush(stdout); /* the rows before the message */
 	if (mg_interrupted) {

@@ -45,5 +45,7 @@ uint64_t mg_fnv1a(uint64_t h, const void *data, size_t n);
  * have it equal whatever path named the scene; an edited scene changes it.
  */
 uint64_t mg_sweep_id(const struct mg_scene *base, const struct mg_axis *ax, int n_axes);
+/** A hash of the resolved base scene alone (every key, after the overrides): params=. */
+uint64_t mg_sweep_params(const struct mg_scene *base);
 
 #endif

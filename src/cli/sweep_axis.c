@@ -135,3 +135,8 @@ uint64_t mg_sweep_id(const struct mg_scene *base, const struct mg_axis *ax, int 
 	free(text);
 	return h;
 }
+
+uint64_t mg_sweep_params(const struct mg_scene *base)
+{
+	return mg_sweep_id(base, NULL, 0);
+}

@@ -390,3 +390,31 @@ bool mg_file_same(const char *a, const char *b)
 	char ca[MG_FILE_PATH_MAX + PATH_MAX], cb[MG_FILE_PATH_MAX + PATH_MAX];
 	return canonical(a, ca, sizeof ca) && canonical(b, cb, sizeof cb) && strcmp(ca, cb) == 0;
 }
+
+bool mg_file_keep_prefix(struct mg_file *o, long long bytes, bool replace, char *err, size_t errlen)
+{
+	if (!o->f) {
+		say(err, errlen, o->name, "write failed", EBADF, "");
+		return false;
+	}
+	close_stream(o); /* its error is the caller's to report: the prefix is what counts */
+	if (o->direct)
+		return true;
+	int e = 0;
+	if (truncate(o->tmp, (off_t)bytes) != 0 || (replace && rename(o->tmp, o->path) != 0))
+		e = errno;
+	if (e) {
+		unlink(o->tmp);
+		say(err, errlen, o->name, "cannot keep what was written", e,
+		    o->replacing ? " (the file is as it was)" : " (nothing written)");
+	}
+	temp_release(o);
+	if (e || replace)
+		o->tmp[0] = '\0';
+	return e == 0;
+}
+
+int mg_file_error(const struct mg_file *o)
+{
+	return o->sink ? o->sink->error : 0;
+}

@@ -64,6 +64,20 @@ bool mg_file_commit(struct mg_file *o, char *err, size_t errlen);
 void mg_file_abort(struct mg_file *o);
 
 /**
+ * After a failed write (a full disk, a file size limit): closes o->f,
+ * cuts the new file to its first `bytes` bytes (the whole rows written
+ * before the failure) and, if replace, renames it over the target, else
+ * leaves it under its temporary name (o->tmp, kept for messages).  False
+ * with "PATH: cannot keep what was written: REASON" in err if that fails
+ * (the new file is then removed).  Written in place (a device): only closes.
+ */
+/** The errno of the first write that failed so far (0: none). */
+int mg_file_error(const struct mg_file *o);
+
+bool mg_file_keep_prefix(struct mg_file *o, long long bytes, bool replace, char *err,
+                         size_t errlen);
+
+/**
  * Marks o so that mg_file_signal_cleanup() renames what it holds into place
  * instead of removing it: an output whose every write is whole by itself
  * (a sweep's rows, each flushed as it is written).
