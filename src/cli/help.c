@@ -150,10 +150,14 @@ static const struct mg_help commands[] = {
      "swept values, how the run ended, every peak with its time, position, and the gap and "
      "current at that instant, the minimum gap, ride comfort (W_k rms and W_z at the car "
      "body's middle and ends) and every span's peak deck acceleration and elastic "
-     "deflection; '#' lines after the rows name the sweep and give the analytic reference "
-     "speeds inside the range. A run that ends in contact is a row, not a failure. Ctrl-C or "
-     "SIGTERM writes every finished row (exit 130), and --resume continues it. Its memory "
-     "does not grow with the number of runs.",
+     "deflection, and last a check. Line 2, before the rows, names the sweep ('# maglev "
+     "sweep runs=N shard=K/N id=H params=H over=... scene=...': params a hash of the resolved "
+     "scene, id of that and the grid); each row's check is FNV-1a 64 of the id's 16 hex "
+     "digits and the row's text before its last comma; '#' lines after the rows give their "
+     "number and the analytic reference speeds inside the range. A run that ends in contact "
+     "is a row, not a failure. Ctrl-C or SIGTERM writes every finished row (exit 130); a "
+     "write that fails (a full disk) stops the sweep and keeps its whole rows (exit 1); "
+     "--resume continues either. Its memory does not grow with the number of runs.",
      {ARG_SCENE,
       OPT_SET,
       {"--speed FROM:TO:STEP", "speeds in km/h: the same as --over run.speed=FROM:TO:STEPkm/h"},
@@ -165,9 +169,12 @@ static const struct mg_help commands[] = {
       {"--shard K/N", "run only every Nth run from the Kth (1 <= K <= N), e.g. for a cluster's "
                       "job array; maglev merge joins the shards"},
       {"--csv FILE", "write the rows to FILE (default: standard output)"},
-      {"--resume", "continue the sweep whose CSV is --csv FILE (interrupted, or a task run "
-                   "again): keep its finished rows, run only the missing ones, and write the "
-                   "file an uninterrupted sweep writes; a file of another sweep is refused"},
+      {"--resume", "continue the sweep whose CSV is --csv FILE (interrupted, killed, a full "
+                   "disk, or a task run again): keep its finished rows, run only the missing "
+                   "ones, and write the file an uninterrupted sweep writes. Every kept row is "
+                   "verified (header, identity line, field count, check, shard, swept values) "
+                   "or the file is refused with the reason; only a regular file is read, "
+                   "bounded; FILE.tmp.PID.N left by a killed sweep is read too"},
       {"-q, --quiet", "no progress bar and no closing summary on stderr"}},
      {"maglev sweep default --speed 100:700:10 --csv sweep.csv",
       "maglev sweep default --over vehicle.gap=10:30:5 --speed 300:600:50",
