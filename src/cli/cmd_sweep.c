@@ -581,6 +581,8 @@ static int keep_after_failure(const struct sweep_args *a, struct mg_out *out,
 		fprintf(stderr, "maglev sweep: %s: write failed: %s; %s\n", path, why, err);
 		return MG_EXIT_IO;
 	}
+	if (replace)
+		mg_resume_remove_leftovers(kept); /* every row they held is in the file */
 	fprintf(stderr,
 	        "maglev sweep: %s: write failed: %s after %d of %d rows: the %d whole rows are "
 	        "kept%s%s (maglev sweep ... --resume continues it)\n",
