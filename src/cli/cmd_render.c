@@ -26,6 +26,7 @@ static const char usage_text[] =
     "usage: maglev render SCENE (--out DIR | --video FILE.mp4) [--set section.key=value ...]\n"
     "       [--fps 30] [--size 1280x720] [--view side|follow|span|overview] [--span K]\n"
     "       [--exaggerate 50] [--slowmo 1] [--frames A:B] [--backend osmesa|egl] [--overwrite]\n"
+    "       [--encoder-timeout 30]\n"
     "  --overwrite           remove the frame_*.png of an earlier render in DIR first\n";
 
 bool mg_check_out_dir(const char *cmd, const char *dir)
@@ -124,6 +125,7 @@ struct request {
 	struct mg_movie_config cfg;
 	bool overwrite;
 	const char *video; /* --video FILE, or NULL */
+	double stall_s;    /* --encoder-timeout, s */
 	int span;          /* --span K, 0 if not given */
 };
 
@@ -133,7 +135,7 @@ static int read_request(int argc, char **argv, struct request *rq)
 	rq->cfg = mg_movie_config_default();
 	rq->cfg.out_dir = NULL;
 	const char *fps = NULL, *size = NULL, *view = NULL, *backend = NULL, *exag = NULL,
-	           *slowmo = NULL, *frames = NULL, *span = NULL;
+	           *slowmo = NULL, *frames = NULL, *span = NULL, *stall = NULL;
 	const struct mg_opt opts[] = {
 	    {.name = "--out", .what = "a folder", .value = &rq->cfg.out_dir},
 	    {.name = "--video", .what = "a file (.mp4)", .value = &rq->video},
@@ -146,6 +148,7 @@ static int read_request(int argc, char **argv, struct request *rq)
 	    {.name = "--slowmo", .what = "a number", .value = &slowmo},
 	    {.name = "--frames", .what = "A:B", .value = &frames},
 	    {.name = "--overwrite", .flag = &rq->overwrite},
+	    {.name = "--encoder-timeout", .what = "seconds", .value = &stall},
 	    MG_OPT_END};
 	struct mg_movie_config *cfg = &rq->cfg;
 	if (mg_scan("render", argc, argv, &rq->args, opts, NULL, 0, NULL))
@@ -212,6 +215,19 @@ static int read_request(int argc, char **argv, struct request *rq)
 		fprintf(stderr,
 		        "maglev render: --frames: must be A:B or A: with 0 <= A <= B (got %s)\n",
 		        frames);
+		return MG_EXIT_USAGE;
+	}
+	rq->stall_s = MG_ENCODER_STALL_S;
+	if (stall && (!mg_parse_real(stall, &rq->stall_s) ||
+	              !(rq->stall_s >= 1.0 && rq->stall_s <= 3600.0))) {
+		fprintf(stderr,
+		        "maglev render: --encoder-timeout: must be seconds in [1, 3600] (got %s)\n",
+		        stall);
+		return MG_EXIT_USAGE;
+	}
+	char why[4300];
+	if (rq->video && !mg_video_name_ok(rq->video, why, sizeof why)) {
+		fprintf(stderr, "maglev render: %s\n", why);
 		return MG_EXIT_USAGE;
 	}
 	if (!rq->args.path || (!cfg->out_dir && !rq->video)) {
@@ -333,6 +349,45 @@ static void summary(const struct request *rq, const struct mg_movie_result *res,
 	}
 }
 
+/* What a render says at its end, and its exit code. */
+static int render_end(const struct request *rq, enum mg_movie_status st,
+                      const struct mg_movie_result *res, bool video_ok, const char *err,
+                      const char *verr, const struct mg_scene *sc)
+{
+	const struct mg_movie_config *cfg = &rq->cfg;
+	switch (st) {
+	case MG_MOVIE_OK: break;
+	case MG_MOVIE_CANCELLED:
+		if (rq->video)
+			fprintf(stderr,
+			        "maglev render: interrupted: ffmpeg ended and the unfinished video "
+			        "%s removed%s\n",
+			        rq->video, cfg->out_dir ? "" : " (--out DIR keeps the frames)");
+		if (cfg->out_dir)
+			fprintf(stderr, "maglev render: interrupted: %d whole frames kept in %s\n",
+			        res->written, cfg->out_dir);
+		return 130;
+	case MG_MOVIE_ERR_INPUT: fprintf(stderr, "maglev render: %s\n", err); return MG_EXIT_USAGE;
+	default:
+		fprintf(stderr, "maglev render: %s\n", err);
+		if (rq->video && *verr) /* how ffmpeg ended, when it ended by itself */
+			fprintf(stderr, "maglev render: --video %s: %s\n", rq->video, verr);
+		if (res->written && cfg->out_dir)
+			fprintf(stderr, "maglev render: %d whole frames kept in %s\n", res->written,
+			        cfg->out_dir);
+		return MG_EXIT_IO;
+	}
+	if (!video_ok) {
+		fprintf(stderr, "maglev render: --video %s: %s\n", rq->video, verr);
+		return MG_EXIT_IO;
+	}
+	summary(rq, res, cfg->first == 0 && cfg->last < 0, sc->train.cars);
+	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
+	if (res->event.status != MG_OK)
+		mg_print_outcome(stdout, &res->event);
+	return mg_outcome_exit(res->event.status);
+}
+
 int mg_cmd_render(int argc, char **argv)
 {
 	struct request rq = {0};
@@ -394,7 +449,8 @@ int mg_cmd_render(int argc, char **argv)
 		        old, cfg->out_dir);
 	}
 	cfg->png = cfg->out_dir != NULL;
-	struct mg_encoder enc = {.pid = -1, .fd = -1};
+	struct mg_encoder enc = {.pid = -1, .fd = -1, .stall_s = rq.stall_s};
+	cfg->video_stall_s = rq.stall_s;
 	char err[1024] = "";
 	if (rq.video) {
 		if (!mg_encoder_start(&enc, ffmpeg, rq.video, cfg->width, cfg->height, cfg->fps,
@@ -413,32 +469,13 @@ int mg_cmd_render(int argc, char **argv)
 	enum mg_movie_status st = mg_movie_render(&sc, cfg, on_frame, &pr, &res, err, sizeof err);
 	if (pr.last_len)
 		fputc('\n', stderr);
-	/* the video of the frames drawn is kept if they were drawn well, or up to Ctrl-C */
-	bool keep = st == MG_MOVIE_OK || (st == MG_MOVIE_CANCELLED && res.written > 0);
+	/* the video is kept if every frame was drawn and ffmpeg finishes it; on Ctrl-C ffmpeg
+	 * is ended and the unfinished video removed (README: render with --out to keep the
+	 * frames), so that the stop is within a second whatever ffmpeg is doing */
 	char verr[512] = "";
-	bool video_ok = !rq.video || mg_encoder_finish(&enc, keep, verr, sizeof verr);
-	const char *kept_in = cfg->out_dir ? cfg->out_dir : rq.video;
-	switch (st) {
-	case MG_MOVIE_OK: break;
-	case MG_MOVIE_CANCELLED:
-		fprintf(stderr, "maglev render: interrupted: %d whole frames kept in %s\n",
-		        video_ok ? res.written : 0, kept_in);
-		return 130;
-	case MG_MOVIE_ERR_INPUT: fprintf(stderr, "maglev render: %s\n", err); return MG_EXIT_USAGE;
-	default:
-		fprintf(stderr, "maglev render: %s\n", err);
-		if (res.written && cfg->out_dir)
-			fprintf(stderr, "maglev render: %d whole frames kept in %s\n", res.written,
-			        cfg->out_dir);
-		return MG_EXIT_IO;
-	}
-	if (!video_ok) {
-		fprintf(stderr, "maglev render: --video %s: %s\n", rq.video, verr);
-		return MG_EXIT_IO;
-	}
-	summary(&rq, &res, cfg->first == 0 && cfg->last < 0, sc.train.cars);
-	/* the frames show the run up to its end; how it ended, as `maglev run` says it */
-	if (res.event.status != MG_OK)
-		mg_print_outcome(stdout, &res.event);
-	return mg_outcome_exit(res.event.status);
+	bool video_ok = !rq.video || mg_encoder_finish(&enc, st == MG_MOVIE_OK && !mg_interrupted,
+	                                               verr, sizeof verr);
+	if (st == MG_MOVIE_OK && rq.video && (enc.interrupted || mg_interrupted))
+		st = MG_MOVIE_CANCELLED; /* Ctrl-C after the last frame, or as ffmpeg finished */
+	return render_end(&rq, st, &res, video_ok, err, verr, &sc);
 }

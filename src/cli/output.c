@@ -3,8 +3,20 @@
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 volatile sig_atomic_t mg_interrupted;
+
+/* a helper process (render's ffmpeg) in a group of its own, and its temporary file */
+static volatile sig_atomic_t helper_group = -1;
+static char helper_temp[4300];
+
+void mg_end_with_us(long group, const char *temp)
+{
+	helper_group = -1;
+	snprintf(helper_temp, sizeof helper_temp, "%s", temp ? temp : "");
+	helper_group = (sig_atomic_t)group;
+}
 
 /*
  * The first SIGINT/SIGTERM/SIGHUP asks the command to stop at its next step and
@@ -12,12 +24,18 @@ volatile sig_atomic_t mg_interrupted;
  * synthesis of a large rail table), ends the process at once with the
  * default action, as a user pressing Ctrl-C twice expects, after removing
  * every temporary file (mg_file_signal_cleanup: a sweep's CSV, whose rows
- * are whole, is renamed into place instead).  SIGKILL can still leave one.
+ * are whole, is renamed into place instead) and ending a helper that would
+ * outlive us (mg_end_with_us).  SIGKILL can still leave one.
  */
 static void on_signal(int sig)
 {
 	if (mg_interrupted) {
 		mg_file_signal_cleanup(); /* no temporary file left behind (a sweep's rows kept) */
+		if (helper_group > 0) {
+			kill(-(pid_t)helper_group, SIGKILL);
+			if (helper_temp[0])
+				unlink(helper_temp);
+		}
 		signal(sig, SIG_DFL);
 		raise(sig);
 		return;

@@ -35,6 +35,9 @@ bool mg_out_close(struct mg_out *o, bool commit, char *err, size_t errlen);
 extern volatile sig_atomic_t mg_interrupted;
 /** Long commands call this so that Ctrl-C or a batch system's SIGTERM stops them cleanly. */
 void mg_catch_interrupts(void);
+/* A second signal also kills process group `group` (> 0; -1: none) and removes temp (NULL:
+ * none): a helper such as render's ffmpeg is not left running. */
+void mg_end_with_us(long group, const char *temp);
 
 /** Exit codes of the command line (README "Exit codes"). */
 enum {

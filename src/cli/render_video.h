@@ -30,11 +30,25 @@ void mg_ffmpeg_command(char *buf, size_t n, const char *dir, int first, double f
 /** The first executable name on PATH, into path (size n); false if there is none. */
 bool mg_find_program(const char *name, char *path, size_t n);
 
+/**
+ * False, with why in err, if target has no extension, by which ffmpeg
+ * picks the container (a usage error).
+ */
+bool mg_video_name_ok(const char *target, char *err, size_t errlen);
+
+/* s without a byte taken (a frame) or written (the file, after the last frame): a stalled
+ * ffmpeg.  The default of --encoder-timeout; see cmd_render.c for why 30 s. */
+#define MG_ENCODER_STALL_S 60.0
+/* s ffmpeg has after SIGTERM before SIGKILL */
+#define MG_ENCODER_GRACE_S 0.5
+
 /* ffmpeg encoding frames from a pipe into a temporary file beside the target. */
 struct mg_encoder {
 	pid_t pid;
-	int fd; /* the pipe's write end: width x height x 3 bytes a frame, rows bottom-up */
-	char target[4096], tmp[4200];
+	int fd;         /* the pipe's write end: width x height x 3 bytes a frame, rows bottom-up */
+	double stall_s; /* set before mg_encoder_start; 0: MG_ENCODER_STALL_S */
+	bool interrupted; /* mg_encoder_finish was stopped by Ctrl-C (ffmpeg ended) */
+	char target[4096], tmp[4200], tmp_url[4210];
 };
 
 /**
@@ -48,9 +62,14 @@ bool mg_encoder_start(struct mg_encoder *e, const char *path, const char *target
                       int height, double fps, char *err, size_t errlen);
 
 /**
- * Closes the pipe and waits for ffmpeg.  If it succeeded and keep is set,
- * the video is renamed into place and true returned; else the temporary
- * file is removed and err says why (unless !keep).
+ * Closes the pipe.  With keep, waits for ffmpeg to finish the video, as
+ * long as it writes to it (stall_s without its exit or a byte written: it
+ * is ended) and no Ctrl-C comes (it is ended, e->interrupted set); if it
+ * exits 0 the video is renamed into place and true returned.  Without
+ * keep, ffmpeg is ended at once.  It is ended by SIGTERM to its process
+ * group, then SIGKILL after MG_ENCODER_GRACE_S.  On false the temporary
+ * file is removed and err says how ffmpeg ended (a signal, an exit
+ * status, a stall), or is left as it was if it was ended here without keep.
  */
 bool mg_encoder_finish(struct mg_encoder *e, bool keep, char *err, size_t errlen);
 

@@ -2,10 +2,13 @@
 #include "frame_pipe.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 /* A ring of buffers: [head, head + queued) wait for the writer, the one at
@@ -13,10 +16,12 @@
 struct mg_frame_pipe {
 	int fd;
 	size_t bytes;
+	double stall_s;                 /* s without a byte taken: the encoder has stalled */
+	const struct mg_cancel *cancel; /* Ctrl-C: queued frames are dropped */
 	int n_slots;
 	unsigned char **slot;
 	int head, queued;
-	bool drawing, writing, stopping, failed;
+	bool drawing, writing, stopping, failed, cancelled;
 	int written;
 	char err[256];
 	pthread_t thread;
@@ -25,24 +30,52 @@ struct mg_frame_pipe {
 	pthread_cond_t changed;
 };
 
-static bool write_all(int fd, const unsigned char *p, size_t n, char *err, size_t errlen)
+static double now_s(void)
 {
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* How a frame's write ended. */
+enum write_end { WRITE_OK, WRITE_FAILED, WRITE_CANCELLED };
+
+/* Writes n bytes to the non-blocking fd, waiting for room 100 ms at a time: the cancel
+ * is looked at between waits, and stall_s without a byte taken is a stalled encoder. */
+static enum write_end write_all(const struct mg_frame_pipe *pp, const unsigned char *p, size_t n,
+                                char *err, size_t errlen)
+{
+	double last = now_s();
 	while (n > 0) {
-		ssize_t k = write(fd, p, n);
+		ssize_t k = write(pp->fd, p, n);
+		if (k > 0) {
+			p += k;
+			n -= (size_t)k;
+			last = now_s();
+			continue;
+		}
 		if (k < 0 && errno == EINTR)
 			continue;
-		if (k <= 0) {
-			snprintf(err, errlen, "%s",
-			         errno == EPIPE
-			             ? "the encoder stopped reading frames (its message is "
-			               "above)"
-			             : strerror(errno));
-			return false;
+		if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+			if (mg_cancel_asked(pp->cancel, 0.0))
+				return WRITE_CANCELLED;
+			if (now_s() - last > pp->stall_s) {
+				snprintf(err, errlen,
+				         "the encoder took no frame data for %g s: it has stalled "
+				         "(--encoder-timeout)",
+				         pp->stall_s);
+				return WRITE_FAILED;
+			}
+			struct pollfd pf = {.fd = pp->fd, .events = POLLOUT};
+			poll(&pf, 1, 100);
+			continue;
 		}
-		p += k;
-		n -= (size_t)k;
+		snprintf(err, errlen, "%s",
+		         k < 0 && errno == EPIPE ? "the encoder stopped reading frames"
+		                                 : strerror(k < 0 ? errno : EIO));
+		return WRITE_FAILED;
 	}
-	return true;
+	return WRITE_OK;
 }
 
 static void *writer(void *arg)
@@ -55,18 +88,22 @@ static void *writer(void *arg)
 		if (p->queued == 0)
 			break;
 		unsigned char *buf = p->slot[p->head];
-		bool skip = p->failed; /* after a failure, drop what is queued */
+		/* after a failure or Ctrl-C, drop what is queued */
+		bool skip = p->failed || p->cancelled || mg_cancel_asked(p->cancel, 0.0);
 		p->writing = true;
 		pthread_mutex_unlock(&p->lock);
 		char err[256] = "";
-		bool ok = skip || write_all(p->fd, buf, p->bytes, err, sizeof err);
+		enum write_end end =
+		    skip ? WRITE_CANCELLED : write_all(p, buf, p->bytes, err, sizeof err);
 		pthread_mutex_lock(&p->lock);
 		p->writing = false;
-		if (!ok && !p->failed) {
+		if (end == WRITE_FAILED && !p->failed) {
 			p->failed = true;
 			snprintf(p->err, sizeof p->err, "%s", err);
 		}
-		if (ok && !skip)
+		if (end == WRITE_CANCELLED && !p->failed)
+			p->cancelled = true;
+		if (end == WRITE_OK)
 			p->written++;
 		p->head = (p->head + 1) % p->n_slots;
 		p->queued--;
@@ -76,14 +113,21 @@ static void *writer(void *arg)
 	return NULL;
 }
 
-struct mg_frame_pipe *mg_frame_pipe_create(int fd, size_t frame_bytes, int slots, char *err,
-                                           size_t errlen)
+struct mg_frame_pipe *mg_frame_pipe_create(int fd, size_t frame_bytes, int slots, double stall_s,
+                                           const struct mg_cancel *cancel, char *err, size_t errlen)
 {
 	struct mg_frame_pipe *p = calloc(1, sizeof *p);
 	if (!p)
 		goto nomem;
 	p->fd = fd;
 	p->bytes = frame_bytes;
+	p->stall_s = stall_s;
+	p->cancel = cancel;
+	int flags = fcntl(fd, F_GETFL);
+	if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0) {
+		snprintf(err, errlen, "cannot write to the video's pipe: %s", strerror(errno));
+		goto fail;
+	}
 	p->n_slots = slots;
 	pthread_mutex_init(&p->lock, NULL);
 	pthread_cond_init(&p->changed, NULL);
@@ -111,15 +155,23 @@ fail:;
 unsigned char *mg_frame_pipe_acquire(struct mg_frame_pipe *p)
 {
 	pthread_mutex_lock(&p->lock);
-	while (!p->failed && p->queued == p->n_slots)
+	while (!p->failed && !p->cancelled && p->queued == p->n_slots)
 		pthread_cond_wait(&p->changed, &p->lock);
 	unsigned char *buf = NULL;
-	if (!p->failed) {
+	if (!p->failed && !p->cancelled) {
 		buf = p->slot[(p->head + p->queued) % p->n_slots];
 		p->drawing = true;
 	}
 	pthread_mutex_unlock(&p->lock);
 	return buf;
+}
+
+bool mg_frame_pipe_cancelled(struct mg_frame_pipe *p)
+{
+	pthread_mutex_lock(&p->lock);
+	bool c = p->cancelled && !p->failed;
+	pthread_mutex_unlock(&p->lock);
+	return c;
 }
 
 void mg_frame_pipe_submit(struct mg_frame_pipe *p)

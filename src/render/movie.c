@@ -16,6 +16,7 @@ struct mg_movie_config mg_movie_config_default(void)
 	return (struct mg_movie_config){.out_dir = ".",
 	                                .png = true,
 	                                .video_fd = -1,
+	                                .video_stall_s = 60.0,
 	                                .width = 1280,
 	                                .height = 720,
 	                                .samples = 4,
@@ -227,7 +228,8 @@ static enum mg_movie_status frame_out(struct mg_gfx *g, struct outputs *o, const
 	if (o->pipe && !(video = mg_frame_pipe_acquire(o->pipe))) {
 		if (png)
 			mg_png_ring_release(o->ring);
-		return MG_MOVIE_ERR_IO;
+		/* Ctrl-C while the encoder was not taking frames */
+		return mg_frame_pipe_cancelled(o->pipe) ? MG_MOVIE_CANCELLED : MG_MOVIE_ERR_IO;
 	}
 	if (!mg_gfx_read(g, png ? png : video, err, errlen)) {
 		if (png)
@@ -384,8 +386,9 @@ static enum mg_movie_status outputs_open(struct movie *m, char *err, size_t errl
 	if (cfg->png && !(m->out.ring = mg_png_ring_create(cfg->width, cfg->height, 3, cfg->workers,
 	                                                   err, errlen)))
 		return MG_MOVIE_ERR_NOMEM;
-	if (cfg->video_fd >= 0 && !(m->out.pipe = mg_frame_pipe_create(
-	                                cfg->video_fd, m->out.frame_bytes, 3, err, errlen)))
+	if (cfg->video_fd >= 0 &&
+	    !(m->out.pipe = mg_frame_pipe_create(cfg->video_fd, m->out.frame_bytes, 3,
+	                                         cfg->video_stall_s, cfg->cancel, err, errlen)))
 		return MG_MOVIE_ERR_NOMEM;
 	return MG_MOVIE_OK;
 }
@@ -407,7 +410,7 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene,
 	if (!(cfg->fps > 0.0 && cfg->fps <= 1000.0) ||
 	    !(cfg->slowmo >= 1e-3 && cfg->slowmo <= 1e6) ||
 	    !(cfg->exaggerate >= 1.0 && cfg->exaggerate <= 1e5) || cfg->workers < 1 ||
-	    cfg->span < 0 || cfg->span > scene->guideway.n_spans ||
+	    cfg->span < 0 || cfg->span > scene->guideway.n_spans || !(cfg->video_stall_s > 0.0) ||
 	    (!cfg->png && cfg->video_fd < 0)) {
 		snprintf(
 		    err, errlen,

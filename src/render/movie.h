@@ -18,15 +18,17 @@
 #include <stddef.h>
 
 struct mg_movie_config {
-	const char *out_dir; /* existing, writable folder (used if png) */
-	bool png;            /* write out_dir/frame_NNNNN.png */
-	int video_fd;        /* >= 0: each frame's RGB rows (bottom-up, width * height * 3
-	                        bytes) are written to it in order, e.g. ffmpeg's stdin; -1 none */
-	int width, height;   /* px */
-	int samples;         /* multisampling, 4 */
-	double fps;          /* frames per second of the video */
-	double slowmo;       /* the video runs this many times slower than the run, >= 1e-3 */
-	double exaggerate;   /* vertical magnification, >= 1 */
+	const char *out_dir;  /* existing, writable folder (used if png) */
+	bool png;             /* write out_dir/frame_NNNNN.png */
+	int video_fd;         /* >= 0: each frame's RGB rows (bottom-up, width * height * 3
+	                         bytes) are written to it in order, e.g. ffmpeg's stdin; -1 none */
+	double video_stall_s; /* s a frame's write may go without a byte taken: a stalled
+	                         encoder, an error (60) */
+	int width, height;    /* px */
+	int samples;          /* multisampling, 4 */
+	double fps;           /* frames per second of the video */
+	double slowmo;        /* the video runs this many times slower than the run, >= 1e-3 */
+	double exaggerate;    /* vertical magnification, >= 1 */
 	enum mg_view view;
 	int span; /* span view: the 1-based span to frame; 0: the one under the car */
 	enum mg_backend backend;
@@ -55,7 +57,7 @@ typedef bool (*mg_movie_fn)(const struct mg_movie_progress *p, void *user);
 
 enum mg_movie_status {
 	MG_MOVIE_OK,
-	MG_MOVIE_CANCELLED, /* fn asked to stop; the frames written are whole */
+	MG_MOVIE_CANCELLED, /* fn or cancel asked to stop; the frames written are whole */
 	MG_MOVIE_ERR_INPUT, /* a bad configuration (message in err) */
 	MG_MOVIE_ERR_GL,    /* no context, old GL, a shader, a framebuffer, the font */
 	MG_MOVIE_ERR_IO,    /* a frame could not be written (disk full...) */
