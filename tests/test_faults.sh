@@ -292,6 +292,43 @@ if $have_render; then
 		"'$maglev' plot '$tmp/run.csv' --size 160x100 --out '$tmp/figlink.png' >/dev/null && test -L '$tmp/figlink.png' && test -s '$tmp/fig.png'"
 fi
 
+# a damaged module (issue 21): cut short at any length, or not an ELF library of this
+# machine, it is refused by its headers before the loader maps it (a mapping past the
+# file's end was SIGBUS at the first touch): exit 2, the file named, never a signal
+moddir=$(dirname "$maglev")
+for mod in maglev-figure.so maglev-render.so; do
+	if [ ! -f "$moddir/$mod" ]; then
+		skip "a damaged $mod (this build has no $mod)"
+		continue
+	fi
+	cmd=(plot "$tmp/none.csv")
+	[ $mod = maglev-render.so ] && cmd=(render "$scene" --out "$tmp/modframes")
+	size=$(stat -c %s "$moddir/$mod")
+	mkdir -p "$tmp/mods"
+	for len in 0 10 63 64 1000 4096 50000 $((size / 2)) $((size - 4096)) $((size - 1)); do
+		head -c "$len" "$moddir/$mod" >"$tmp/mods/$mod"
+		MAGLEV_MODULE_DIR="$tmp/mods" "$maglev" "${cmd[@]}" >"$tmp/out" 2>"$tmp/err"
+		got=$?
+		check "$mod cut to $len of $size bytes: exit 2 (got $got)" test $got -eq 2
+		check "  names the file and says it is cut short" \
+			grep -qF "module $tmp/mods/$mod is damaged: it is cut short: $len bytes" "$tmp/err"
+	done
+	# another machine's library: this one's header with its ELF class and machine changed
+	cp "$moddir/$mod" "$tmp/mods/$mod"
+	printf '\001' | dd of="$tmp/mods/$mod" bs=1 seek=4 conv=notrunc status=none
+	MAGLEV_MODULE_DIR="$tmp/mods" "$maglev" "${cmd[@]}" >"$tmp/out" 2>"$tmp/err"
+	got=$?
+	check "$mod as a 32-bit ELF: exit 2, says so (got $got)" bash -c \
+		"[ $got -eq 2 ] && grep -q 'damaged: built for 32-bit code' '$tmp/err'"
+	cp "$moddir/$mod" "$tmp/mods/$mod"
+	printf '\267\000' | dd of="$tmp/mods/$mod" bs=1 seek=18 conv=notrunc status=none
+	MAGLEV_MODULE_DIR="$tmp/mods" "$maglev" "${cmd[@]}" >"$tmp/out" 2>"$tmp/err"
+	got=$?
+	check "$mod for another machine (AArch64's 183): exit 2, says so (got $got)" bash -c \
+		"[ $got -eq 2 ] && grep -q 'damaged: built for another machine (ELF machine 183' '$tmp/err'"
+	rm -rf "$tmp/mods"
+done
+
 check "no temporary file anywhere" no_temp "$tmp"
 if [ $((pass + fail)) -eq 0 ]; then
 	exit 77

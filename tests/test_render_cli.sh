@@ -26,6 +26,14 @@ whole_pngs() { # every file in DIR is a whole PNG (signature and IEND), no tempo
 	[ "$n" -ge "${2:-1}" ]
 }
 
+reap() { # PID: its exit code in $rc; a render still there 5 s on is hung: killed, rc 137
+	wait_for "! kill -0 $1 2>/dev/null" 5 || kill -KILL $1
+	wait $1
+	rc=$?
+}
+end_fakes() { # what a hung render left running
+	for f in "$tmp"/fake/*.pid; do [ -s "$f" ] && kill -KILL "$(cat "$f")" 2>/dev/null; done
+}
 scene=scenes/default.scene
 small=(--size 160x90)
 mkdir -p "$tmp/out1"
@@ -97,6 +105,28 @@ if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
 	check "--video: no temporary file is left" test -z "$(ls -A "$tmp" | grep part)"
 	check "--video onto an existing file: exit 2" exit_code 2 "$maglev" render $scene --video "$tmp/piped.mp4" "${small[@]}"
 	check "--video onto an existing file: says so" grep -q "piped.mp4 exists" "$tmp/err"
+	check "--video a:b.mp4 (a colon, not a protocol): exit 0" bash -c "cd '$tmp' && '$PWD/$maglev' render '$PWD/$scene' --video a:b.mp4 ${small[*]} --frames 0:4 >/dev/null 2>&1"
+	n=$(frames_of "file:$tmp/a:b.mp4")
+	check "--video a:b.mp4: its 5 frames (ffprobe: $n)" test "$n" = 5
+	mkdir -p "$tmp/c:d"
+	check "--out c:d: exit 0" bash -c "cd '$tmp' && '$PWD/$maglev' render '$PWD/$scene' --out c:d ${small[*]} --frames 0:4 >'$tmp/out' 2>&1"
+	cmd=$(sed -n 's/^video: //p' "$tmp/out")
+	check "--out c:d: the printed command names files (file:)" grep -qF -- "-i 'file:c:d/frame_%05d.png'" "$tmp/out"
+	check "--out c:d: the command runs" bash -c "cd '$tmp' && $cmd -loglevel error </dev/null"
+	n=$(frames_of "file:$tmp/c:d/maglev.mp4")
+	check "--out c:d: its video has the 5 frames (ffprobe: $n)" test "$n" = 5
+	rm -f "$tmp/real.pid"
+	"$maglev" render $scene --video "$tmp/real.mp4" "${small[@]}" --slowmo 20 >"$tmp/out" 2>"$tmp/err" &
+	pid=$!
+	wait_for "ls -A '$tmp' | grep -q part" && sleep 1
+	ff=$(pgrep -g "$(pgrep -P $pid | head -1)" ffmpeg | head -1)
+	t0=${EPOCHREALTIME/./}
+	kill -INT $pid
+	reap $pid
+	took=$(((${EPOCHREALTIME/./} - t0) / 1000))
+	[ -n "$ff" ] && kill -0 "$ff" 2>/dev/null && kill -KILL "$ff" && ff="$ff (left running)"
+	check "a real ffmpeg, Ctrl-C: exit 130 within a second ($rc, $took ms)" test $rc -eq 130 -a $took -lt $((1000 * slow))
+	check "  ffmpeg ended (pid ${ff:-none}), the unfinished video removed" bash -c "[ -n '$ff' ] && ! kill -0 '$ff' 2>/dev/null && [ ! -e '$tmp/real.mp4' ] && ! ls -A '$tmp' | grep -q part"
 	check "--video and --out: exit 0" exit_code 0 "$maglev" render $scene --video "$tmp/both.mp4" --out "$tmp/both" --size 161x91 --frames 0:9
 	n=$(frames_of "$tmp/both.mp4")
 	check "--video and --out: 10 frames each ($n in the video)" test "$n" = 10 -a "$(ls "$tmp/both" | wc -l)" = 10
@@ -105,7 +135,82 @@ else
 fi
 check "--video without ffmpeg: exit 1" exit_code 1 env PATH=/nonexistent "$maglev" render $scene --video "$tmp/none.mp4" "${small[@]}"
 check "--video without ffmpeg: says how to get it" grep -q "needs ffmpeg, which is not on PATH: install it (apt-get install ffmpeg)" "$tmp/err"
-check "--video without an extension: exit 1" exit_code 1 "$maglev" render $scene --video "$tmp/noext" "${small[@]}" --frames 0:0
+check "--video without an extension: exit 2 (a usage error)" exit_code 2 "$maglev" render $scene --video "$tmp/noext" "${small[@]}" --frames 0:0
+check "--video without an extension: says why" grep -q "give the video a file extension" "$tmp/err"
+check "--encoder-timeout 0: exit 2" exit_code 2 "$maglev" render $scene --video "$tmp/t.mp4" --encoder-timeout 0
+check "--encoder-timeout 0: names the range" grep -q -- "--encoder-timeout: must be seconds in \[1, 3600\]" "$tmp/err"
+
+# an ffmpeg that stalls (fakes on PATH): Ctrl-C or SIGTERM stops within a second, ffmpeg
+# is ended too (SIGTERM, then SIGKILL 0.5 s on), the unfinished video is removed; a stall
+# of --encoder-timeout is reported.  Each fake writes its pid into $tmp/fake/KIND.pid.
+fake() { # KIND BODY: $tmp/fake/KIND/ffmpeg runs BODY after saying its pid
+	mkdir -p "$tmp/fake/$1"
+	printf '#!/bin/sh\necho $$ > "%s"\n%s\n' "$tmp/fake/$1.pid" "$2" >"$tmp/fake/$1/ffmpeg"
+	chmod +x "$tmp/fake/$1/ffmpeg"
+}
+fake noread 'exec sleep 1000'                           # never reads its input
+fake noexit 'cat >/dev/null; touch "$0.eof"; exec sleep 1000' # reads it all, never exits
+fake deaf "trap '' TERM; exec sleep 1000"               # never reads, ignores SIGTERM
+fake killed 'head -c 1000 >/dev/null; kill -9 $$'        # killed by a signal
+gone() { ! kill -0 "$(cat "$tmp/fake/$1.pid")" 2>/dev/null; }
+no_video() { # NAME: neither the video nor a temporary file of it
+	[ ! -e "$tmp/fake/$1" ] && [ -z "$(ls -A "$tmp/fake" | grep part)" ]
+}
+stop_video() { # SIG KIND COND FRAMES: the render of KIND gets SIG once COND holds; $rc, $took (ms)
+	local sig=$1 kind=$2 cond=$3
+	rm -f "$tmp/fake/$kind.pid"
+	PATH="$tmp/fake/$kind:$PATH" "$maglev" render $scene --video "$tmp/fake/$kind.mp4" \
+		"${small[@]}" --frames "$4" >"$tmp/out" 2>"$tmp/err" &
+	local pid=$!
+	wait_for "[ -s '$tmp/fake/$kind.pid' ] && $cond"
+	sleep 0.5
+	local t0=${EPOCHREALTIME/./}
+	kill -"$sig" "$pid"
+	reap $pid
+	took=$(((${EPOCHREALTIME/./} - t0) / 1000))
+}
+for kind in noread deaf; do
+	stop_video INT $kind true 0:
+	check "ffmpeg $kind, Ctrl-C: exit 130 (got $rc)" test $rc -eq 130
+	check "ffmpeg $kind, Ctrl-C: stopped within a second ($took ms)" test $took -lt $((1000 * slow))
+	check "ffmpeg $kind, Ctrl-C: ffmpeg is ended too" gone $kind
+	check "ffmpeg $kind, Ctrl-C: the unfinished video is removed, and said so" \
+		bash -c "[ ! -e '$tmp/fake/$kind.mp4' ] && ! ls -A '$tmp/fake' | grep -q part && grep -q 'ffmpeg ended and the unfinished video .* removed' '$tmp/err'"
+done
+stop_video TERM noexit "[ -e '$tmp/fake/noexit/ffmpeg.eof' ]" 0:3
+check "ffmpeg that never exits, SIGTERM after the last frame: exit 130 (got $rc)" test $rc -eq 130
+check "  stopped within a second ($took ms)" test $took -lt $((1000 * slow))
+check "  ffmpeg is ended too, the unfinished video removed" bash -c "! kill -0 \$(cat '$tmp/fake/noexit.pid') 2>/dev/null && [ ! -e '$tmp/fake/noexit.mp4' ] && ! ls -A '$tmp/fake' | grep -q part"
+# a second Ctrl-C, while ffmpeg is given its grace: maglev ends at once, and ffmpeg with it
+rm -f "$tmp/fake/deaf.pid"
+PATH="$tmp/fake/deaf:$PATH" "$maglev" render $scene --video "$tmp/fake/deaf.mp4" "${small[@]}" >"$tmp/out" 2>"$tmp/err" &
+pid=$!
+wait_for "[ -s '$tmp/fake/deaf.pid' ]"
+sleep 0.5
+kill -INT $pid
+sleep 0.15
+kill -INT $pid 2>/dev/null
+reap $pid
+check "two Ctrl-C: maglev ends (exit $rc, 130)" test $rc -eq 130
+check "two Ctrl-C: ffmpeg is not left running" wait_for "! kill -0 $(cat "$tmp/fake/deaf.pid") 2>/dev/null" 2
+check "two Ctrl-C: no video nor temporary file" bash -c "! ls -A '$tmp/fake' | grep -q 'part\|deaf.mp4'"
+# a stall: no frame data taken, or no exit after the last frame, for --encoder-timeout 1
+t0=${EPOCHREALTIME/./}
+check "ffmpeg that never reads, --encoder-timeout 1: exit 1" exit_code 1 env PATH="$tmp/fake/noread:$PATH" \
+	timeout -s KILL $((20 * slow)) "$maglev" render $scene --video "$tmp/fake/s.mp4" "${small[@]}" --encoder-timeout 1
+took=$(((${EPOCHREALTIME/./} - t0) / 1000))
+check "  says the encoder stalled" grep -q "the encoder took no frame data for 1 s: it has stalled" "$tmp/err"
+check "  after the timeout, and ffmpeg ended (${took} ms)" test $took -ge 1000 -a $took -lt $((4000 * slow))
+check "  ffmpeg is ended, no video" bash -c "! kill -0 \$(cat '$tmp/fake/noread.pid') 2>/dev/null && [ ! -e '$tmp/fake/s.mp4' ] && ! ls -A '$tmp/fake' | grep -q part"
+check "ffmpeg that never exits, --encoder-timeout 1: exit 1" exit_code 1 env PATH="$tmp/fake/noexit:$PATH" \
+	timeout -s KILL $((20 * slow)) "$maglev" render $scene --video "$tmp/fake/s.mp4" "${small[@]}" --frames 0:3 --encoder-timeout 1
+check "  says it stalled after the last frame" grep -q "ffmpeg neither exited nor wrote to the video for 1 s after its last frame" "$tmp/err"
+check "  ffmpeg is ended, no video" bash -c "! kill -0 \$(cat '$tmp/fake/noexit.pid') 2>/dev/null && [ ! -e '$tmp/fake/s.mp4' ] && ! ls -A '$tmp/fake' | grep -q part"
+check "ffmpeg killed by a signal: exit 1" exit_code 1 env PATH="$tmp/fake/killed:$PATH" \
+	timeout -s KILL $((20 * slow)) "$maglev" render $scene --video "$tmp/fake/s.mp4" "${small[@]}"
+check "  says which signal" grep -q "ffmpeg was killed by signal 9 (Killed)" "$tmp/err"
+check "  and points at no message that is not there" bash -c "! grep -q 'message is above' '$tmp/err'"
+end_fakes
 check "neither --out nor --video: exit 2" exit_code 2 "$maglev" render $scene
 
 # Ctrl-C in the middle: exit 130, the frames written are whole and kept
