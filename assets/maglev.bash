@@ -16,7 +16,7 @@ _maglev_options()
 	bode) echo --set --car --magnet --rigid --from --to --points --csv --out ;;
 	tune) echo --set --method --write ;;
 	study) echo --out --jobs --grid ;;
-	render) echo --out --video --set --fps --size --view --span --exaggerate --slowmo --frames --backend --overwrite ;;
+	render) echo --out --video --set --fps --size --view --span --exaggerate --slowmo --frames --backend --overwrite --encoder-timeout ;;
 	plot) echo --out --y --x --title --labels --size --dpi --abs --signed --logx ;;
 	tui) echo --set --script --dump --size --timing ;;
 	esac

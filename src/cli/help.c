@@ -307,7 +307,7 @@ static const struct mg_help commands[] = {
     {"render",
      "SCENE (--out DIR | --video FILE.mp4) [--set ...] [--fps 30] [--size 1280x720]\n"
      "[--view side|follow|span|overview] [--span K] [--exaggerate 50] [--slowmo 1]\n"
-     "[--frames A:B] [--backend osmesa|egl]",
+     "[--frames A:B] [--backend osmesa|egl] [--encoder-timeout 60]",
      "the run as PNG frames at fixed steps of simulated time, or as a video",
      "Runs SCENE and draws it as DIR/frame_00000.png ...: the guideway (girders on piers "
      "lowered by their settlement, bent by their mode shapes), the frame and car body, the "
@@ -316,7 +316,9 @@ static const struct mg_help commands[] = {
      "intervals of simulated time; the ffmpeg command that makes a video of them is printed "
      "at the end, quoted for the shell, or --video pipes them straight to ffmpeg. The same "
      "input gives byte-identical frames. Ctrl-C or SIGTERM keeps the whole frames written "
-     "(exit 130).",
+     "(exit 130); with --video it ends ffmpeg (SIGTERM, then SIGKILL 0.5 s on) and removes "
+     "the unfinished video, within a second whatever ffmpeg is doing (--out as well keeps "
+     "the frames).",
      {ARG_SCENE,
       {"--out DIR", "the folder for the frames, made if missing (its parent must exist)"},
       {"--video FILE", "FILE.mp4 (or .mkv, .mov) made by ffmpeg from the frames as they are "
@@ -339,7 +341,11 @@ static const struct mg_help commands[] = {
                                "gone (default osmesa)"},
       {"--overwrite", "remove the frame_*.png of an earlier render in DIR first, and replace "
                       "the --video file (without it, either is refused: a video would join "
-                      "both renders)"}},
+                      "both renders)"},
+      {"--encoder-timeout S",
+       "seconds ffmpeg may take no frame data, or neither exit nor write to the video after "
+       "the last frame, before it is taken as stalled: ended, the video removed, exit 1; 1 to "
+       "3600 (default 60)"}},
      {"maglev render default --out frames --view follow",
       "maglev render default --video run.mp4 --view span --slowmo 4",
       "maglev render default --out frames --size 640x360 --slowmo 4 --frames 0:120"},

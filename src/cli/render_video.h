@@ -37,7 +37,10 @@ bool mg_find_program(const char *name, char *path, size_t n);
 bool mg_video_name_ok(const char *target, char *err, size_t errlen);
 
 /* s without a byte taken (a frame) or written (the file, after the last frame): a stalled
- * ffmpeg.  The default of --encoder-timeout; see cmd_render.c for why 30 s. */
+ * ffmpeg, the default of --encoder-timeout.  The longest wait measured on two cores was
+ * for frames of noise, x264's hardest input: 10.7 s for one 3840x2160 frame's write (about
+ * 45 s at 8192x8192, the largest size, by its pixels), 1.2 s at 1280x720, and 0.9 s
+ * between writes to the file while ffmpeg finishes (README). */
 #define MG_ENCODER_STALL_S 60.0
 /* s ffmpeg has after SIGTERM before SIGKILL */
 #define MG_ENCODER_GRACE_S 0.5
