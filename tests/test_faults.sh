@@ -272,6 +272,72 @@ if $have_render; then
 		[ \$? -eq 2 ] && grep -q 'that is the CSV being read' '$tmp/err' && cmp -s '$tmp/run.csv' '$tmp/r.csv'"
 fi
 
+# ---- every writer refuses an output that is one of its inputs (issue 21): one check ----
+# (mg_refuse_input: one device and inode, links followed, else one resolved name), per command
+mkdir -p "$tmp/in"
+mg=$maglev
+case $mg in /*) ;; */*) mg=$PWD/$mg ;; esac # the tests below run in $tmp/in
+keeps() { # DESCRIPTION COMMAND...: exit 2, "that is ... being read" said, w.scene whole, links kept
+	cp scenes/default.scene "$tmp/in/w.scene"
+	rm -f "$tmp/in/hard.scene" "$tmp/in"/wlink*
+	ln "$tmp/in/w.scene" "$tmp/in/hard.scene"
+	for e in scene png csv mp4; do ln -s w.scene "$tmp/in/wlink.$e"; done
+	local what=$1
+	shift
+	check "$what: refused, exit 2, the scene untouched" bash -c \
+		"cd '$tmp/in' && \"\$@\" >'$tmp/out' 2>'$tmp/err'; [ \$? -eq 2 ] && \
+		grep -q 'that is .* being read' '$tmp/err' && cmp -s w.scene '$PWD/scenes/default.scene' && \
+		test -L wlink.scene -a -f w.scene -a ! -L w.scene" _ "$@"
+}
+in_short=(--set guideway.spans=2)
+keeps "modes w.scene --csv w.scene" "$mg" modes w.scene --csv w.scene
+keeps "modes --csv a symlink to the scene" "$mg" modes w.scene --csv wlink.scene
+keeps "modes --csv a hard link to the scene" "$mg" modes w.scene --csv hard.scene
+keeps "modes read through a symlink, --csv its target" "$mg" modes wlink.scene --csv w.scene
+keeps "bode w.scene --csv w.scene" "$mg" bode w.scene --csv w.scene --points 4
+keeps "bode --csv a symlink to the scene" "$mg" bode w.scene --csv wlink.csv --points 4
+keeps "run --csv a hard link to the scene" "$mg" run w.scene "${in_short[@]}" -q --csv hard.scene
+keeps "run --json a symlink to the scene" "$mg" run w.scene "${in_short[@]}" -q --json wlink.scene
+keeps "sweep --csv a symlink to the scene" "$mg" sweep w.scene "${in_short[@]}" --speed 300:400:100 -q --csv wlink.csv
+keeps "check --write a hard link to the scene" "$mg" check w.scene --write hard.scene
+keeps "merge into a symlink to its shard" bash -c "cp '$tmp/shard.csv' sh.csv && ln -sf sh.csv shl.csv && \
+	'$mg' merge shl.csv sh.csv; rc=\$?; cmp -s sh.csv '$tmp/shard.csv' || rc=9; exit \$rc"
+check "bode --csv and --out one file: refused, exit 2, nothing written" bash -c \
+	"cd '$tmp/in' && '$mg' bode w.scene --csv same.png --out same.png 2>'$tmp/err'; \
+	[ \$? -eq 2 ] && ! test -e same.png && grep -q 'both name' '$tmp/err'"
+if $have_render; then
+	keeps "modes --out a symlink to the scene" "$mg" modes w.scene --out wlink.png
+	keeps "bode --out a symlink to the scene" "$mg" bode w.scene --out wlink.png --points 4
+	keeps "plot --out a symlink to its CSV" bash -c "cp '$tmp/run.csv' r.csv && ln -sf r.csv rl.png && \
+		'$mg' plot r.csv --out rl.png; rc=\$?; cmp -s r.csv '$tmp/run.csv' || rc=9; exit \$rc"
+	if command -v ffmpeg >/dev/null; then
+		keeps "render --video a symlink to the scene (--overwrite)" \
+			"$mg" render w.scene "${in_short[@]}" --video wlink.mp4 --overwrite --size 160x90
+	else
+		skip "render --video onto the scene (no ffmpeg)"
+	fi
+	check "render --out DIR --overwrite, the scene being DIR/frame_00001.png: refused, kept" bash -c \
+		"mkdir -p '$tmp/fr' && cp scenes/default.scene '$tmp/fr/frame_00001.png' && \
+		'$mg' render '$tmp/fr/frame_00001.png' ${in_short[*]} --out '$tmp/fr' --overwrite \
+		--size 160x90 >/dev/null 2>'$tmp/err'; [ \$? -eq 2 ] && grep -q 'that is the scene being read' '$tmp/err' && \
+		cmp -s '$tmp/fr/frame_00001.png' scenes/default.scene"
+fi
+# study reads its shipped scenes (scenes/... from the folder it runs in: a copy here); a
+# report.md in DIR that links to one of them is refused before the 700 runs
+mkdir -p "$tmp/st/out"
+cp -r scenes "$tmp/st/"
+ln -s ../scenes/yau2009-mg1.scene "$tmp/st/out/report.md"
+ln -s ../scenes/tr06.scene "$tmp/st/out/sec63_speed.csv"
+check "study --out DIR with DIR/report.md a link to a scene it reads: refused at once, kept" bash -c \
+	"cd '$tmp/st' && timeout 60 '$mg' study yau2009 --out out >/dev/null 2>'$tmp/err'; \
+	[ \$? -eq 2 ] && grep -q 'report.md: that is a scene being read' '$tmp/err' && \
+	cmp -s scenes/yau2009-mg1.scene '$PWD/scenes/yau2009-mg1.scene'"
+rm "$tmp/st/out/report.md"
+check "study --out DIR with a CSV it writes a link to a scene: refused too, kept" bash -c \
+	"cd '$tmp/st' && timeout 60 '$mg' study yau2009 --out out >/dev/null 2>'$tmp/err'; \
+	[ \$? -eq 2 ] && grep -q 'sec63_speed.csv: that is a scene being read' '$tmp/err' && \
+	cmp -s scenes/tr06.scene '$PWD/scenes/tr06.scene'"
+
 # ---- where the new file goes, and what it looks like ----
 check "/dev/stdout into a pipe is written in place" bash -c \
 	"'$maglev' run '$scene' ${short[*]} -q --json /dev/stdout | grep -q '\"outcome\": \"completed\"'"

@@ -203,6 +203,15 @@ int mg_cmd_bode(int argc, char **argv)
 	rc = mg_load_scene(&args, &sc);
 	if (rc)
 		return rc;
+	const struct mg_input in = {args.path, "the scene"};
+	if (mg_refuse_input("bode", "--csv", csv, &in, 1, NULL) ||
+	    mg_refuse_input("bode", "--out", out, &in, 1, NULL))
+		return MG_EXIT_USAGE;
+	if (csv && out && mg_file_same(csv, out)) {
+		fprintf(stderr,
+		        "maglev bode: --csv and --out both name %s; give each its own file\n", csv);
+		return MG_EXIT_USAGE;
+	}
 	if (lp.magnet > sc.vehicle.n_magnets) {
 		fprintf(stderr, "maglev bode: --magnet: the car has %d magnets (got %d)\n",
 		        sc.vehicle.n_magnets, lp.magnet);

@@ -335,13 +335,10 @@ int mg_cmd_merge(int argc, char **argv)
 	}
 	const char *out_path = argv[1];
 	for (int a = 2; a < argc; a++) {
-		if (mg_file_same(out_path, argv[a])) {
-			fprintf(stderr,
-			        "maglev merge: %s is one of the shards: write the merged file "
-			        "elsewhere (the shard is then kept whole)\n",
-			        out_path);
+		if (mg_refuse_input(
+		        "merge", NULL, out_path, &(struct mg_input){argv[a], "one of the shards"},
+		        1, "write the merged file elsewhere (the shard is then kept whole)"))
 			return MG_EXIT_USAGE;
-		}
 		for (int b = 2; b < a; b++)
 			if (mg_file_same(argv[a], argv[b])) {
 				fprintf(stderr, "maglev merge: %s is given twice (as %s too)\n",

@@ -240,6 +240,16 @@ int mg_cmd_modes(int argc, char **argv)
 	int rc = mg_load_scene(&args, &sc);
 	if (rc)
 		return rc;
+	const struct mg_input in = {args.path, "the scene"};
+	if (mg_refuse_input("modes", "--csv", csv, &in, 1, NULL) ||
+	    mg_refuse_input("modes", "--out", out, &in, 1, NULL))
+		return MG_EXIT_USAGE;
+	if (csv && out && mg_file_same(csv, out)) {
+		fprintf(stderr,
+		        "maglev modes: --csv and --out both name %s; give each its own file\n",
+		        csv);
+		return MG_EXIT_USAGE;
+	}
 	if (sc.guideway.n_modes == 0) {
 		printf("guideway.modes = 0: a rigid guideway has no modes\n");
 		return MG_EXIT_OK;

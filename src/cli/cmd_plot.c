@@ -624,12 +624,9 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 		snprintf(out, sizeof out, "%s", rq->out);
 	else
 		default_out(rq->csv, out, sizeof out);
-	if (mg_file_same(out, rq->csv)) { /* the figure would replace its own data */
-		fprintf(stderr,
-		        "maglev plot: --out %s: that is the CSV being read; choose another file\n",
-		        out);
+	/* the figure would replace its own data */
+	if (mg_refuse_input("plot", "--out", out, &(struct mg_input){rq->csv, "the CSV"}, 1, NULL))
 		return MG_EXIT_USAGE;
-	}
 	enum mg_fig_format fmt = MG_FIG_PNG; /* a name without an extension: a PNG */
 	const char *base = strrchr(out, '/');
 	if (strchr(base ? base : out, '.') && !mg_fig_format_of(out, &fmt)) {

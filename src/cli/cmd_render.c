@@ -273,6 +273,24 @@ static bool check_out(const char *dir, bool *make)
 	return mg_check_out_dir("render", dir);
 }
 
+/* Whether the video, or a frame_N.png that --out DIR writes or --overwrite removes, is the
+ * scene being read (said, true). */
+static bool scene_is_output(const struct request *rq)
+{
+	const struct mg_input in = {rq->args.path, "the scene"};
+	if (mg_refuse_input("render", "--video", rq->video, &in, 1, NULL))
+		return true;
+	const char *slash = strrchr(rq->args.path, '/'), *base = slash ? slash + 1 : rq->args.path;
+	int index;
+	char tail[8], frame[8192];
+	if (!rq->cfg.out_dir || sscanf(base, "frame_%d.%7s", &index, tail) != 2 ||
+	    strcmp(tail, "png") != 0)
+		return false;
+	snprintf(frame, sizeof frame, "%s/%s", rq->cfg.out_dir, base);
+	return mg_refuse_input("render", "--out", frame, &in, 1,
+	                       "render into another folder, or rename the scene");
+}
+
 /* --video FILE: ffmpeg on PATH (into ffmpeg), the file's folder there, the file new
  * unless --overwrite. */
 static int check_video(const struct request *rq, char *ffmpeg, size_t n)
@@ -359,6 +377,8 @@ int mg_cmd_render(int argc, char **argv)
 	struct mg_scene sc;
 	if ((rc = mg_load_scene(&rq.args, &sc)))
 		return rc;
+	if (scene_is_output(&rq))
+		return MG_EXIT_USAGE;
 	if (rq.span > sc.guideway.n_spans) {
 		fprintf(stderr, "maglev render: --span %d: the scene has spans 1 to %d\n", rq.span,
 		        sc.guideway.n_spans);

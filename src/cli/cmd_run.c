@@ -152,16 +152,6 @@ static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene 
 	mg_scene_write_listing(f, sc, "# ");
 }
 
-/* An output that is the scene being read would destroy it: refused before the run. */
-static bool is_input(const char *option, const char *out, const char *scene)
-{
-	if (!out || !mg_file_same(out, scene))
-		return false;
-	fprintf(stderr, "maglev run: %s %s: that is the scene being read; choose another file\n",
-	        option, out);
-	return true;
-}
-
 static void json_snapshot(FILE *f, const char *name, const struct mg_peak *p, const char *unit,
                           bool last)
 {
@@ -556,7 +546,10 @@ int mg_cmd_run(int argc, char **argv)
 	if (rc)
 		return rc;
 
-	if (is_input("--csv", o.csv, o.scene.path) || is_input("--json", o.json, o.scene.path))
+	/* an output that is the scene being read would destroy it: refused before the run */
+	const struct mg_input in = {o.scene.path, "the scene"};
+	if (mg_refuse_input("run", "--csv", o.csv, &in, 1, NULL) ||
+	    mg_refuse_input("run", "--json", o.json, &in, 1, NULL))
 		return MG_EXIT_USAGE;
 	if (o.csv && o.json && (strcmp(o.csv, o.json) == 0 || mg_file_same(o.csv, o.json))) {
 		fprintf(stderr,

@@ -106,15 +106,12 @@ int mg_cmd_check(int argc, char **argv)
 	int rc = mg_load_scene(&args, &scene);
 	if (rc)
 		return rc;
-	if (write && mg_file_same(write, args.path)) {
-		/* --write lists every key anew, without the file's comments and layout */
-		fprintf(stderr,
-		        "maglev check: --write %s: that is the scene being read, and writing it "
-		        "would drop its comments; write to another file (or use maglev tune "
-		        "--write, which keeps them, for gains)\n",
-		        write);
+	/* --write lists every key anew, without the file's comments and layout */
+	if (mg_refuse_input("check", "--write", write, &(struct mg_input){args.path, "the scene"},
+	                    1,
+	                    "writing it would drop its comments; write to another file (or use "
+	                    "maglev tune --write, which keeps them, for gains)"))
 		return MG_EXIT_USAGE;
-	}
 	if (write) {
 		char err[512];
 		if (mg_scene_write(write, &scene, err, sizeof err) != 0) {

@@ -64,6 +64,7 @@ struct study {
 	int threads;
 	struct mg_out files[MAX_FILES]; /* the CSV files, committed together (commit_files) */
 	int n_files;
+	char input[N_VEH + 1][4096]; /* the scenes read, as found (no output may be one) */
 };
 
 static struct mg_job *job(struct study *st, int v, int l, int s, int i)
@@ -71,13 +72,51 @@ static struct mg_job *job(struct study *st, int v, int l, int s, int i)
 	return &st->jobs[((v * N_LAW + l) * N_SET + s) * N_SPEEDS + i];
 }
 
-/* A shipped scene, or false with its errors printed. */
-static bool load(const char *path, struct mg_scene *s)
+/* A shipped scene, or false with its errors printed; the file read goes to used (if not NULL). */
+static bool load(const char *path, struct mg_scene *s, char *used, size_t n)
 {
 	/* outside the source tree, its bare name: mg_load_scene finds the installed one */
 	const char *base = strrchr(path, '/');
 	struct mg_scene_args args = {.path = base && access(path, F_OK) != 0 ? base + 1 : path};
-	return mg_load_scene(&args, s) == MG_EXIT_OK;
+	bool ok = mg_load_scene(&args, s) == MG_EXIT_OK;
+	if (used)
+		snprintf(used, n, "%s", args.path);
+	return ok;
+}
+
+/* An output of the study that is one of the scenes it reads (through a link in DIR): said, true. */
+static bool is_input(const struct study *st, const char *path)
+{
+	struct mg_input in[N_VEH + 1];
+	for (int k = 0; k <= N_VEH; k++)
+		in[k] = (struct mg_input){st->input[k][0] ? st->input[k] : NULL, "a scene"};
+	return mg_refuse_input("study", "--out", path, in, N_VEH + 1, NULL);
+}
+
+/* Before any run: whether a file the study writes in DIR is one of its scenes (said, true). */
+static bool outputs_refused(const struct study *st)
+{
+	static const char *const fixed[] = {"report.md",
+	                                    "sec62_tuning.csv",
+	                                    "sec63_speed.csv",
+	                                    "sec64_settlement.csv",
+	                                    "fig12_16_av_max.csv",
+	                                    "fig13_15_a_max.csv",
+	                                    "fig12_16_av_max.png",
+	                                    "fig13_15_a_max.png",
+	                                    "fig06_tr06_deflection.png",
+	                                    "fig07_tr06_body_acc.png"};
+	char path[4096];
+	for (size_t k = 0; k < sizeof fixed / sizeof fixed[0] + N_LAW; k++) {
+		if (k < sizeof fixed / sizeof fixed[0])
+			snprintf(path, sizeof path, "%s/%s", st->dir, fixed[k]);
+		else
+			snprintf(path, sizeof path, "%s/sec61_tr06_%s.csv", st->dir,
+			         laws[k - sizeof fixed / sizeof fixed[0]].file);
+		if (is_input(st, path))
+			return true;
+	}
+	return false;
 }
 
 /*
@@ -90,6 +129,8 @@ static FILE *open_csv(struct study *st, const char *name)
 	char path[4096], err[512];
 	assert(st->n_files < MAX_FILES);
 	snprintf(path, sizeof path, "%s/%s", st->dir, name);
+	if (is_input(st, path))
+		return NULL;
 	if (!mg_out_open(&st->files[st->n_files], path, err, sizeof err)) {
 		fprintf(stderr, "maglev study: %s\n", err);
 		return NULL;
@@ -153,7 +194,7 @@ static bool history_row(const struct mg_sim *sim, void *user)
 static bool sec61(struct study *st, FILE *rep)
 {
 	struct mg_scene tr06;
-	if (!load("scenes/tr06.scene", &tr06))
+	if (!load("scenes/tr06.scene", &tr06, NULL, 0))
 		return false;
 	fprintf(rep, "## 6.1 Numerical verification: TR06 on one span at 400 km/h\n\n");
 	for (int l = 0; l < N_LAW; l++) {
@@ -659,7 +700,7 @@ static bool figures(const struct study *st, FILE *rep)
 		                              .y = fig[i].y,
 		                              .labels = fig[i].labels,
 		                              .ylabel = fig[i].ylabel}; /* 8 x 5 in, 200 dpi */
-		if (mg_plot_csv_lazy(&req) != 0)                        /* it said why */
+		if (is_input(st, png) || mg_plot_csv_lazy(&req) != 0)   /* it said why */
 			return false;
 		fprintf(rep, "![%s](%s)\n\n*%s; its data: [%s](%s).*\n\n", fig[i].title, fig[i].png,
 		        fig[i].title, fig[i].csv, fig[i].csv);
@@ -718,12 +759,21 @@ int mg_cmd_study(int argc, char **argv)
 	struct study st = {.dir = dir};
 	struct mg_out rep = {0};
 	for (int v = 0; v < N_VEH; v++)
-		if (!load(veh_scene[v], &st.veh[v])) {
+		if (!load(veh_scene[v], &st.veh[v], st.input[v], sizeof st.input[v])) {
 			code = MG_EXIT_USAGE;
 			goto out;
 		}
+	struct mg_scene *tr06 = malloc(sizeof *tr06); /* sec. 6.1's scene: where it is read */
+	bool found = tr06 && load("scenes/tr06.scene", tr06, st.input[N_VEH], sizeof st.input[0]);
+	free(tr06);
+	if (!found)
+		goto out;
 	char path[4096], err[512];
 	snprintf(path, sizeof path, "%s/report.md", dir);
+	if (outputs_refused(&st)) {
+		code = MG_EXIT_USAGE;
+		goto out;
+	}
 	if (!mg_out_open(&rep, path, err, sizeof err)) { /* an unwritable folder fails here */
 		fprintf(stderr, "maglev study: %s\n", err);
 		goto out;

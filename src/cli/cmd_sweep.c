@@ -623,11 +623,8 @@ int mg_cmd_sweep(int argc, char **argv)
 		fprintf(stderr, "maglev sweep: %d of %d points are not valid scenes\n", bad,
 		        g.n_runs);
 		code = MG_EXIT_USAGE;
-	} else if (a.csv_path && mg_file_same(a.csv_path, a.scene.path)) {
-		fprintf(
-		    stderr,
-		    "maglev sweep: --csv %s: that is the scene being read; choose another file\n",
-		    a.csv_path);
+	} else if (mg_refuse_input("sweep", "--csv", a.csv_path,
+	                           &(struct mg_input){a.scene.path, "the scene"}, 1, NULL)) {
 		code = MG_EXIT_USAGE;
 	} else if ((code = read_kept(&a, &base, &g, &kept)) == MG_EXIT_OK) {
 		code = run_and_write(&a, &base, &g, &kept);

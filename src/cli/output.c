@@ -51,6 +51,19 @@ bool mg_out_close(struct mg_out *o, bool commit, char *err, size_t errlen)
 	return mg_file_commit(&o->file, err, errlen);
 }
 
+bool mg_refuse_input(const char *cmd, const char *option, const char *out,
+                     const struct mg_input *in, int n, const char *hint)
+{
+	for (int k = 0; out && k < n; k++)
+		if (in[k].path && mg_file_same(out, in[k].path)) {
+			fprintf(stderr, "maglev %s: %s%s%s: that is %s being read; %s\n", cmd,
+			        option ? option : "", option ? " " : "", out, in[k].what,
+			        hint ? hint : "choose another file");
+			return true;
+		}
+	return false;
+}
+
 const char *mg_outcome_name(enum mg_status st)
 {
 	switch (st) {

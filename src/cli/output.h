@@ -31,6 +31,22 @@ bool mg_out_open(struct mg_out *o, const char *path, char *err, size_t errlen);
  */
 bool mg_out_close(struct mg_out *o, bool commit, char *err, size_t errlen);
 
+/* One input of a command, for mg_refuse_input(): its path, and what it is ("the scene"). */
+struct mg_input {
+	const char *path, *what;
+};
+/**
+ * The one check every writer makes before it writes anything: whether its
+ * output out (given as option, "--csv") is one of the inputs in[0..n-1]
+ * (mg_file_same: one device and inode if both exist, symlinks and hard links
+ * followed; else the same name once links and folders are resolved).  If so
+ * says "maglev CMD: OPTION OUT: that is WHAT being read; HINT" (HINT NULL:
+ * "choose another file") and returns true.  out or an input's path NULL: not
+ * compared.
+ */
+bool mg_refuse_input(const char *cmd, const char *option, const char *out,
+                     const struct mg_input *in, int n, const char *hint);
+
 /* Set (to the signal) by SIGINT, SIGTERM or SIGHUP once mg_catch_interrupts() ran. */
 extern volatile sig_atomic_t mg_interrupted;
 /** Long commands call this so that Ctrl-C or a batch system's SIGTERM stops them cleanly. */
