@@ -39,8 +39,25 @@ refuse "--magnet 0" "a magnet number 1..K" --magnet 0
 refuse "--car 2 of one car" "the train has 1 car" --car 2
 refuse "--car 0" "a car number 1..C" --car 0
 refuse "--car 4 of 3" "the train has 3 cars" --set train.cars=3 --car 4
-refuse "--from 0" "above 0" --from 0
+refuse "--from 0" "from 0.0001 to below 100000" --from 0
 refuse "--to below --from" "above --from" --from 10 --to 5
+# the range bode answers: 1e-4 Hz to 1e5 Hz (issue 21: 1e-300 to 1e300 gave 48 of 50 rows inf,inf,nan)
+refuse "--from 1e-300 --to 1e300" "from 0.0001 to below 100000, the range bode answers (got 1e-300)" \
+	--from 1e-300 --to 1e300 --points 50 --csv "$tmp/huge.csv"
+check "--from 1e-300: no file written" test ! -e "$tmp/huge.csv"
+refuse "--to 1e6" "at most 100000, the highest bode answers (got 1e6)" --to 1e6
+refuse "--from 9e-5" "from 0.0001" --from 9e-5
+check "--from 1e-4 --to 1e5 (the bounds): exit 0, every row finite, both ends there" bash -c \
+	"'$maglev' bode default --from 1e-4 --to 1e5 --points 19 --csv '$tmp/edge.csv' >/dev/null && \
+	[ \$(wc -l <'$tmp/edge.csv') -eq 20 ] && ! grep -qi 'inf\|nan' '$tmp/edge.csv' && \
+	sed -n 2p '$tmp/edge.csv' | grep -q '^0.0001,' && tail -1 '$tmp/edge.csv' | grep -q '^100000,'"
+check "help bode states the range" bash -c "'$maglev' help bode | tr -s ' \n' ' ' | grep -q '1e-4 Hz at least' && \
+	'$maglev' help bode | tr -s ' \n' ' ' | grep -q '1e5 Hz at most'"
+# --magnet K picks magnet K of car --car C: any magnet of the train (issue 21), said in the help
+check "help bode: --magnet is of car --car C, any magnet of the train" bash -c \
+	"'$maglev' help bode | tr -s ' \n' ' ' | grep -q 'of car C (--car): any magnet of the train is --car C --magnet K'"
+check "--car 2 --magnet 5 of a 3-car train: that loop is broken" bash -c \
+	"'$maglev' bode default --set train.cars=3 --car 2 --magnet 5 --rigid | grep -q 'open loop L(s) of magnet 5 of 8 of car 2 of 3'"
 refuse "--points 1" "2 to 100000" --points 1
 # a train: the whole train in the plant, the loop of the car asked for
 train=(--set train.cars=3 --set 'train.coupler_stiffness=500 kN/m' --set 'train.coupler_damping=20 kN*s/m')

@@ -17,6 +17,16 @@
 #include <strings.h>
 #include <unistd.h>
 
+/*
+ * The frequencies the response is given at: a decade beyond each end of the
+ * margins' search (0.001 to 10^4 Hz).  Below 10^-4 Hz the loop is its static
+ * value (its phase under 0.001 deg); above 10^5 Hz it is more than 150 dB
+ * down, where the coil, sensor and rigid-magnet model of docs/model.md sec. 8.3
+ * describe nothing, and far enough out (10^300 Hz) the sums overflow.
+ */
+#define F_MIN 1e-4
+#define F_MAX 1e5
+
 /* The frequency grid: log-spaced from..to Hz. */
 struct grid {
 	double from, to;
@@ -156,12 +166,20 @@ static int parse(int argc, char **argv, struct mg_scene_args *args, struct mg_lo
 		return MG_EXIT_USAGE;
 	}
 	double v;
-	if (from && (!mg_parse_real(from, &v) || !(v > 0.0) || (g->from = v, false))) {
-		fprintf(stderr, "maglev bode: --from: a frequency in Hz above 0 (got %s)\n", from);
+	if (from &&
+	    (!mg_parse_real(from, &v) || !(v >= F_MIN && v < F_MAX) || (g->from = v, false))) {
+		fprintf(stderr,
+		        "maglev bode: --from: a frequency in Hz from %g to below %g, the range "
+		        "bode answers (got %s)\n",
+		        F_MIN, F_MAX, from);
 		return MG_EXIT_USAGE;
 	}
-	if (to && (!mg_parse_real(to, &v) || !(v > g->from) || (g->to = v, false))) {
-		fprintf(stderr, "maglev bode: --to: a frequency in Hz above --from (got %s)\n", to);
+	if (to && (!mg_parse_real(to, &v) || !(v > g->from && v <= F_MAX) || (g->to = v, false))) {
+		fprintf(
+		    stderr,
+		    "maglev bode: --to: a frequency in Hz above --from (%g) and at most %g, the "
+		    "highest bode answers (got %s)\n",
+		    g->from, F_MAX, to);
 		return MG_EXIT_USAGE;
 	}
 	if (points &&

@@ -246,10 +246,13 @@ static const struct mg_help commands[] = {
       OPT_SET,
       {"--car C", "the car of that magnet, 1 (front) to train.cars (default 1); it stands over "
                   "the middle span"},
-      {"--magnet K", "the magnet whose loop is broken, 1 (front) to K (default 1)"},
+      {"--magnet K", "the magnet whose loop is broken, 1 (front) to K (default 1), of car C "
+                     "(--car): any magnet of the train is --car C --magnet K"},
       {"--rigid", "a rigid guideway instead of the girder's modes"},
-      {"--from F", "the lowest frequency of the response, Hz (default 0.01)"},
-      {"--to F", "the highest, Hz (default 1000)"},
+      {"--from F", "the lowest frequency of the response, Hz (default 0.01); 1e-4 Hz at least "
+                   "(below it the loop is its static value)"},
+      {"--to F", "the highest, Hz (default 1000); 1e5 Hz at most (above it the loop is 150 dB "
+                 "down, where the model describes nothing)"},
       {"--points N", "frequencies, log-spaced, 2 to 100000 (default 400)"},
       {"--csv F.csv",
        "the response: f [Hz], log10 f, |L| (magnitude [1], gain_db [dB]), phase [deg] (unwrapped), "
