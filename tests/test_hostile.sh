@@ -74,9 +74,17 @@ check "1 GiB: a 1.25 mm rail table over 100 km is refused (1.22 GiB)" \
 check "10 min: 100,000 waves on a 3 mm rail table is refused (synthesis time)" \
 	refused irregularity.waves "would take about" guideway.spans=200 "guideway.span_length=500 m" \
 	irregularity.waves=100000 "irregularity.wavelength_min=0.05 m"
-check "10 min: 64 magnets x 200 modes x 200 spans at 10 km/h is refused" \
-	refused run.dt "would take about" vehicle.magnets=64 guideway.modes=200 guideway.spans=200 \
-	"run.speed=10 km/h"
+check "10 min: 64 magnets x 200 modes x 200 spans at 10 km/h is refused, blamed on the magnets and modes" \
+	refused vehicle.magnets "would take about .*64 magnets \\(train.cars 1 x vehicle.magnets 64\\) on girders of 200 modes \\(guideway.modes 200 x guideway.continuous 1\\) take most: .*run.dt" \
+	vehicle.magnets=64 guideway.modes=200 guideway.spans=200 "run.speed=10 km/h"
+# issue 21: the keys that make the run long are named, not run.dt
+check "10 min: 4 cars of 64 magnets over 100 spans at 10 km/h: blamed on train.cars and vehicle.magnets, not run.dt" \
+	refused train.cars "would take about .*256 magnets \\(train.cars 4 x vehicle.magnets 64\\) solved together" \
+	train.cars=4 vehicle.magnets=64 guideway.modes=1 guideway.spans=100 "run.speed=10 km/h"
+check "16 cars of 64 magnets: the first (and only) message is the train's size, not run.dt's time" bash -c \
+	"'$maglev' run '$scene' --set train.cars=16 --set vehicle.magnets=64 >/dev/null 2>'$tmp/err'; [ \$? -eq 2 ] && \
+	head -1 '$tmp/err' | grep -q 'train.cars: 16 cars of 64 magnets are 1024 magnets, more than 256' && \
+	! grep -q 'run.dt\|would take' '$tmp/err'"
 check "t_end = 1e5 s: refused, the steps or the record would not fit" \
 	run 2 "run\\.(dt|t_end): " run.t_end=1e5
 check "t_end past the route (6 s, the route takes 2.9 s): completes" \

@@ -189,7 +189,7 @@ struct mg_scene mg_scene_default(void);
 /* One problem found in a scene by mg_scene_check(). */
 struct mg_problem {
 	const char *key; /* "section.key", static storage */
-	char message[160];
+	char message[320];
 };
 
 /**
@@ -214,6 +214,11 @@ struct mg_cost {
 	double rail_seconds;    /* of seconds: synthesising the rail table */
 	double step_seconds;    /* of seconds: the time loop */
 	double comfort_seconds; /* of seconds: Sperling's spectra (FFT) */
+	/* of step_seconds / steps, s: what each step's share grows with (M-12) */
+	double per_step;  /* 0.8 us, whatever the scene */
+	double per_modes; /* with spans N x modes n */
+	double per_loads; /* with magnets K (all cars) x a girder's modes */
+	double per_solve; /* with the unknowns (K + 4 C)^3 */
 };
 
 #define MG_LIMIT_BYTES (1024.0 * 1024.0 * 1024.0) /* 1 GiB per run */

@@ -123,24 +123,65 @@ static int check_train(const struct mg_scene *s, struct mg_problem *out, int n, 
 	return n;
 }
 
-int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
+/*
+ * A run over the time limit: the key of the share of M-12's cost that
+ * dominates, and every key that share grows with, so that a train of 16 cars
+ * of 64 magnets is blamed on its cars and magnets, not on the step.
+ */
+static int too_slow(const struct mg_scene *s, const struct mg_cost *c, struct mg_problem *out,
+                    int n, int max)
 {
-	int n = 0;
-	const struct mg_settlement *st = &s->settlement;
-	if (st->profile == MG_SETTLE_LIST && st->supports.n != s->guideway.n_spans + 1)
-		n = add_problem(out, n, max, "settlement.supports",
-		                "needs N+1 = %g values for profile = list (got %g)",
-		                s->guideway.n_spans + 1.0, (double)st->supports.n);
-	const struct mg_irregularity *ir = &s->irregularity;
-	bool psd = ir->enabled && ir->profile == MG_IRR_PSD;
-	if (psd && !(ir->wavelength_min < ir->wavelength_max))
-		n = add_problem(out, n, max, "irregularity.wavelength_max",
-		                "must be longer than wavelength_min = %g m (got %g m)",
-		                ir->wavelength_min, ir->wavelength_max);
-	if (psd && !(ir->omega_r < ir->omega_c))
-		n = add_problem(out, n, max, "irregularity.omega_c",
-		                "must exceed omega_r = %g rad/m (got %g rad/m)", ir->omega_r,
-		                ir->omega_c);
+	const struct mg_guideway *g = &s->guideway;
+	int C = s->train.cars < 1 ? 1 : s->train.cars, K = s->vehicle.n_magnets;
+	int nm = g->n_modes * (g->continuous < 1 ? 1 : g->continuous);
+	double each = c->step_seconds / c->steps;
+	char why[320];
+	const char *key = C > 1 ? "train.cars" : "vehicle.magnets";
+	if (c->rail_seconds > c->step_seconds && c->rail_seconds > c->comfort_seconds) {
+		key = "irregularity.waves";
+		snprintf(why, sizeof why,
+		         "the rail's synthesis takes most: choose fewer waves or a "
+		         "longer wavelength_min");
+	} else if (c->comfort_seconds > c->step_seconds) {
+		key = "run.t_end";
+		snprintf(why, sizeof why,
+		         "the ride-comfort spectra take most: choose a shorter t_end");
+	} else if (c->per_solve >= c->per_loads && c->per_solve >= c->per_modes &&
+	           c->per_solve >= c->per_step) {
+		snprintf(
+		    why, sizeof why,
+		    "%d magnets (train.cars %d x vehicle.magnets %d) solved together, %d unknowns, "
+		    "take most: choose fewer cars or magnets, or a larger run.dt",
+		    C * K, C, K, C * K + 4 * C);
+	} else if (c->per_loads >= c->per_modes && c->per_loads >= c->per_step) {
+		snprintf(
+		    why, sizeof why,
+		    "%d magnets (train.cars %d x vehicle.magnets %d) on girders of %d modes "
+		    "(guideway.modes %d x guideway.continuous %d) take most: choose fewer cars, "
+		    "magnets or modes, or a larger run.dt",
+		    C * K, C, K, nm, g->n_modes, g->continuous);
+	} else if (c->per_modes >= c->per_step) {
+		key = "guideway.modes";
+		snprintf(
+		    why, sizeof why,
+		    "guideway.spans %d x guideway.modes %d modal coordinates take most: choose "
+		    "fewer spans or modes, or a larger run.dt",
+		    g->n_spans, g->n_modes);
+	} else {
+		key = isnan(s->run.t_end) ? "run.dt" : "run.t_end";
+		snprintf(why, sizeof why,
+		         "the steps themselves take most: choose a larger run.dt%s",
+		         isnan(s->run.t_end) ? " or a shorter route" : " or a shorter run.t_end");
+	}
+	return add_problem(out, n, max, key,
+	                   "the run would take about %.0f min (%.3g steps of %.3g ms), more than "
+	                   "the %g min limit: %s",
+	                   c->seconds / 60.0, c->steps, each * 1e3, MG_LIMIT_SECONDS / 60.0, why);
+}
+
+/* M-12: a run over the limits of steps, memory or time (each said with the key that makes it). */
+static int check_cost(const struct mg_scene *s, struct mg_problem *out, int n, int max)
+{
 	const struct mg_run *r = &s->run;
 	double t_end =
 	    isnan(r->t_end) ? (mg_route_length(s) + mg_train_length(s)) / r->speed : r->t_end;
@@ -173,21 +214,29 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 		                      "under it): choose a shorter t_end"
 		                    : "choose a longer wavelength_min or a shorter route");
 	} else if (cost.seconds > MG_LIMIT_SECONDS) {
-		const char *key = "run.dt", *why = "choose a larger dt or a shorter route";
-		if (cost.rail_seconds > cost.step_seconds &&
-		    cost.rail_seconds > cost.comfort_seconds) {
-			key = "irregularity.waves";
-			why = "choose fewer waves or a longer wavelength_min";
-		} else if (cost.comfort_seconds > cost.step_seconds) {
-			key = "run.t_end";
-			why = "choose a shorter t_end";
-		}
-		n = add_problem(
-		    out, n, max, key,
-		    "the run would take about %.0f min (%.3g steps), more than the %g min "
-		    "limit: %s",
-		    cost.seconds / 60.0, steps, MG_LIMIT_SECONDS / 60.0, why);
+		n = too_slow(s, &cost, out, n, max);
 	}
+	return n;
+}
+
+int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
+{
+	int n = 0;
+	const struct mg_settlement *st = &s->settlement;
+	if (st->profile == MG_SETTLE_LIST && st->supports.n != s->guideway.n_spans + 1)
+		n = add_problem(out, n, max, "settlement.supports",
+		                "needs N+1 = %g values for profile = list (got %g)",
+		                s->guideway.n_spans + 1.0, (double)st->supports.n);
+	const struct mg_irregularity *ir = &s->irregularity;
+	bool psd = ir->enabled && ir->profile == MG_IRR_PSD;
+	if (psd && !(ir->wavelength_min < ir->wavelength_max))
+		n = add_problem(out, n, max, "irregularity.wavelength_max",
+		                "must be longer than wavelength_min = %g m (got %g m)",
+		                ir->wavelength_min, ir->wavelength_max);
+	if (psd && !(ir->omega_r < ir->omega_c))
+		n = add_problem(out, n, max, "irregularity.omega_c",
+		                "must exceed omega_r = %g rad/m (got %g rad/m)", ir->omega_r,
+		                ir->omega_c);
 	double rest_voltage = s->vehicle.resistance * s->vehicle.current;
 	if (s->controller.voltage_limit > 0.0 && s->controller.voltage_limit <= rest_voltage)
 		n = add_problem(
@@ -195,6 +244,7 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 		    "must exceed the rest voltage R0 i0 = %g V, or nothing holds the car "
 		    "(0 = no limit; got %g V)",
 		    rest_voltage, s->controller.voltage_limit);
+	const struct mg_run *r = &s->run;
 	double shortest = mg_shortest_span(s);
 	if (r->speed * r->dt > 0.5 * shortest)
 		n = add_problem(
@@ -202,8 +252,11 @@ int mg_scene_check(const struct mg_scene *s, struct mg_problem *out, int max)
 		    "the vehicle would move %g m per step, more than half a span: choose "
 		    "dt < %g s",
 		    r->speed * r->dt, 0.5 * shortest / r->speed);
+	int sized = n;
 	n = check_route(s, out, n, max);
 	n = check_train(s, out, n, max);
+	if (n == sized) /* a route or train that is not valid: its cost is not estimated */
+		n = check_cost(s, out, n, max);
 	if (s->controller.law == MG_LAW_FLUX_GAP && s->controller.heave_damping <= 0.0 &&
 	    isnan(s->controller.rate_gain))
 		n = add_problem(out, n, max, "controller.heave_damping",
@@ -256,8 +309,11 @@ struct mg_cost mg_scene_cost(const struct mg_scene *s)
 	c.bytes = c.rail_bytes + c.record_bytes + tables;
 
 	double unknowns = K + 4.0 * cars; /* the Jacobian inverted every few steps */
-	c.step_seconds = c.steps * (0.8e-6 + 0.8e-9 * N * g->n_modes + 10e-9 * K * nm +
-	                            0.17e-9 * K * K * nm + 0.3e-9 * unknowns * unknowns * unknowns);
+	c.per_step = 0.8e-6;
+	c.per_modes = 0.8e-9 * N * g->n_modes;
+	c.per_loads = 10e-9 * K * nm + 0.17e-9 * K * K * nm;
+	c.per_solve = 0.3e-9 * unknowns * unknowns * unknowns;
+	c.step_seconds = c.steps * (c.per_step + c.per_modes + c.per_loads + c.per_solve);
 	c.seconds = c.rail_seconds + c.step_seconds + c.comfort_seconds;
 	return c;
 }
