@@ -151,4 +151,40 @@ check "tune --write: the scene still runs" exit_code 0 "$maglev" run "$tmp/tune.
 check "tune of the paper's law: no crossing, said plainly" bash -c "'$maglev' tune scenes/yau2009-mg1.scene | grep -q 'no classical crossing'"
 check "tune --write without gains: exit 2, file untouched" bash -c "cp scenes/yau2009-mg1.scene '$tmp/p.scene'; '$maglev' tune '$tmp/p.scene' --write >/dev/null 2>&1; [ \$? -eq 2 ] && cmp -s scenes/yau2009-mg1.scene '$tmp/p.scene'"
 
+# issue 21: modes of one 200-span girder: a compact support summary, no "of each" for one
+# girder, progress on stderr only when it is a terminal (the eigen-solution takes seconds)
+long=(--set guideway.spans=200 --set guideway.continuous=200 --set guideway.modes=2)
+check "modes, one 200-span girder: exit 0" exit_code 0 "$maglev" modes scenes/default.scene "${long[@]}"
+cp "$tmp/out" "$tmp/long.txt"
+cp "$tmp/err" "$tmp/long.err"
+check "modes, one 200-span girder: its supports as a run, 'rigid x201'" \
+	grep -q "^girder 1 (spans 1-200, 5000 m from x = 0 m; supports rigid x201): 400 modes$" "$tmp/long.txt"
+check "modes: no line lists 'rigid' more than once" bash -c "! grep -q 'rigid.*rigid' '$tmp/long.txt'"
+check "modes, stderr not a terminal: no progress there" test ! -s "$tmp/long.err"
+check "modes, mixed supports: runs of one stiffness, in order" bash -c \
+	"'$maglev' modes scenes/default.scene --set guideway.spans=3 --set guideway.continuous=3 --set guideway.modes=2 \
+	--set 'guideway.support_stiffness=rigid,100MN/m,100MN/m,rigid' | grep -q '; supports rigid, 100 MN/m x2, rigid): 6 modes'"
+check "modes, girders alike: 'of each' stays" bash -c \
+	"'$maglev' modes scenes/default.scene --set guideway.continuous=2 | grep -q '^girders 1-6 (spans 1-2 of each, 50 m from x = 0 m; supports rigid x3): 40 modes'"
+if command -v script >/dev/null; then
+	check "modes, stderr a terminal and over 1 s: progress there, which girder and how long" bash -c \
+		"script -qec \"'$maglev' modes scenes/default.scene ${long[*]} >/dev/null\" /dev/null | tr '\r' '\n' | \
+		grep -Eq '^maglev modes: girder 1 of 1 \(200 spans, 400 modes\), [0-9]+\.[0-9] s'"
+	check "modes, stderr a terminal but quick: no progress" bash -c \
+		"[ -z \"\$(script -qec \"'$maglev' modes scenes/default.scene >/dev/null\" /dev/null | tr -d '\r\n ')\" ]"
+else
+	skip "modes' progress on a terminal (no script(1) to make one)"
+fi
+# issue 21: a rigid guideway is said so, not "f1 0 Hz" or "0 modes"; -0 is printed 0
+check "run, guideway.modes = 0: 'rigid guideway, no modes'" bash -c \
+	"'$maglev' run scenes/default.scene --set guideway.modes=0 --set guideway.spans=2 | \
+	grep '^guideway ' | grep -q 'f1 6.481 Hz, rigid guideway, no modes (guideway.modes = 0)$'"
+check "run, guideway.modes = 0: no 'f1 0 Hz', no '0 modes'" bash -c \
+	"! '$maglev' run scenes/default.scene --set guideway.modes=0 --set guideway.spans=2 | grep -Eq 'f1 0 Hz| 0 modes'"
+check "train.car_gap=-0: '0 m apart', the CSV's listing 0 m" bash -c \
+	"'$maglev' run scenes/default.scene --set train.cars=2 --set train.car_gap=-0 --set guideway.spans=2 --csv '$tmp/gap.csv' | \
+	grep -q '^train      2 cars 0 m apart' && grep -qx '# car_gap = 0 m' '$tmp/gap.csv' && ! grep -q -- '= -0' '$tmp/gap.csv'"
+check "check --write of train.car_gap=-0: writes 0 m" bash -c \
+	"'$maglev' check scenes/default.scene --set train.car_gap=-0 --write '$tmp/gap.scene' >/dev/null && grep -qx 'car_gap = 0 m' '$tmp/gap.scene'"
+
 finish

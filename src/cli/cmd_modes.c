@@ -11,9 +11,12 @@
 #endif
 
 #include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 /* Samples of a shape per span in the CSV and the figure. */
@@ -43,15 +46,31 @@ static void mode_name(const struct mg_girder *g, int gi, int n, char *buf, size_
 	                 : "");
 }
 
+/* One support's stiffness as printed: "rigid" or "100 MN/m". */
+static void support_text(const struct mg_scene *sc, int j, char *buf, size_t len)
+{
+	double k = mg_support_stiffness(sc, j);
+	if (isinf(k))
+		snprintf(buf, len, "rigid");
+	else
+		snprintf(buf, len, "%.4g MN/m", k / 1e6);
+}
+
+/* "supports rigid x201", "supports rigid, 100 MN/m x2, rigid": runs of one stiffness once. */
 static void print_supports(const struct mg_scene *sc, int first, int count)
 {
 	printf("supports");
-	for (int j = first - 1; j <= first - 1 + count; j++) {
-		double k = mg_support_stiffness(sc, j);
-		if (isinf(k))
-			printf(" rigid");
-		else
-			printf(" %.4g MN/m", k / 1e6);
+	for (int j = first - 1, end = first - 1 + count; j <= end;) {
+		char a[32], b[32];
+		support_text(sc, j, a, sizeof a);
+		int run = 1;
+		while (j + run <= end &&
+		       (support_text(sc, j + run, b, sizeof b), strcmp(a, b) == 0))
+			run++;
+		printf("%s %s", j > first - 1 ? "," : "", a);
+		if (run > 1)
+			printf(" x%d", run);
+		j += run;
 	}
 }
 
@@ -67,7 +86,8 @@ static void print_girder(const struct mg_scene *sc, const struct mg_girder *g, i
 	else
 		printf("girder %d", gi + 1);
 	if (count > 1)
-		printf(" (spans %d-%d of each", first, first + count - 1);
+		printf(" (spans %d-%d%s", first, first + count - 1,
+		       last_alike > gi ? " of each" : "");
 	else
 		printf(" (span %d", first);
 	printf(", %g m from x = %g m; ", len, x0);
@@ -214,6 +234,62 @@ static int draw_shapes(const char *png, const struct mg_scene *sc, const struct 
 }
 #endif
 
+/*
+ * The girders' modes take seconds on long girders (one of 200 spans: about
+ * 4 s): once they have taken 1 s, and stderr is a terminal, a line there says
+ * which girder is being solved and for how long, erased when they are done.
+ */
+struct ticker {
+	pthread_t thread;
+	atomic_int at;             /* the girder being solved, 0-based */
+	atomic_bool done;          /* set by the solver's thread: the ticker ends */
+	const struct mg_scene *sc; /* read only, by both threads */
+	int n_girders;
+	double t0;
+	bool started, shown;
+};
+
+static void *tick(void *arg)
+{
+	struct ticker *t = arg;
+	const struct timespec nap = {0, 100000000}; /* 0.1 s */
+	double last = 0.0;
+	while (!atomic_load(&t->done)) {
+		nanosleep(&nap, NULL);
+		double el = mg_now_s() - t->t0;
+		if (el < 1.0 || el - last < 0.25 || atomic_load(&t->done))
+			continue;
+		last = el;
+		t->shown = true;
+		int at = atomic_load(&t->at), first, count;
+		mg_girder_spans(t->sc, at, &first, &count);
+		fprintf(stderr, "\rmaglev modes: girder %d of %d (%d spans, %d modes), %.1f s ",
+		        at + 1, t->n_girders, count, count * t->sc->guideway.n_modes, el);
+	}
+	return NULL;
+}
+
+static void ticker_start(struct ticker *t, const struct mg_scene *sc, int n_girders)
+{
+	atomic_init(&t->at, 0);
+	atomic_init(&t->done, false);
+	t->n_girders = n_girders;
+	t->sc = sc;
+	t->t0 = mg_now_s();
+	t->shown = false;
+	t->started = isatty(STDERR_FILENO) && pthread_create(&t->thread, NULL, tick, t) == 0;
+}
+
+static void ticker_stop(struct ticker *t)
+{
+	if (!t->started)
+		return;
+	atomic_store(&t->done, true);
+	pthread_join(t->thread, NULL);
+	if (t->shown) /* the line erased: stdout's table follows clean */
+		fprintf(stderr, "\r%*s\r", 60, "");
+}
+
 int mg_cmd_modes(int argc, char **argv)
 {
 	struct mg_scene_args args = {0};
@@ -259,14 +335,18 @@ int mg_cmd_modes(int argc, char **argv)
 	if (!g)
 		return MG_EXIT_IO;
 	rc = MG_EXIT_OK;
+	struct ticker tk;
+	ticker_start(&tk, &sc, ng);
 	for (int i = 0; i < ng && rc == MG_EXIT_OK; i++) {
 		enum mg_status st;
+		atomic_store(&tk.at, i);
 		g[i] = mg_girder_create(&sc, i, &st);
 		if (!g[i]) {
 			fprintf(stderr, "maglev modes: girder %d: %s\n", i + 1, mg_status_str(st));
 			rc = MG_EXIT_IO;
 		}
 	}
+	ticker_stop(&tk);
 	if (rc == MG_EXIT_OK) {
 		printf(
 		    "natural modes of the girders (docs/model.md sec. 6.5): Bernoulli-Euler, EI %g "

@@ -343,10 +343,15 @@ static void print_guideway(const struct mg_scene *sc, const struct bands *bd)
 	char which[48] = "";
 	if (!one)
 		snprintf(which, sizeof which, " (girder %d, the lowest)", bd->lowest + 1);
+	char modes[64];
+	if (g->n_modes == 0) /* the girders' f1 still says where they would resonate */
+		snprintf(modes, sizeof modes, "rigid guideway, no modes (guideway.modes = 0)");
+	else
+		snprintf(modes, sizeof modes, "%d modes%s", g->n_modes, paper ? "" : " a span");
 	printf("guideway   %d spans x %s%s%s, EI %g kN*m^2, m %g t/m, c %g kN*s/m^2, f1 %.4g Hz%s, "
-	       "%d modes%s\n",
+	       "%s\n",
 	       g->n_spans, lengths, girders, supports, g->ei / 1e3, g->mass / 1e3, g->damping / 1e3,
-	       bd->b[bd->lowest].f1, which, g->n_modes, paper ? "" : " a span");
+	       bd->b[bd->lowest].f1, which, modes);
 	mg_print_bands(stdout, "", sc, bd->b, bd->n);
 }
 

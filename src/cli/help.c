@@ -215,7 +215,9 @@ static const struct mg_help commands[] = {
      "rigid or elastic point supports, docs/model.md sec. 6.5), damping ratios and a name for "
      "each shape (symmetric or antisymmetric where the girder is), girders alike listed once; "
      "the deck acceleration's EN 1990 band; and the reference speeds v = f_n D / i at which the "
-     "magnet spacing, the car length and the span length meet the first modes.",
+     "magnet spacing, the car length and the span length meet the first modes. Supports are "
+     "listed by runs of one stiffness (\"rigid x201\"). Long girders take seconds: once it "
+     "has taken 1 s, a line on stderr, if it is a terminal, says which girder is being solved.",
      {ARG_SCENE,
       OPT_SET,
       {"--csv F.csv",

@@ -333,7 +333,7 @@ static int number_parse_raw(const char *text, const char **end, double *x)
 		return MG_NUM_NONE; /* strtod disagrees: not in the C locale */
 	if (err == ERANGE || !isfinite(v))
 		return MG_NUM_RANGE;
-	*x = v;
+	*x = v == 0.0 ? 0.0 : v; /* "-0" is 0: no key is printed as "-0 m" */
 	*end = p;
 	return 0;
 }
