@@ -152,16 +152,6 @@ static void csv_footer(FILE *f, const struct run_opts *o, const struct mg_scene 
 	mg_scene_write_listing(f, sc, "# ");
 }
 
-/* An output that is the scene being read would destroy it: refused before the run. */
-static bool is_input(const char *option, const char *out, const char *scene)
-{
-	if (!out || !mg_file_same(out, scene))
-		return false;
-	fprintf(stderr, "maglev run: %s %s: that is the scene being read; choose another file\n",
-	        option, out);
-	return true;
-}
-
 static void json_snapshot(FILE *f, const char *name, const struct mg_peak *p, const char *unit,
                           bool last)
 {
@@ -353,10 +343,15 @@ static void print_guideway(const struct mg_scene *sc, const struct bands *bd)
 	char which[48] = "";
 	if (!one)
 		snprintf(which, sizeof which, " (girder %d, the lowest)", bd->lowest + 1);
+	char modes[64];
+	if (g->n_modes == 0) /* the girders' f1 still says where they would resonate */
+		snprintf(modes, sizeof modes, "rigid guideway, no modes (guideway.modes = 0)");
+	else
+		snprintf(modes, sizeof modes, "%d modes%s", g->n_modes, paper ? "" : " a span");
 	printf("guideway   %d spans x %s%s%s, EI %g kN*m^2, m %g t/m, c %g kN*s/m^2, f1 %.4g Hz%s, "
-	       "%d modes%s\n",
+	       "%s\n",
 	       g->n_spans, lengths, girders, supports, g->ei / 1e3, g->mass / 1e3, g->damping / 1e3,
-	       bd->b[bd->lowest].f1, which, g->n_modes, paper ? "" : " a span");
+	       bd->b[bd->lowest].f1, which, modes);
 	mg_print_bands(stdout, "", sc, bd->b, bd->n);
 }
 
@@ -556,7 +551,10 @@ int mg_cmd_run(int argc, char **argv)
 	if (rc)
 		return rc;
 
-	if (is_input("--csv", o.csv, o.scene.path) || is_input("--json", o.json, o.scene.path))
+	/* an output that is the scene being read would destroy it: refused before the run */
+	const struct mg_input in = {o.scene.path, "the scene"};
+	if (mg_refuse_input("run", "--csv", o.csv, &in, 1, NULL) ||
+	    mg_refuse_input("run", "--json", o.json, &in, 1, NULL))
 		return MG_EXIT_USAGE;
 	if (o.csv && o.json && (strcmp(o.csv, o.json) == 0 || mg_file_same(o.csv, o.json))) {
 		fprintf(stderr,

@@ -222,7 +222,9 @@ static const struct mg_help commands[] = {
      "rigid or elastic point supports, docs/model.md sec. 6.5), damping ratios and a name for "
      "each shape (symmetric or antisymmetric where the girder is), girders alike listed once; "
      "the deck acceleration's EN 1990 band; and the reference speeds v = f_n D / i at which the "
-     "magnet spacing, the car length and the span length meet the first modes.",
+     "magnet spacing, the car length and the span length meet the first modes. Supports are "
+     "listed by runs of one stiffness (\"rigid x201\"). Long girders take seconds: once it "
+     "has taken 1 s, a line on stderr, if it is a terminal, says which girder is being solved.",
      {ARG_SCENE,
       OPT_SET,
       {"--csv F.csv",
@@ -253,10 +255,13 @@ static const struct mg_help commands[] = {
       OPT_SET,
       {"--car C", "the car of that magnet, 1 (front) to train.cars (default 1); it stands over "
                   "the middle span"},
-      {"--magnet K", "the magnet whose loop is broken, 1 (front) to K (default 1)"},
+      {"--magnet K", "the magnet whose loop is broken, 1 (front) to K (default 1), of car C "
+                     "(--car): any magnet of the train is --car C --magnet K"},
       {"--rigid", "a rigid guideway instead of the girder's modes"},
-      {"--from F", "the lowest frequency of the response, Hz (default 0.01)"},
-      {"--to F", "the highest, Hz (default 1000)"},
+      {"--from F", "the lowest frequency of the response, Hz (default 0.01); 1e-4 Hz at least "
+                   "(below it the loop is its static value)"},
+      {"--to F", "the highest, Hz (default 1000); 1e5 Hz at most (above it the loop is 150 dB "
+                 "down, where the model describes nothing)"},
       {"--points N", "frequencies, log-spaced, 2 to 100000 (default 400)"},
       {"--csv F.csv",
        "the response: f [Hz], log10 f, |L| (magnitude [1], gain_db [dB]), phase [deg] (unwrapped), "
