@@ -353,6 +353,35 @@ static void test_missing_support(void)
 	mg_girder_destroy(g);
 }
 
+/*
+ * Three equal spans on equal springs: at these stiffnesses (found by an
+ * independent numpy solution, to 15 digits) the lowest symmetric and
+ * antisymmetric modes have one frequency, a double root: its two shapes must
+ * still be mass-orthonormal, and on this symmetric girder one even and one
+ * odd.
+ */
+static void test_double_frequency(void)
+{
+	const double k_star[2] = {124559072.854087, 199546774.152307};
+	for (int i = 0; i < 2; i++) {
+		struct mg_scene s = girder_scene(3, 2);
+		set_springs(&s, 1, &k_star[i]);
+		struct mg_girder *g = make(&s, "3 x 25 m at a double frequency");
+		if (!g)
+			return;
+		double f1 = mg_girder_frequency(g, 0), f2 = mg_girder_frequency(g, 1);
+		double o = orthonormality_error(g);
+		bool named = mg_girder_parity(g, 0) * mg_girder_parity(g, 1) == -1;
+		mg_check(fabs(f2 - f1) <= 1e-9 * f1 && o < 1e-9 && named,
+		         "3 x 25 m on %.15g N/m: f1 = f2 = %.9f Hz (%.1e apart), shapes "
+		         "mass-orthonormal "
+		         "to %.1e, one even and one odd (%+d, %+d)",
+		         k_star[i], f1, (f2 - f1) / f1, o, mg_girder_parity(g, 0),
+		         mg_girder_parity(g, 1));
+		mg_girder_destroy(g);
+	}
+}
+
 /* A single span on two springs k: the closed-form shapes (symmetric and antisymmetric). */
 static double spring_span_error(double k, int modes)
 {
@@ -527,6 +556,7 @@ int main(void)
 	test_two_equal_spans();
 	test_girders();
 	test_missing_support();
+	test_double_frequency();
 	test_spring_span();
 	test_stiffness_grid();
 	return mg_check_done();

@@ -726,20 +726,84 @@ static double shape_value(const struct mg_girder *g, int n, double xi)
 }
 
 /*
- * The coefficients on segment s of x -> phi(L - x), mode n, from those of
- * the mirror segment S - 1 - s: with xi' = l - xi, cos(beta (l - xi)) =
- * C cos(beta xi) + S sin(beta xi), sin(beta (l - xi)) = S cos(beta xi) -
- * C sin(beta xi) (C, S = cos, sin of beta l), and the two exponentials swap.
+ * The coefficients on segment s of x -> phi(L - x), for the coefficients x
+ * (all segments) of a shape at beta, from those of the mirror segment
+ * S - 1 - s: with xi' = l - xi, cos(beta (l - xi)) = C cos(beta xi) +
+ * S sin(beta xi), sin(beta (l - xi)) = S cos(beta xi) - C sin(beta xi)
+ * (C, S = cos, sin of beta l), and the two exponentials swap.
  */
-static void mirrored(const struct mg_girder *g, int n, int s, double out[4])
+static void mirrored(const struct mg_girder *g, double beta, const double *x, int s, double out[4])
 {
-	int S = g->n_seg, t = S - 1 - s;
-	const double *c = g->coef + ((size_t)n * (size_t)S + (size_t)t) * 4;
-	double bl = g->beta[n] * g->len[t], C = cos(bl), Sn = sin(bl);
+	int t = g->n_seg - 1 - s;
+	const double *c = x + (size_t)t * 4;
+	double bl = beta * g->len[t], C = cos(bl), Sn = sin(bl);
 	out[0] = c[0] * C + c[1] * Sn;
 	out[1] = c[0] * Sn - c[1] * C;
 	out[2] = c[3];
 	out[3] = c[2];
+}
+
+/*
+ * The count modes first.. of a mirror-symmetric girder at one (repeated)
+ * beta made even or odd: the even and odd parts of each, (x +- x mirrored)/2,
+ * lie in the same null space, and of these 2 count vectors the count with
+ * the largest mass norm left after the ones taken before (mass Gram-Schmidt)
+ * replace the shapes, normalised.  Even and odd shapes of a symmetric girder
+ * are mass-orthogonal; the shapes are kept as they are if fewer than count
+ * parts carry a norm of 1e-3 or more.
+ */
+static void symmetric_basis(struct mg_girder *g, double beta, int first, int count)
+{
+	int n = 4 * g->n_seg, cand = 2 * count;
+	double *v = malloc(sizeof(double) * (size_t)n * (size_t)(cand + count));
+	if (!v)
+		return;
+	double *out = v + (size_t)n * (size_t)cand;
+	for (int i = 0; i < count; i++) {
+		const double *x = g->coef + (size_t)(first + i) * (size_t)n;
+		double *e = v + (size_t)(2 * i) * (size_t)n, *o = e + n;
+		for (int s = 0; s < g->n_seg; s++) {
+			double m[4];
+			mirrored(g, beta, x, s, m);
+			for (int k = 0; k < 4; k++) {
+				e[4 * s + k] = 0.5 * (x[4 * s + k] + m[k]);
+				o[4 * s + k] = 0.5 * (x[4 * s + k] - m[k]);
+			}
+		}
+	}
+	int taken = 0;
+	bool used[2 * MG_MAX_SPANS] = {false};
+	while (taken < count) {
+		int best = -1;
+		double best_norm = 0.0;
+		for (int c = 0; c < cand && c < 2 * MG_MAX_SPANS; c++) {
+			if (used[c])
+				continue;
+			double *y = v + (size_t)c * (size_t)n;
+			for (int p = 0; p < taken; p++) { /* against the ones taken */
+				const double *q = out + (size_t)p * (size_t)n;
+				double d = mass_dot(g, beta, y, q);
+				for (int i = 0; i < n; i++)
+					y[i] -= d * q[i];
+			}
+			double norm = sqrt(fmax(mass_dot(g, beta, y, y), 0.0));
+			if (norm > best_norm) {
+				best_norm = norm;
+				best = c;
+			}
+		}
+		if (best < 0 || best_norm < 1e-3)
+			break;
+		used[best] = true;
+		double *y = v + (size_t)best * (size_t)n, *q = out + (size_t)taken * (size_t)n;
+		for (int i = 0; i < n; i++)
+			q[i] = y[i] / best_norm;
+		taken++;
+	}
+	if (taken == count)
+		memcpy(g->coef + (size_t)first * (size_t)n, out,
+		       sizeof(double) * (size_t)n * count);
+	free(v);
 }
 
 /*
@@ -753,7 +817,7 @@ static int parity_of(const struct mg_girder *g, int n)
 	for (int s = 0; s < g->n_seg; s++) {
 		const double *c = g->coef + ((size_t)n * (size_t)g->n_seg + (size_t)s) * 4;
 		double m[4];
-		mirrored(g, n, s, m);
+		mirrored(g, g->beta[n], g->coef + (size_t)n * (size_t)g->n_seg * 4, s, m);
 		for (int i = 0; i < 4; i++) {
 			size = fmax(size, fabs(c[i]));
 			even = fmax(even, fabs(c[i] - m[i]));
@@ -904,16 +968,28 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 			beta = refine_root(g, beta, ab, ipiv);
 		if (mult > want - g->n_modes)
 			mult = want - g->n_modes;
+		/* within 1e-9 of the last frequency: one repeated frequency, its shapes found
+		 * together (two separate null vectors of a nearly double root are any two
+		 * vectors of its plane, not mass-orthogonal) */
+		int first = g->n_modes;
+		if (first > 0 && fabs(beta - g->beta[first - 1]) <= 1e-9 * beta) {
+			beta = g->beta[first - 1];
+			while (first > 0 && g->beta[first - 1] == beta)
+				first--;
+		}
 		for (int m = 0; m < mult; m++) {
 			g->beta[g->n_modes + m] = beta;
 			g->omega[g->n_modes + m] = beta * beta * sqrt(g->ei / g->mass);
 		}
-		if (!find_shapes(g, beta, g->n_modes, mult, ab, ipiv)) {
+		int count = g->n_modes + mult - first;
+		if (!find_shapes(g, beta, first, count, ab, ipiv)) {
 			st = MG_ERR_LAPACK;
 			goto done;
 		}
-		for (int m = 0; m < mult; m++)
-			orient(g, g->n_modes + m, symmetric);
+		if (symmetric && count > 1)
+			symmetric_basis(g, beta, first, count);
+		for (int m = first; m < first + count; m++)
+			orient(g, m, symmetric);
 		g->n_modes += mult;
 		lo = b; /* J(b) >= n_modes now */
 		j_lo = jb;
