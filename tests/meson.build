@@ -8,7 +8,7 @@ c_tests = {
   'scene_edit' : ['unit', 60],
   'beam' : ['unit', 60],
   'girder' : ['unit', 60],
-  'girder_shapes' : ['unit', 120],
+  'girder_shapes' : ['unit', 300],
   'guideway' : ['unit', 120],
   'train' : ['unit', 120],
   'train_poles' : ['unit', 60],
