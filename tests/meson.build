@@ -121,11 +121,13 @@ endif
 # ---- test setups: `meson test --setup NAME` ----
 # asan: for a build with -Db_sanitize=address,undefined; every UBSan report
 # fails the test, LeakSanitizer ignores Mesa's own allocations (lsan.supp).
+# The instrumented debug build runs 3-10x slower (test_tui: 14 s release, over
+# 300 s under ASan on a loaded 2-core machine): timeouts x3.
 add_test_setup('asan', env : [
   'ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1',
   'UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1',
   'LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp',
-])
+], timeout_multiplier : 3)
 # valgrind: memcheck over every test; shell tests are followed into each
 # maglev they start (system tools, python and tmux are not traced).  Mesa's
 # own allocations are suppressed (valgrind.supp, each explained there).
