@@ -63,8 +63,10 @@ finish() {
 	[ "$fail" -eq 0 ]
 }
 
-# meson test --setup valgrind sets MAGLEV_VALGRIND: the program runs ~20x slower
+# meson test --setup valgrind sets MAGLEV_VALGRIND: the program runs ~20x slower;
+# --setup asan sets ASAN_OPTIONS: the instrumented debug build, ~5x
 slow=${MAGLEV_VALGRIND:+20}
+slow=${slow:-${ASAN_OPTIONS:+5}}
 slow=${slow:-1}
 
 wait_for() {
