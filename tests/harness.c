@@ -87,3 +87,25 @@ bool mg_same_param(const struct mg_scene *a, const struct mg_scene *b, const str
 	}
 	return false;
 }
+
+void mg_gauss_legendre(int n, double *x, double *w)
+{
+	for (int i = 0; i < n; i++) {
+		double z = cos(MG_PI * (i + 0.75) / (n + 0.5)), dp = 0.0;
+		for (int it = 0; it < 100; it++) {
+			double p0 = 1.0, p1 = z;
+			for (int k = 2; k <= n; k++) {
+				double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+				p0 = p1;
+				p1 = p2;
+			}
+			dp = n * (z * p1 - p0) / (z * z - 1.0);
+			double dz = p1 / dp;
+			z -= dz;
+			if (fabs(dz) < 1e-16)
+				break;
+		}
+		x[i] = z;
+		w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+	}
+}

@@ -23,6 +23,8 @@ struct mg_scene mg_test_scene(const char *path);
 bool mg_same_param(const struct mg_scene *a, const struct mg_scene *b, const struct mg_param *p);
 /** A check that cannot be made here: printed as "SKIP: ...", counted, never a pass. */
 void mg_skip(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/** Gauss-Legendre nodes x and weights w on [-1, 1], n points (Newton on P_n). */
+void mg_gauss_legendre(int n, double *x, double *w);
 /** Prints "N passed, M failed, K skipped" and returns the process exit code. */
 int mg_check_done(void);
 

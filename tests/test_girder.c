@@ -47,29 +47,6 @@ static struct mg_girder *make(const struct mg_scene *s, int g)
 	return gd;
 }
 
-/* Gauss-Legendre nodes and weights on [-1, 1] by Newton on P_n (n points). */
-static void gauss(int n, double *x, double *w)
-{
-	for (int i = 0; i < n; i++) {
-		double z = cos(MG_PI * (i + 0.75) / (n + 0.5)), dp = 0.0;
-		for (int it = 0; it < 100; it++) {
-			double p0 = 1.0, p1 = z;
-			for (int k = 2; k <= n; k++) {
-				double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-				p0 = p1;
-				p1 = p2;
-			}
-			dp = n * (z * p1 - p0) / (z * z - 1.0);
-			double dz = p1 / dp;
-			z -= dz;
-			if (fabs(dz) < 1e-16)
-				break;
-		}
-		x[i] = z;
-		w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-	}
-}
-
 static void test_simply_supported(void)
 {
 	struct mg_scene s = girder_scene(1, 1, 12);
@@ -135,7 +112,7 @@ static void test_two_span(void)
 	/* uniform load q from the modes: u(x) = sum phi_n(x) q int phi_n / omega_n^2 */
 	enum { NG = 24 };
 	double gx[NG], gw[NG];
-	gauss(NG, gx, gw);
+	mg_gauss_legendre(NG, gx, gw);
 	struct mg_scene s40 = girder_scene(2, 2, 30);
 	struct mg_girder *g40 = make(&s40, 0);
 	if (!g40) {

@@ -79,29 +79,6 @@ static double beta_of(const struct mg_girder *g, int n)
 	return sqrt(w * sqrt(g->mass / g->ei));
 }
 
-/* Gauss-Legendre nodes and weights on [-1, 1] (n points), by Newton on P_n. */
-static void gauss(int n, double *x, double *w)
-{
-	for (int i = 0; i < n; i++) {
-		double z = cos(MG_PI * (i + 0.75) / (n + 0.5)), dp = 0.0;
-		for (int it = 0; it < 100; it++) {
-			double p0 = 1.0, p1 = z;
-			for (int k = 2; k <= n; k++) {
-				double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-				p0 = p1;
-				p1 = p2;
-			}
-			dp = n * (z * p1 - p0) / (z * z - 1.0);
-			double dz = p1 / dp;
-			z -= dz;
-			if (fabs(dz) < 1e-16)
-				break;
-		}
-		x[i] = z;
-		w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-	}
-}
-
 /* Quadrature points over the girder fine enough for products of its fastest modes. */
 struct quad {
 	int n;
@@ -112,7 +89,7 @@ static struct quad make_quad(const struct mg_girder *g)
 {
 	enum { NG = 10 };
 	double gx[NG], gw[NG], bmax = beta_of(g, mg_girder_mode_count(g) - 1);
-	gauss(NG, gx, gw);
+	mg_gauss_legendre(NG, gx, gw);
 	int panels = 0, per[MG_MAX_SPANS];
 	for (int s = 0; s < g->n_seg; s++) {
 		per[s] = (int)ceil(g->len[s] * 2.0 * bmax / 4.0) + 1;
