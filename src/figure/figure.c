@@ -12,12 +12,9 @@
 #include <string.h>
 #include <strings.h>
 
-#define PI 3.14159265358979323846
-
 /* The drawing is 576 units wide (8 in at 72 pt), whatever the surface: text keeps its
  * proportion to the figure. */
 enum { UNITS_W = 576 };
-static const double FS = 9.0, FS_TITLE = 11.0, FS_SMALL = 7.0, PAD = 6.0;
 
 bool mg_fig_format_of(const char *path, enum mg_fig_format *out)
 {
@@ -62,13 +59,13 @@ void mg_fig_colormap(double t, unsigned char rgb[3])
 		rgb[c] = (unsigned char)lround(stop[k][c] + f * (stop[k + 1][c] - stop[k][c]));
 }
 
-static void set_rgb(cairo_t *cr, const unsigned char c[3])
+void fig_set_rgb(cairo_t *cr, const unsigned char c[3])
 {
 	cairo_set_source_rgb(cr, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
 }
 
 /* dash patterns that cycle with the colours' second round (and for identical series) */
-static void set_dash(cairo_t *cr, int style, double lw)
+void fig_set_dash(cairo_t *cr, int style, double lw)
 {
 	static const double dashed[] = {5, 2.5}, dotted[] = {1, 2}, dashdot[] = {5, 2, 1, 2};
 	switch (style % 4) {
@@ -84,7 +81,7 @@ static void set_dash(cairo_t *cr, int style, double lw)
 }
 
 /* a marker: circle, square, triangle, diamond, inverted triangle; white inside */
-static void marker(cairo_t *cr, int shape, double x, double y, double r)
+void fig_marker(cairo_t *cr, int shape, double x, double y, double r)
 {
 	cairo_new_sub_path(cr);
 	switch (shape % 5) {
@@ -143,41 +140,18 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 
 /* ---- the layout ---- */
 
-struct legend {
-	int n, entry[MG_FIG_MAX_SERIES]; /* the panel's series with a label */
-	double w, h;
-	double x, y; /* top left, once placed */
-};
-
-struct frame {
-	double W, H;                          /* units */
-	double lw;                            /* series line width */
-	bool xlog;                            /* the x axis logarithmic */
-	double ylabel_fs;                     /* one size for every panel's y label */
-	int ylabel_lines;                     /* 1, or 2 where a label is longer than its panel */
-	char ylabel2[MG_FIG_MAX_PANELS][400]; /* the second lines */
-	int title_lines;                      /* 1, or 2 for a title wider than the figure */
-	bool subtitle;                        /* drawn: it fits at 70 % of its size or more */
-	char title1[400], title2[400];
-	char ylabel[MG_FIG_MAX_PANELS][400]; /* each as drawn: cut to its panel if need be */
-	struct mg_fig_layout l;
-	struct legend legend[MG_FIG_MAX_PANELS];
-	int label_rows; /* of the reference lines' labels */
-	short same[MG_FIG_MAX_SERIES], near[MG_FIG_MAX_SERIES];
-};
-
 static double axis_x(const struct frame *fr, double x)
 {
 	return fr->xlog ? log10(x) : x;
 }
 
-static double px_x(const struct frame *fr, double x)
+double fig_px_x(const struct frame *fr, double x)
 {
 	double a = axis_x(fr, fr->l.x0), b = axis_x(fr, fr->l.x1);
 	return fr->l.left + (axis_x(fr, x) - a) / (b - a) * (fr->l.right - fr->l.left);
 }
 
-static double px_y(const struct frame *fr, int p, double y)
+double fig_px_y(const struct frame *fr, int p, double y)
 {
 	return fr->l.bottom[p] -
 	       (y - fr->l.y0[p]) / (fr->l.y1[p] - fr->l.y0[p]) * (fr->l.bottom[p] - fr->l.top[p]);
@@ -225,8 +199,7 @@ static void find_identical(const struct mg_fig *fg, short *same, short *near)
 	}
 }
 
-static void legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf,
-                         size_t n)
+void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n)
 {
 	int j = fr->same[s] ? fr->same[s] - 1 : fr->near[s] ? fr->near[s] - 1 : -1;
 	const char *other = j >= 0 && fg->series[j].label ? fg->series[j].label : "another";
@@ -251,7 +224,7 @@ static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg
 		for (int s = 0; s < fg->n_series; s++)
 			if (fg->series[s].panel == p && fg->series[s].label) {
 				char buf[400];
-				legend_label(fg, fr, s, buf, sizeof buf);
+				fig_legend_label(fg, fr, s, buf, sizeof buf);
 				lg->w = fmax(lg->w, text_w(cr, buf));
 				lg->entry[lg->n++] = s;
 			}
@@ -276,7 +249,7 @@ static int hidden_points(const struct mg_fig *fg, const struct frame *fr, int p,
 			continue;
 		int step = se->n > 2000 ? se->n / 2000 : 1;
 		for (int i = 0; i < se->n; i += step) {
-			double X = px_x(fr, se->x[i]), Y = px_y(fr, p, se->y[i]);
+			double X = fig_px_x(fr, se->x[i]), Y = fig_px_y(fr, p, se->y[i]);
 			n += X >= x - 2 && X <= x + w + 2 && Y >= y - 2 && Y <= y + h + 2;
 		}
 	}
@@ -347,7 +320,7 @@ static int label_rows(cairo_t *cr, const struct fonts *fo, const struct mg_fig *
 		}
 		if (next < 0)
 			break;
-		double X = px_x(fr, fg->vlines[next].x), w = text_w(cr, fg->vlines[next].label);
+		double X = fig_px_x(fr, fg->vlines[next].x), w = text_w(cr, fg->vlines[next].label);
 		row_of[next] = -2; /* not placed: more than eight rows */
 		int max_rows = (int)fmax(1, fmin(8, 0.15 * fr->H / (FS_SMALL + 2)));
 		for (int r = 0; r < max_rows; r++) {
@@ -540,288 +513,6 @@ static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 	}
 }
 
-/* ---- drawing ---- */
-
-static void draw_panel_axes(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
-                            const struct frame *fr, int p)
-{
-	double L = fr->l.left, R = fr->l.right, T = fr->l.top[p], B = fr->l.bottom[p];
-	struct ticks yt, xt; /* as many as there is room for: a label per 2.5 lines, 6 ems */
-	int ny = (int)fmin(5, fmax(2, (B - T) / (2.5 * FS)));
-	int nx = (int)fmin(7, fmax(2, (R - L) / (6 * FS)));
-	axis_ticks(fr->l.y0[p], fr->l.y1[p], false, ny, &yt);
-	axis_ticks(fr->l.x0, fr->l.x1, fr->xlog, nx, &xt);
-	cairo_set_line_width(cr, 0.5);
-	cairo_set_dash(cr, NULL, 0, 0);
-	cairo_set_source_rgb(cr, 0.88, 0.88, 0.90);
-	for (int i = 0; i < yt.n; i++) {
-		cairo_move_to(cr, L, px_y(fr, p, yt.v[i]));
-		cairo_line_to(cr, R, px_y(fr, p, yt.v[i]));
-	}
-	for (int i = 0; i < xt.n; i++) {
-		cairo_move_to(cr, px_x(fr, xt.v[i]), T);
-		cairo_line_to(cr, px_x(fr, xt.v[i]), B);
-	}
-	cairo_stroke(cr);
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-	cairo_set_line_width(cr, 0.8);
-	cairo_rectangle(cr, L, T, R - L, B - T);
-	cairo_stroke(cr);
-	font(cr, fo, false, FS);
-	for (int i = 0; i < yt.n; i++) {
-		double y = px_y(fr, p, yt.v[i]);
-		cairo_move_to(cr, L - 3, y);
-		cairo_line_to(cr, L, y);
-		cairo_stroke(cr);
-		text_at(cr, yt.label[i], L - 5, y, 1.0, 0.5);
-	}
-	bool last = p == fg->n_panels - 1;
-	for (int i = 0; i < xt.n; i++) {
-		double x = px_x(fr, xt.v[i]);
-		cairo_move_to(cr, x, B);
-		cairo_line_to(cr, x, B + 3);
-		cairo_stroke(cr);
-		if (last)
-			text_at(cr, xt.label[i], x, B + 5, 0.5, 0.0);
-	}
-	for (int line = 0; line < 2; line++) { /* rotated, centred on the panel, one size */
-		const char *text = line ? fr->ylabel2[p] : fr->ylabel[p];
-		if (!text[0])
-			continue;
-		cairo_save(cr);
-		cairo_translate(cr, PAD + FS * 0.8 + line * (FS + 2), (T + B) / 2);
-		cairo_rotate(cr, -PI / 2);
-		font(cr, fo, false, fr->ylabel_fs);
-		text_at(cr, text, 0, 0, 0.5, 1.0);
-		cairo_restore(cr);
-	}
-}
-
-/* style index of series s among its panel's: the colour, then the dash and the marker */
-static int rank_in_panel(const struct mg_fig *fg, int s)
-{
-	int r = 0;
-	for (int i = 0; i < s; i++)
-		r += fg->series[i].panel == fg->series[s].panel;
-	return r;
-}
-
-static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame *fr, int s,
-                        double vlo, double vhi)
-{
-	const struct mg_fig_series *se = &fg->series[s];
-	int p = se->panel, r = rank_in_panel(fg, s);
-	unsigned char rgb[3];
-	if (fg->colorbar)
-		mg_fig_colormap(vhi > vlo ? (se->value - vlo) / (vhi - vlo) : 0.5, rgb);
-	else
-		mg_fig_color(r, rgb);
-	cairo_save(cr);
-	cairo_rectangle(cr, fr->l.left, fr->l.top[p] - 6, fr->l.right - fr->l.left,
-	                fr->l.bottom[p] - fr->l.top[p] + 12);
-	cairo_clip(cr);
-	set_rgb(cr, rgb);
-	cairo_set_line_width(cr, fr->lw);
-	cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-	set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r, fr->lw);
-	bool pen = false;
-	for (int i = 0; i < se->n; i++) {
-		if (!isfinite(se->y[i]) || !isfinite(se->x[i]) || (fr->xlog && !(se->x[i] > 0))) {
-			pen = false; /* a gap; on a log axis x <= 0 is nowhere */
-			continue;
-		}
-		double X = px_x(fr, se->x[i]), Y = px_y(fr, p, se->y[i]);
-		if (pen)
-			cairo_line_to(cr, X, Y);
-		else
-			cairo_move_to(cr, X, Y);
-		pen = true;
-	}
-	cairo_stroke(cr);
-	/* markers about 12 a curve, each series offset so that coinciding curves show both */
-	int in_panel = 0;
-	for (int i = 0; i < fg->n_series; i++)
-		in_panel += fg->series[i].panel == p;
-	if (!fg->colorbar && in_panel > 1) { /* a lone curve needs no marker to be told apart */
-		cairo_set_dash(cr, NULL, 0, 0);
-		int every = se->n > 12 ? se->n / 12 : 1;
-		int offset = every > 1 ? r * every / (in_panel > 0 ? in_panel : 1) % every : 0;
-		double mr = 1.2 + 1.4 * fr->lw;
-		cairo_new_path(cr); /* every marker of the series one path */
-		for (int i = offset; i < se->n; i += every)
-			if (isfinite(se->y[i]) && isfinite(se->x[i]) &&
-			    !(fr->xlog && !(se->x[i] > 0)))
-				marker(cr, r, px_x(fr, se->x[i]), px_y(fr, p, se->y[i]), mr);
-		cairo_set_source_rgb(cr, 1, 1, 1);
-		cairo_fill_preserve(cr);
-		set_rgb(cr, rgb);
-		cairo_set_line_width(cr, 0.8 * fr->lw);
-		cairo_stroke(cr);
-	}
-	cairo_restore(cr);
-}
-
-static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
-                        const struct frame *fr, int p)
-{
-	const struct legend *lg = &fr->legend[p];
-	if (lg->n == 0)
-		return;
-	cairo_set_dash(cr, NULL, 0, 0);
-	cairo_rectangle(cr, lg->x, lg->y, lg->w, lg->h);
-	cairo_set_source_rgba(cr, 1, 1, 1, 0.92);
-	cairo_fill_preserve(cr);
-	cairo_set_source_rgb(cr, 0.75, 0.75, 0.78);
-	cairo_set_line_width(cr, 0.5);
-	cairo_stroke(cr);
-	font(cr, fo, false, FS_SMALL + 0.5);
-	for (int e = 0; e < lg->n; e++) {
-		int s = lg->entry[e], r = rank_in_panel(fg, s);
-		double y = lg->y + 3 + (e + 0.5) * (FS_SMALL + 4), x = lg->x + 4;
-		unsigned char rgb[3];
-		mg_fig_color(r, rgb);
-		set_rgb(cr, rgb);
-		cairo_set_line_width(cr, fr->lw);
-		set_dash(cr, fr->same[s] ? 1 + r : r, fr->lw);
-		cairo_move_to(cr, x, y);
-		cairo_line_to(cr, x + 22, y);
-		cairo_stroke(cr);
-		cairo_set_dash(cr, NULL, 0, 0);
-		marker(cr, r, x + 11, y, 1.2 + 1.4 * fr->lw);
-		cairo_set_source_rgb(cr, 1, 1, 1);
-		cairo_fill_preserve(cr);
-		set_rgb(cr, rgb);
-		cairo_set_line_width(cr, 0.8 * fr->lw);
-		cairo_stroke(cr);
-		char buf[400], cut[400];
-		legend_label(fg, fr, s, buf, sizeof buf);
-		text_fit(cr, buf, lg->w - 34, cut, sizeof cut);
-		cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-		text_at(cr, cut, x + 26, y, 0.0, 0.5);
-	}
-}
-
-static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
-                        struct frame *fr, const int *row_of)
-{
-	font(cr, fo, false, FS_SMALL);
-	for (int i = 0; i < fg->n_vlines; i++) {
-		double x = fg->vlines[i].x;
-		if (!isfinite(x) || x < fr->l.x0 || x > fr->l.x1)
-			continue;
-		double X = px_x(fr, x);
-		cairo_set_source_rgb(cr, 0.45, 0.45, 0.50);
-		cairo_set_line_width(cr, 0.6);
-		cairo_set_dash(cr, (double[]){3, 2}, 2, 0);
-		for (int p = 0; p < fg->n_panels; p++) {
-			cairo_move_to(cr, X, fr->l.top[p]);
-			cairo_line_to(cr, X, fr->l.bottom[p]);
-		}
-		cairo_stroke(cr);
-		cairo_set_dash(cr, NULL, 0, 0);
-		if (row_of[i] >= 0) {
-			double y =
-			    fr->l.top[0] - 3 - (fr->label_rows - 1 - row_of[i]) * (FS_SMALL + 2);
-			cairo_set_source_rgb(cr, 0.30, 0.30, 0.35);
-			text_at(cr, fg->vlines[i].label, X, y, 0.5, 1.0);
-			if (fr->l.n_labels < 64) {
-				double w = text_w(cr, fg->vlines[i].label);
-				double *b = fr->l.label[fr->l.n_labels++];
-				b[0] = X - w / 2;
-				b[1] = y - FS_SMALL * 0.75;
-				b[2] = w;
-				b[3] = FS_SMALL * 0.75;
-			}
-		}
-	}
-}
-
-static void draw_colorbar(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
-                          const struct frame *fr, double vlo, double vhi)
-{
-	double x = fr->l.right + 12, w = 10, T = fr->l.top[0], B = fr->l.bottom[fg->n_panels - 1];
-	for (int i = 0; i < 64; i++) {
-		unsigned char rgb[3];
-		mg_fig_colormap((i + 0.5) / 64, rgb);
-		set_rgb(cr, rgb);
-		double y0 = B - (i + 1) * (B - T) / 64, y1 = B - i * (B - T) / 64;
-		cairo_rectangle(cr, x, y0, w, y1 - y0 + 0.3);
-		cairo_fill(cr);
-	}
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-	cairo_set_line_width(cr, 0.6);
-	cairo_rectangle(cr, x, T, w, B - T);
-	cairo_stroke(cr);
-	if (!(vhi > vlo))
-		vhi = vlo + 1;
-	struct ticks t;
-	axis_ticks(vlo, vhi, false, 5, &t);
-	font(cr, fo, false, FS);
-	for (int i = 0; i < t.n; i++) {
-		double y = B - (t.v[i] - vlo) / (vhi - vlo) * (B - T);
-		cairo_move_to(cr, x + w, y);
-		cairo_line_to(cr, x + w + 3, y);
-		cairo_stroke(cr);
-		text_at(cr, t.label[i], x + w + 5, y, 0.0, 0.5);
-	}
-	cairo_save(cr);
-	cairo_translate(cr, fr->W - PAD - 2, (T + B) / 2);
-	cairo_rotate(cr, -PI / 2);
-	text_at(cr, fg->colorbar, 0, 0, 0.5, 0.0);
-	cairo_restore(cr);
-}
-
-static void draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
-                 const int *row_of)
-{
-	cairo_set_source_rgb(cr, 1, 1, 1);
-	cairo_paint(cr);
-	double vlo = INFINITY, vhi = -INFINITY;
-	for (int s = 0; s < fg->n_series; s++) {
-		vlo = fmin(vlo, fg->series[s].value);
-		vhi = fmax(vhi, fg->series[s].value);
-	}
-	for (int p = 0; p < fg->n_panels; p++)
-		draw_panel_axes(cr, fo, fg, fr, p);
-	draw_vlines(cr, fo, fg, fr, row_of);
-	for (int s = 0; s < fg->n_series; s++)
-		draw_series(cr, fg, fr, s, vlo, vhi);
-	for (int p = 0; p < fg->n_panels; p++)
-		draw_legend(cr, fo, fg, fr, p);
-	if (fg->colorbar)
-		draw_colorbar(cr, fo, fg, fr, vlo, vhi);
-	cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
-	double centre = (fr->l.left + fr->l.right) / 2; /* over the axes, inside the figure */
-	for (int line = 0; fg->title && line < fr->title_lines; line++) {
-		const char *text = line ? fr->title2 : fr->title1;
-		font(cr, fo, true, FS_TITLE);
-		double w = text_w(cr, text), room = fr->W - 2 * PAD;
-		if (w > room)
-			font(cr, fo, true, FS_TITLE * room / w);
-		w = fmin(w, room);
-		text_at(cr, text, fmin(fmax(centre, PAD + w / 2), fr->W - PAD - w / 2),
-		        PAD + line * (FS_TITLE + 2), 0.5, 0.0);
-	}
-	if (fg->subtitle && fr->subtitle) { /* not when it would shrink past reading */
-		font(cr, fo, false, FS_SMALL);
-		double w = text_w(cr, fg->subtitle), room = fr->W - 2 * PAD;
-		if (w > room)
-			font(cr, fo, false, FS_SMALL * room / w);
-		w = fmin(w, room);
-		text_at(cr, fg->subtitle, fmin(fmax(centre, PAD + w / 2), fr->W - PAD - w / 2),
-		        PAD + (fg->title ? fr->title_lines * (FS_TITLE + 2) + PAD - 2 : 0), 0.5,
-		        0.0);
-	}
-	font(cr, fo, false, FS);
-	double B = fr->l.bottom[fg->n_panels - 1];
-	if (fg->xlabel)
-		text_at(cr, fg->xlabel, (fr->l.left + fr->l.right) / 2, B + 5 + FS + 4, 0.5, 0.0);
-	if (fg->note) {
-		font(cr, fo, false, FS_SMALL);
-		text_at(cr, fg->note, fr->l.left, fr->H - PAD - FS_SMALL, 0.0, 0.0);
-	}
-}
-
 static cairo_status_t to_file(void *closure, const unsigned char *data, unsigned int length)
 {
 	return fwrite(data, 1, length, closure) == length ? CAIRO_STATUS_SUCCESS
@@ -899,7 +590,7 @@ bool mg_fig_write(const struct mg_fig *fg, enum mg_fig_format format, FILE *f, i
 	bool ok = rows != NULL;
 	if (ok) {
 		plan(cr, &fo, fg, &fr, rows);
-		draw(cr, &fo, fg, &fr, rows);
+		fig_draw(cr, &fo, fg, &fr, rows);
 	}
 	cairo_show_page(cr);
 	cairo_status_t st = cairo_status(cr);

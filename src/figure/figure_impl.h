@@ -1,6 +1,8 @@
-/* The figure layer's own parts (figure_text.c, figure_png.c), shared by figure.c. */
+/* The figure layer's own parts (figure_text.c, figure_png.c, figure_draw.c), shared by figure.c. */
 #ifndef MG_FIGURE_IMPL_H
 #define MG_FIGURE_IMPL_H
+
+#include "figure.h"
 
 #include <cairo.h>
 #include <ft2build.h>
@@ -46,5 +48,43 @@ void axis_ticks(double lo, double hi, bool log, int target, struct ticks *t);
 
 /** Writes the RGB24 image surface to f as a PNG that says dpi; false with why in err. */
 bool png_write_surface(cairo_surface_t *sf, double dpi, FILE *f, char *err, size_t errlen);
+
+/* ---- the layout (figure.c) and its drawing (figure_draw.c) ---- */
+
+#define PI 3.14159265358979323846
+static const double FS = 9.0, FS_TITLE = 11.0, FS_SMALL = 7.0, PAD = 6.0; /* pt */
+
+struct legend {
+	int n, entry[MG_FIG_MAX_SERIES]; /* the panel's series with a label */
+	double w, h;
+	double x, y; /* top left, once placed */
+};
+
+struct frame {
+	double W, H;                          /* units */
+	double lw;                            /* series line width */
+	bool xlog;                            /* the x axis logarithmic */
+	double ylabel_fs;                     /* one size for every panel's y label */
+	int ylabel_lines;                     /* 1, or 2 where a label is longer than its panel */
+	char ylabel2[MG_FIG_MAX_PANELS][400]; /* the second lines */
+	int title_lines;                      /* 1, or 2 for a title wider than the figure */
+	bool subtitle;                        /* drawn: it fits at 70 % of its size or more */
+	char title1[400], title2[400];
+	char ylabel[MG_FIG_MAX_PANELS][400]; /* each as drawn: cut to its panel if need be */
+	struct mg_fig_layout l;
+	struct legend legend[MG_FIG_MAX_PANELS];
+	int label_rows; /* of the reference lines' labels */
+	short same[MG_FIG_MAX_SERIES], near[MG_FIG_MAX_SERIES];
+};
+
+void fig_set_rgb(cairo_t *cr, const unsigned char c[3]);
+void fig_set_dash(cairo_t *cr, int style, double lw);
+void fig_marker(cairo_t *cr, int shape, double x, double y, double r);
+double fig_px_x(const struct frame *fr, double x);
+double fig_px_y(const struct frame *fr, int p, double y);
+void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n);
+/** Draws the figure fg as laid out in fr (row_of: each reference line's label row). */
+void fig_draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
+              const int *row_of);
 
 #endif
