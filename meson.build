@@ -196,7 +196,7 @@ cairo_ft_dep = dependency('cairo-ft', required : get_option('figures'))
 freetype_dep = dependency('freetype2', required : get_option('figures'))
 have_figures = cairo_dep.found() and cairo_ft_dep.found() and freetype_dep.found() and png_dep.found()
 if have_figures
-  figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_draw.c', 'src/figure/figure_text.c',
+  figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_draw.c', 'src/figure/figure_style.c', 'src/figure/figure_text.c',
     'src/figure/figure_png.c',
     include_directories : include_directories('src/figure'),
     dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, png_dep, m_dep])

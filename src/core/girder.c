@@ -10,6 +10,7 @@
  * LU (LAPACK dgbtrf/dgbtrs), mass-normalised with the closed-form integrals
  * of the basis products; frequencies within 1e-9 found together.
  */
+#include "girder_count.h"
 #include "girder_impl.h"
 
 #include <lapacke.h>
@@ -18,14 +19,6 @@
 #include <string.h>
 
 /* ---- the four basis functions of a segment ---- */
-
-void girder_basis(double beta, double l, double xi, double D[4][4])
-{
-	double u = beta * xi, c = cos(u), s = sin(u), em = exp(-u), ep = exp(-beta * (l - xi));
-	const double row[4][4] = {
-	    {c, s, em, ep}, {-s, c, -em, ep}, {-c, -s, em, ep}, {s, -c, -em, ep}};
-	memcpy(D, row, sizeof row);
-}
 
 /* The mass Gram matrix of the basis on a segment: G[f][g] = integral of m f g dxi. */
 static void gram(double beta, double l, double m, double G[4][4])
@@ -520,6 +513,7 @@ static bool static_line(struct mg_girder *g)
 static enum mg_status find_modes(struct mg_girder *g, int want)
 {
 	double r = g->length / g->n_seg;
+	const struct girder_supports supports = {g->n_seg, g->len, g->k, g->ei};
 	double *ab = malloc(sizeof(double) * (size_t)LDAB * (size_t)(4 * g->n_seg));
 	lapack_int *ipiv = malloc(sizeof(lapack_int) * (size_t)(4 * g->n_seg));
 	enum mg_status st = MG_OK;
@@ -532,7 +526,7 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 		shortest = fmin(shortest, g->len[s]);
 	double hi = (want + 2) * MG_PI / shortest;
 	int j_hi;
-	while ((j_hi = girder_count_below(g, hi, r)) >= 0 && j_hi < want)
+	while ((j_hi = girder_count_below(&supports, hi, r)) >= 0 && j_hi < want)
 		hi *= 2.0;
 	if (j_hi < 0) {
 		st = MG_ERR_LAPACK;
@@ -552,7 +546,7 @@ static enum mg_status find_modes(struct mg_girder *g, int want)
 		int ja = j_lo, jb = j_hi;
 		for (int it = 0; it < 200 && b - a > 4e-16 * b; it++) {
 			double mid = 0.5 * (a + b);
-			int jm = girder_count_below(g, mid, r);
+			int jm = girder_count_below(&supports, mid, r);
 			if (jm < 0) {
 				st = MG_ERR_LAPACK;
 				goto done;

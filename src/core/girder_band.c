@@ -8,11 +8,6 @@
 #include <math.h>
 #include <stdlib.h>
 
-double mg_deck_band_freq(double f1, double f3)
-{
-	return fmax(30.0, fmax(1.5 * f1, f3));
-}
-
 bool mg_girders_alike(const struct mg_scene *scene, int a, int b)
 {
 	int fa, ca, fb, cb;

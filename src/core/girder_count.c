@@ -8,12 +8,24 @@
  * dsytrf_rook).  Spans near one of their own clamped frequencies are cut
  * into two elements so that no element sits on a pole of its K.
  */
-#include "girder_impl.h"
+#include "girder_count.h"
+#include "mg.h"
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* ---- the four basis functions of a segment ---- */
+
+void girder_basis(double beta, double l, double xi, double D[4][4])
+{
+	double u = beta * xi, c = cos(u), s = sin(u), em = exp(-u), ep = exp(-beta * (l - xi));
+	const double row[4][4] = {
+	    {c, s, em, ep}, {-s, c, -em, ep}, {-c, -s, em, ep}, {s, -c, -em, ep}};
+	memcpy(D, row, sizeof row);
+}
 
 /* ---- counting the frequencies below beta (Wittrick-Williams) ---- */
 
@@ -176,7 +188,7 @@ static double cut_fraction(double lam, int rank)
 	return f[pick];
 }
 
-static void make_nodes(const struct mg_girder *g, double beta, int rank, struct nodes *d)
+static void make_nodes(const struct girder_supports *g, double beta, int rank, struct nodes *d)
 {
 	d->n = 0;
 	for (int i = 0; i <= g->n_seg; i++) {
@@ -265,7 +277,8 @@ static void node_unknowns(const struct nodes *d, int v, int *w, int *t)
  * stable: the inertia is exact for a matrix within rounding of this one);
  * -1 if D is exactly singular, -2 if out of memory.
  */
-static int dense_negatives(const struct mg_girder *g, const struct nodes *d, double beta, double r)
+static int dense_negatives(const struct girder_supports *g, const struct nodes *d, double beta,
+                           double r)
 {
 	int n = 0;
 	for (int v = 0; v < d->n; v++)
@@ -325,8 +338,8 @@ done:
  * girder near a frequency of its own that the whole is near too: a soft end
  * whose free-free and clamped-free frequencies agree to e^-lambda).
  */
-static int block_count(const struct mg_girder *g, const struct nodes *d, double beta, double r,
-                       bool *unreliable)
+static int block_count(const struct girder_supports *g, const struct nodes *d, double beta,
+                       double r, bool *unreliable)
 {
 	int neg = 0;
 	struct block prev = {0}, cur = {0};
@@ -381,7 +394,7 @@ static int block_count(const struct mg_girder *g, const struct nodes *d, double 
  */
 enum { DENSE_MOST = 96 }; /* unknowns up to which an unreliable count is taken again densely */
 
-int girder_count_below(const struct mg_girder *g, double beta, double r)
+int girder_count_below(const struct girder_supports *g, double beta, double r)
 {
 	for (int attempt = 0; attempt < 4; attempt++) {
 		struct nodes d;

@@ -375,6 +375,11 @@ double mg_support_settlement(const struct mg_scene *s, int j)
 	return 0.0;
 }
 
+double mg_deck_band_freq(double f1, double f3)
+{
+	return fmax(30.0, fmax(1.5 * f1, f3));
+}
+
 void mg_derive(const struct mg_scene *s, struct mg_derived *d)
 {
 	const struct mg_vehicle *v = &s->vehicle;

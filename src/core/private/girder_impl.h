@@ -49,19 +49,6 @@ bool girder_same_modes(const struct mg_girder *a, const struct mg_girder *b);
 /** The segment (0-based) holding local position xi (m from the girder's start), and xi on it. */
 int girder_segment(const struct mg_girder *g, double xi, double *local);
 
-/**
- * D[k][f] = beta^-k d^k f/dxi^k, k = 0..3, of the segment basis f = cos(beta xi),
- * sin(beta xi), e^{-beta xi}, e^{-beta (l - xi)} at local xi on a segment of length l.
- */
-void girder_basis(double beta, double l, double xi, double D[4][4]);
-
-/**
- * J(beta): the girder's natural frequencies below omega(beta) (Wittrick-Williams,
- * girder_count.c); r is the length the rotations are scaled by (m); -1 if no count
- * could be had (out of memory, or the matrix singular at and beside beta).
- */
-int girder_count_below(const struct mg_girder *g, double beta, double r);
-
 /** phi, phi' and phi'' of mode n on segment s at local xi. */
 void girder_mode_at(const struct mg_girder *g, int n, int s, double xi, double out[3]);
 
