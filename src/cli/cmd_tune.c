@@ -149,60 +149,75 @@ static bool write_gains(const char *path, const char *const keys[], const char *
 	return true;
 }
 
-int mg_cmd_tune(int argc, char **argv)
+/* What maglev tune was asked: the scene, the method and whether to write. */
+struct tune_request {
+	struct mg_scene_args args;
+	bool write;
+	const char *method; /* "poles", "sim" or "both" */
+};
+
+/* Parse: the options; MG_EXIT_OK or the exit status of a usage error. */
+static int tune_parse(int argc, char **argv, struct tune_request *rq)
 {
-	struct mg_scene_args args = {0};
-	bool write = false;
-	const char *method = NULL;
 	const struct mg_opt opts[] = {
-	    {.name = "--write", .flag = &write},
-	    {.name = "--method", .what = "poles, sim or both", .value = &method},
+	    {.name = "--write", .flag = &rq->write},
+	    {.name = "--method", .what = "poles, sim or both", .value = &rq->method},
 	    MG_OPT_END};
-	if (mg_scan("tune", argc, argv, &args, opts, NULL, 0, NULL))
+	if (mg_scan("tune", argc, argv, &rq->args, opts, NULL, 0, NULL))
 		return MG_EXIT_USAGE;
-	if (!method)
-		method = "both";
-	if (strcmp(method, "poles") && strcmp(method, "sim") && strcmp(method, "both")) {
-		fprintf(stderr, "maglev tune: --method: poles, sim or both (got %s)\n", method);
+	if (!rq->method)
+		rq->method = "both";
+	if (strcmp(rq->method, "poles") && strcmp(rq->method, "sim") &&
+	    strcmp(rq->method, "both")) {
+		fprintf(stderr, "maglev tune: --method: poles, sim or both (got %s)\n", rq->method);
 		return MG_EXIT_USAGE;
 	}
-	if (!args.path) {
+	if (!rq->args.path) {
 		fprintf(stderr,
 		        "usage: maglev tune SCENE [--set k=v ...] [--method poles|sim|both] "
 		        "[--write]\n");
 		return MG_EXIT_USAGE;
 	}
-	struct mg_scene s;
-	int rc = mg_load_scene(&args, &s);
-	if (rc)
-		return rc;
-	if (write && args.n_sets > 0) {
+	return MG_EXIT_OK;
+}
+
+/* Check: that --write can save where it would, before the tuning runs, not after. */
+static int tune_check_write(const struct tune_request *rq)
+{
+	const struct mg_scene_args *args = &rq->args;
+	if (!rq->write)
+		return MG_EXIT_OK;
+	if (args->n_sets > 0) {
 		/* the gains would be tuned for the scene with its overrides, but only
 		 * the gains would be saved: a file whose other keys disagree with them */
 		fprintf(stderr,
 		        "maglev tune: --write saves the gains into %s, not the --set overrides "
 		        "they were tuned with: save the scene first (maglev check %s --set ... "
 		        "--write my.scene), then tune my.scene --write\n",
-		        args.path, args.path);
+		        args->path, args->path);
 		return MG_EXIT_USAGE;
 	}
-	if (write && args.installed) { /* before the runs, not after */
+	if (args->installed) {
 		fprintf(stderr,
 		        "maglev tune: %s is an installed scene: tune a copy of it (cp %s "
 		        "my.scene)\n",
-		        args.path, args.path);
+		        args->path, args->path);
 		return MG_EXIT_USAGE;
 	}
-	if (write) { /* an unwritable scene fails before the tuning runs, not after */
-		char err[512];
-		struct mg_out probe;
-		if (!mg_out_open(&probe, args.path, err, sizeof err)) {
-			fprintf(stderr, "maglev tune: %s\n", err);
-			return MG_EXIT_IO;
-		}
-		mg_out_close(&probe, false, NULL, 0);
+	char err[512];
+	struct mg_out probe;
+	if (!mg_out_open(&probe, args->path, err, sizeof err)) {
+		fprintf(stderr, "maglev tune: %s\n", err);
+		return MG_EXIT_IO;
 	}
-	bool pi = s.controller.law == MG_LAW_FLUX_PI;
+	mg_out_close(&probe, false, NULL, 0);
+	return MG_EXIT_OK;
+}
+
+/* Report: what is tuned, by which rule, and for a train how. */
+static void tune_report_rule(const struct mg_scene *s)
+{
+	bool pi = s->controller.law == MG_LAW_FLUX_PI;
 	printf("Ziegler-Nichols ultimate gain for %s: raise %s until the loop first oscillates "
 	       "steadily\n",
 	       pi ? "flux-pi" : "flux-gap",
@@ -210,84 +225,121 @@ int mg_cmd_tune(int argc, char **argv)
 	printf("rule: %s\n",
 	       pi ? "Kp = 0.45 K_cr, Ki = 0.54 K_cr / T_cr (Z-N PI, as in the paper)"
 	          : "a_p = 0.6 K_cr, a_d = a_p T_cr / 8 (Z-N PID without the integral)");
-	if (s.train.cars > 1)
+	if (s->train.cars > 1)
 		printf("train: %d cars, couplers k_c = %g kN/m, c_c = %g kN*s/m. The gain of every "
 		       "magnet of every car\n  is raised together (no one loop is broken); the "
 		       "poles are the whole train's (docs/model.md\n  sec. 8.1); the simulation "
 		       "runs the train and watches magnet 1 of car 1\n",
-		       s.train.cars, s.train.coupler_stiffness / 1e3,
-		       s.train.coupler_damping / 1e3);
+		       s->train.cars, s->train.coupler_stiffness / 1e3,
+		       s->train.coupler_damping / 1e3);
 	putchar('\n');
-	struct mg_tune by_poles = {0}, by_sim = {0};
+}
+
+/* Compute and report: K_cr and T_cr by the method(s) asked; MG_EXIT_OK or MG_EXIT_IO. */
+static int tune_compute(const struct mg_scene *s, const char *method, struct mg_tune *by_poles,
+                        struct mg_tune *by_sim)
+{
+	bool pi = s->controller.law == MG_LAW_FLUX_PI;
 	bool use_poles = strcmp(method, "sim") != 0, use_sim = strcmp(method, "poles") != 0;
 	if (use_poles) {
-		enum mg_status st = mg_tune_by_poles(&s, &by_poles);
+		enum mg_status st = mg_tune_by_poles(s, by_poles);
 		if (st != MG_OK) {
 			fprintf(stderr, "maglev tune: %s\n", mg_status_str(st));
 			return MG_EXIT_IO;
 		}
-		print_result("from poles:", &s, &by_poles);
-		if (!pi && by_poles.k_min > 0.0)
+		print_result("from poles:", s, by_poles);
+		if (!pi && by_poles->k_min > 0.0)
 			printf(
 			    "%-14s below a_p = %.4g 1/m the magnets cannot hold the vehicle at all "
 			    "(docs/model.md sec. 5.2)\n",
-			    "", by_poles.k_min);
+			    "", by_poles->k_min);
 	}
 	if (use_sim) {
-		enum mg_status st = mg_tune_by_simulation(&s, &by_sim);
+		enum mg_status st = mg_tune_by_simulation(s, by_sim);
 		if (st != MG_OK) {
 			fprintf(stderr, "maglev tune: %s\n", mg_status_str(st));
 			return MG_EXIT_IO;
 		}
-		print_result("by simulation:", &s, &by_sim);
+		print_result("by simulation:", s, by_sim);
 		printf(
 		    "%-14s (one span at 600 km/h, smooth, %d runs; steady: successive peaks of the "
 		    "control error of magnet 1 in ratio 1)\n",
-		    "", by_sim.runs);
+		    "", by_sim->runs);
 	}
-	if (use_poles && use_sim && by_poles.found && by_sim.found)
+	if (use_poles && use_sim && by_poles->found && by_sim->found)
 		printf(
 		    "\nagreement      K_cr %+.2f %%, T_cr %+.2f %% (simulation against poles; the "
 		    "poles see a rigid guideway)\n",
-		    100 * (by_sim.k_cr / by_poles.k_cr - 1),
-		    100 * (by_sim.t_cr / by_poles.t_cr - 1));
-	if (pi)
-		for (size_t i = 0; i < sizeof table3 / sizeof table3[0]; i++)
-			if (fabs(s.vehicle.gap - table3[i].gap) < 1e-9)
-				printf(
-				    "\npaper, Table 3 (%s): K_cr = %g, T_cr = %g s -> Kp = %g, Ki "
-				    "= %g.\n"
-				    "  With the physical gap sign the flux-only loop has no "
-				    "crossing to "
-				    "find: the paper's\n  values are shown beside, not reproduced "
-				    "(docs/model.md sec. 5.2).\n",
-				    table3[i].name, table3[i].k_cr, table3[i].t_cr, table3[i].kp,
-				    table3[i].ki);
-
-	const struct mg_tune *t = use_poles && by_poles.found ? &by_poles : &by_sim;
-	if (write) {
-		if (!t->found) {
-			fprintf(stderr, "maglev tune: nothing written: no Z-N gains were found\n");
-			return MG_EXIT_USAGE;
-		}
-		char v0[64], v1[64];
-		const char *keys[2], *values[2] = {v0, v1};
-		if (pi) {
-			keys[0] = "kp";
-			keys[1] = "ki";
-			snprintf(v0, sizeof v0, "%.6g V*m/A", t->kp);
-			snprintf(v1, sizeof v1, "%.6g V*m/(A*s)", t->ki);
-		} else {
-			keys[0] = "gap_gain";
-			keys[1] = "rate_gain";
-			snprintf(v0, sizeof v0, "%.6g 1/m", t->gap_gain);
-			snprintf(v1, sizeof v1, "%.6g s/m", t->rate_gain);
-		}
-		if (!write_gains(args.path, keys, values, 2))
-			return MG_EXIT_IO;
-		printf("\nwrote %s = %s, %s = %s into [controller] of %s (%s)\n", keys[0], v0,
-		       keys[1], v1, args.path,
-		       t == &by_poles ? "from the poles" : "from simulation");
-	}
+		    100 * (by_sim->k_cr / by_poles->k_cr - 1),
+		    100 * (by_sim->t_cr / by_poles->t_cr - 1));
 	return MG_EXIT_OK;
+}
+
+/* Report: the paper's Table 3 beside, for its flux-only controller at its gaps. */
+static void tune_report_paper(const struct mg_scene *s)
+{
+	if (s->controller.law != MG_LAW_FLUX_PI)
+		return;
+	for (size_t i = 0; i < sizeof table3 / sizeof table3[0]; i++)
+		if (fabs(s->vehicle.gap - table3[i].gap) < 1e-9)
+			printf("\npaper, Table 3 (%s): K_cr = %g, T_cr = %g s -> Kp = %g, Ki "
+			       "= %g.\n"
+			       "  With the physical gap sign the flux-only loop has no "
+			       "crossing to "
+			       "find: the paper's\n  values are shown beside, not reproduced "
+			       "(docs/model.md sec. 5.2).\n",
+			       table3[i].name, table3[i].k_cr, table3[i].t_cr, table3[i].kp,
+			       table3[i].ki);
+}
+
+/* Write: the tuned pair into [controller] of the scene's file. */
+static int tune_write(const char *path, const struct mg_scene *s, const struct mg_tune *t,
+                      const char *from)
+{
+	if (!t->found) {
+		fprintf(stderr, "maglev tune: nothing written: no Z-N gains were found\n");
+		return MG_EXIT_USAGE;
+	}
+	char v0[64], v1[64];
+	const char *keys[2], *values[2] = {v0, v1};
+	if (s->controller.law == MG_LAW_FLUX_PI) {
+		keys[0] = "kp";
+		keys[1] = "ki";
+		snprintf(v0, sizeof v0, "%.6g V*m/A", t->kp);
+		snprintf(v1, sizeof v1, "%.6g V*m/(A*s)", t->ki);
+	} else {
+		keys[0] = "gap_gain";
+		keys[1] = "rate_gain";
+		snprintf(v0, sizeof v0, "%.6g 1/m", t->gap_gain);
+		snprintf(v1, sizeof v1, "%.6g s/m", t->rate_gain);
+	}
+	if (!write_gains(path, keys, values, 2))
+		return MG_EXIT_IO;
+	printf("\nwrote %s = %s, %s = %s into [controller] of %s (%s)\n", keys[0], v0, keys[1], v1,
+	       path, from);
+	return MG_EXIT_OK;
+}
+
+int mg_cmd_tune(int argc, char **argv)
+{
+	struct tune_request rq = {0};
+	int rc = tune_parse(argc, argv, &rq);
+	struct mg_scene s;
+	if (rc == MG_EXIT_OK)
+		rc = mg_load_scene(&rq.args, &s);
+	if (rc == MG_EXIT_OK)
+		rc = tune_check_write(&rq);
+	if (rc != MG_EXIT_OK)
+		return rc;
+	tune_report_rule(&s);
+	struct mg_tune by_poles = {0}, by_sim = {0};
+	rc = tune_compute(&s, rq.method, &by_poles, &by_sim);
+	if (rc != MG_EXIT_OK)
+		return rc;
+	tune_report_paper(&s);
+	if (!rq.write)
+		return MG_EXIT_OK;
+	bool poles = strcmp(rq.method, "sim") != 0 && by_poles.found;
+	return tune_write(rq.args.path, &s, poles ? &by_poles : &by_sim,
+	                  poles ? "from the poles" : "from simulation");
 }
