@@ -25,10 +25,17 @@ inih_dep = dependency('inih')
 lapacke_dep = dependency('lapacke')
 fftw_dep = dependency('fftw3') # Sperling's spectrum (src/core/comfort.c)
 
-# The core's public headers (mg.h, params.h, comfort.h, pool.h) are what the
-# faces see; src/core/private is the core's own (beam_impl.h).
-core_inc = include_directories('src/core')
-core_private_inc = include_directories('src/core/private')
+# The walls between the layers, as Box2D draws them: each layer's public
+# headers live in a folder of their own, src/LAYER/include/, and that folder
+# is the only one its dependency exports.  The layer's source folder and its
+# private/ folder are given to its own static_library only, so a header of
+# another layer's inside is not found by any spelling ("x.h", <x.h>,
+# "private/x.h").  No target gets the project root or the build root on its
+# path (implicit_include_directories : false).
+core_inc = include_directories('src/core/include')
+# the core's own headers (beam_impl.h, sim_impl.h, hot.h, ...): the core and
+# the unit tests of its internals (tests/meson.build), no face
+core_private_inc = include_directories('src/core', 'src/core/private')
 
 # The walls between the layers, checked at every build: a file that includes a
 # header of a higher layer (or a private one, or climbs out with "../") fails
@@ -63,10 +70,12 @@ core_lib = static_library('mgcore',
   'src/core/guideway.c',
   'src/core/jacobian.c',
   include_directories : [core_inc, core_private_inc],
+  implicit_include_directories : false,
   dependencies : [m_dep, lapacke_dep, fftw_dep, threads_dep])
 core_dep = declare_dependency(link_with : core_lib, include_directories : core_inc,
   dependencies : [m_dep, lapacke_dep, fftw_dep, threads_dep])
 
+scene_inc = include_directories('src/scene/include')
 scene_lib = static_library('mgscene',
   'src/scene/units.c',
   'src/scene/scene_value.c',
@@ -75,12 +84,12 @@ scene_lib = static_library('mgscene',
   'src/scene/scene_edit.c',
   'src/scene/atomic_file.c',
   'src/scene/scene_find.c',
-  include_directories : include_directories('src/scene', 'src/scene/private'),
+  include_directories : [scene_inc, include_directories('src/scene', 'src/scene/private')],
+  implicit_include_directories : false,
   c_args : ['-DMG_DATADIR="@0@"'.format(get_option('prefix') / get_option('datadir') / 'maglev'),
     '-DMG_SOURCE_ROOT="@0@"'.format(meson.project_source_root())],
   dependencies : [core_dep, inih_dep])
-scene_dep = declare_dependency(link_with : scene_lib,
-  include_directories : include_directories('src/scene'),
+scene_dep = declare_dependency(link_with : scene_lib, include_directories : scene_inc,
   dependencies : [core_dep, inih_dep])
 
 # ---- offscreen renderer (src/render: maglev render, maglev plot) ----
@@ -126,6 +135,7 @@ dl_dep = dependency('dl', required : false)
 module_kwargs = {
   'name_prefix' : '',
   'include_directories' : include_directories('src/cli'),
+  'implicit_include_directories' : false,
   'c_args' : ['-DMG_VERSION="@0@"'.format(meson.project_version())],
   'gnu_symbol_visibility' : 'hidden',
   'link_args' : ['-Wl,--no-undefined', '-Wl,-Bsymbolic', '-Wl,--exclude-libs,ALL'],
@@ -147,10 +157,15 @@ if have_render
         command : [glslang, '@INPUT@'])
     endforeach
   endif
-  render_shaders = custom_target('render_shaders',
-    input : shader_files, output : ['mg_shaders.c', 'mg_shaders.h'], depends : shader_checks,
-    command : [find_program('python3'), files('shaders/embed.py'), '@OUTPUT0@', '@OUTPUT1@',
-      '@INPUT@'])
+  # render_shaders (src/render/meson.build): mg_shaders.c and .h land in
+  # build/src/render, which render_private_inc names beside src/render
+  shader_embed = files('shaders/embed.py')
+  subdir('src/render')
+  # public: what the command line draws with (movie.h and what it names:
+  # world.h, gfx.h, context.h, gl.h); private: world_impl.h, hud.h,
+  # png_ring.h, frame_pipe.h and the generated mg_shaders.h
+  render_inc = include_directories('src/render/include')
+  render_private_inc = include_directories('src/render')
   render_lib = static_library('mgrender',
     'src/render/context.c',
     gl_sources,
@@ -162,12 +177,12 @@ if have_render
     'src/render/frame_pipe.c',
     'src/render/movie.c',
     render_shaders,
-    include_directories : include_directories('src/render'),
+    include_directories : [render_inc, render_private_inc],
+    implicit_include_directories : false,
     c_args : ['-DMG_HAVE_OSMESA=@0@'.format(osmesa_dep.found() ? 1 : 0),
       '-DMG_HAVE_EGL=@0@'.format(egl_dep.found() ? 1 : 0)],
     dependencies : [scene_dep, m_dep] + render_deps)
-  render_dep = declare_dependency(link_with : render_lib,
-    include_directories : include_directories('src/render'),
+  render_dep = declare_dependency(link_with : render_lib, include_directories : render_inc,
     dependencies : [scene_dep] + render_deps)
   # The commands that draw live in a module the program opens on first use
   # (src/cli/render_module.h): every other command starts without mapping
@@ -195,12 +210,14 @@ cairo_ft_dep = dependency('cairo-ft', required : get_option('figures'))
 freetype_dep = dependency('freetype2', required : get_option('figures'))
 have_figures = cairo_dep.found() and cairo_ft_dep.found() and freetype_dep.found() and png_dep.found()
 if have_figures
+  # public: figure.h; figure_impl.h is the figure library's own
+  figure_inc = include_directories('src/figure/include')
   figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_text.c',
     'src/figure/figure_png.c',
-    include_directories : include_directories('src/figure'),
+    include_directories : [figure_inc, include_directories('src/figure')],
+    implicit_include_directories : false,
     dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, png_dep, m_dep])
-  figure_dep = declare_dependency(link_with : figure_lib,
-    include_directories : include_directories('src/figure'),
+  figure_dep = declare_dependency(link_with : figure_lib, include_directories : figure_inc,
     dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, m_dep])
   figure_module = shared_module('maglev-figure',
     'src/cli/figure_entry.c',
@@ -247,6 +264,7 @@ maglev = executable('maglev',
   render_cli_src,
   tui_dep.found() ? files('src/cli/cmd_tui.c') : [],
   include_directories : include_directories('src/cli'),
+  implicit_include_directories : false,
   c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version()),
     '-DMG_MODULE_DIR="@0@"'.format(module_dir)] + render_c_args + figure_c_args + tui_c_args,
   dependencies : [scene_dep, threads_dep] + render_cli_deps + tui_cli,

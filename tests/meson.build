@@ -92,10 +92,12 @@ if have_render
   # the EGL driver is unloaded by eglTerminate, so its leaks have no module to
   # name: leak checking is off for that one test, on for every other.
   gl_env = ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp']
+  # the renderer's tests read its private headers too (hud.h, png_ring.h)
   render_util = static_library('render_util', 'render_util.c',
-    dependencies : [scene_dep, render_dep])
+    include_directories : render_private_inc, dependencies : [scene_dep, render_dep])
   foreach name : ['render', 'frames', 'egl']
     exe = executable('test_' + name, 'test_' + name + '.c',
+      include_directories : render_private_inc,
       link_with : [harness, render_util], dependencies : [scene_dep, render_dep])
     env = name == 'egl' ? gl_env + ['ASAN_OPTIONS=detect_leaks=0'] : gl_env
     test(name, exe, suite : 'unit', workdir : meson.project_source_root(), timeout : 120,

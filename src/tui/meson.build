@@ -1,7 +1,8 @@
 # The terminal explorer, a library of its own (-Dtui, ncursesw): it may use
 # the core and the scene layer, never the command line, whose headers it
 # cannot see (tests/check_layers.py says so at build time too).
-# src/cli/cmd_tui.c is its command; tui.h its one public header.
+# src/cli/cmd_tui.c is its command; include/tui.h its one public header,
+# the only folder it exports: app.h, canvas.h, jobs.h, ... stay its own.
 tui_lib = static_library('mgtui',
   'actions.c',
   'app.c',
@@ -24,7 +25,8 @@ tui_lib = static_library('mgtui',
   'view_loop.c',
   'view_modes.c',
   'views.c',
-  include_directories : include_directories('.'),
+  include_directories : include_directories('include', '.'),
+  implicit_include_directories : false,
   dependencies : [scene_dep, tui_dep, threads_dep])
 tui_lib_dep = declare_dependency(link_with : tui_lib,
-  include_directories : include_directories('.'), dependencies : [tui_dep, threads_dep])
+  include_directories : include_directories('include'), dependencies : [tui_dep, threads_dep])
