@@ -299,3 +299,33 @@ summary({
   'shaders checked (glslangValidator)' : have_render and glslang.found(),
   'figures (-Dfigures)' : have_figures ? 'built (maglev plot; cairo: PNG, SVG, PDF)' : 'not built',
 }, section : 'Faces')
+
+# The walls on the built code (tests/check_symbols.py): no library calls a
+# function of a layer above or beside it, even one declared by hand without
+# its header (a tui file calling mg_cmd_run would link into maglev); the core
+# calls nothing outside libc, libm, pthread, LAPACKE and FFTW.
+# The cli's own symbols are in the object files of the program and of the
+# modules, in meson's folder beside each (NAME.p): a custom_target cannot be
+# given extracted objects, so it is given the folder and depends on the target.
+wall_libs = ['core', core_lib, 'scene', scene_lib]
+wall_cli = [maglev]
+if have_render
+  wall_libs += ['render', render_lib]
+  wall_cli += render_module
+endif
+if have_figures
+  wall_libs += ['figure', figure_lib]
+  wall_cli += figure_module
+endif
+if tui_dep.found()
+  wall_libs += ['tui', tui_lib]
+endif
+foreach t : wall_cli
+  wall_libs += ['cli', t.full_path() + '.p']
+endforeach
+symbols_checked = custom_target('check_symbols',
+  output : 'symbols.checked',
+  command : [find_program('python3'), files('tests/check_symbols.py'), '--cc', cc.cmd_array(), '--',
+    '--system', 'libc.so.6,libm.so.6,libpthread.so.0,liblapacke.so,libfftw3.so', '@OUTPUT@',
+    wall_libs],
+  depends : wall_cli, build_by_default : true)

@@ -8,7 +8,7 @@ maglev=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 now() { date +%s.%N; }
-grid=$("$maglev" study yau2009 --grid) # the paper's speeds, defined once (src/core/yau2009.h)
+grid=$("$maglev" study yau2009 --grid) # the paper's speeds, defined once (src/core/include/yau2009.h)
 for law in flux-gap flux-pi; do
 	gains=()
 	[ "$law" = flux-gap ] && gains=(--set controller.kp=auto --set controller.ki=auto)

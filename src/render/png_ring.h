@@ -38,7 +38,7 @@ int mg_png_ring_finish(struct mg_png_ring *r, bool *ok, char *err, size_t errlen
 
 /**
  * Writes one PNG (RGB, rows bottom-up when flip) through mg_file_open()
- * (src/scene/atomic_file.h: a temporary file and rename; a symlink written
+ * (src/scene/include/atomic_file.h: a temporary file and rename; a symlink written
  * through, a device in place).  Thread-safe.  Returns false with
  * "PATH: REASON" in err, nothing left behind.
  */
