@@ -37,9 +37,11 @@ core_inc = include_directories('src/core/include')
 # the unit tests of its internals (tests/meson.build), no face
 core_private_inc = include_directories('src/core', 'src/core/private')
 
-# The walls between the layers, checked at every build: a file that includes a
-# header of a higher layer (or a private one, or climbs out with "../") fails
-# the build (tests/check_layers.py).
+# The walls between the layers, read from the sources at every build: a file
+# that includes ("x.h" or <x.h>) a header of a higher or side layer, or one
+# of another layer's own (outside its include/), or climbs out with "../",
+# fails the build (tests/check_layers.py).  The same walls on the built code:
+# check_symbols below; each tried by a probe: test 'walls' (tests/meson.build).
 layers_checked = custom_target('check_layers',
   output : 'layers.checked',
   command : [find_program('python3'), files('tests/check_layers.py'),
@@ -270,6 +272,37 @@ maglev = executable('maglev',
   dependencies : [scene_dep, threads_dep] + render_cli_deps + tui_cli,
   install : true)
 
+# The walls on the built code (tests/check_symbols.py): no library calls a
+# function of a layer above or beside it, even one declared by hand without
+# its header (a tui file calling mg_cmd_run would link into maglev); the core
+# calls nothing outside libc, libm, pthread, LAPACKE and FFTW.
+# The cli's own symbols are in the object files of the program and of the
+# modules, in meson's folder beside each (NAME.p): a custom_target cannot be
+# given extracted objects, so it is given the folder and depends on the target.
+wall_system = 'libc.so.6,libm.so.6,libpthread.so.0,liblapacke.so,libfftw3.so'
+wall_libs = ['core', core_lib, 'scene', scene_lib]
+wall_cli = [maglev]
+if have_render
+  wall_libs += ['render', render_lib]
+  wall_cli += render_module
+endif
+if have_figures
+  wall_libs += ['figure', figure_lib]
+  wall_cli += figure_module
+endif
+if tui_dep.found()
+  wall_libs += ['tui', tui_lib]
+endif
+foreach t : wall_cli
+  wall_libs += ['cli', t.full_path() + '.p']
+endforeach
+symbols_checked = custom_target('check_symbols',
+  output : 'symbols.checked',
+  command : [find_program('python3'), files('tests/check_symbols.py'), '--cc', cc.cmd_array(), '--',
+    '--system', wall_system, '@OUTPUT@',
+    wall_libs],
+  depends : wall_cli, build_by_default : true)
+
 subdir('tests')
 
 # ---- installed like a Unix tool (meson install): the binary (above), the
@@ -300,32 +333,3 @@ summary({
   'figures (-Dfigures)' : have_figures ? 'built (maglev plot; cairo: PNG, SVG, PDF)' : 'not built',
 }, section : 'Faces')
 
-# The walls on the built code (tests/check_symbols.py): no library calls a
-# function of a layer above or beside it, even one declared by hand without
-# its header (a tui file calling mg_cmd_run would link into maglev); the core
-# calls nothing outside libc, libm, pthread, LAPACKE and FFTW.
-# The cli's own symbols are in the object files of the program and of the
-# modules, in meson's folder beside each (NAME.p): a custom_target cannot be
-# given extracted objects, so it is given the folder and depends on the target.
-wall_libs = ['core', core_lib, 'scene', scene_lib]
-wall_cli = [maglev]
-if have_render
-  wall_libs += ['render', render_lib]
-  wall_cli += render_module
-endif
-if have_figures
-  wall_libs += ['figure', figure_lib]
-  wall_cli += figure_module
-endif
-if tui_dep.found()
-  wall_libs += ['tui', tui_lib]
-endif
-foreach t : wall_cli
-  wall_libs += ['cli', t.full_path() + '.p']
-endforeach
-symbols_checked = custom_target('check_symbols',
-  output : 'symbols.checked',
-  command : [find_program('python3'), files('tests/check_symbols.py'), '--cc', cc.cmd_array(), '--',
-    '--system', 'libc.so.6,libm.so.6,libpthread.so.0,liblapacke.so,libfftw3.so', '@OUTPUT@',
-    wall_libs],
-  depends : wall_cli, build_by_default : true)

@@ -31,12 +31,12 @@ from check_layers import ALLOWED  # noqa: E402  one table of who may use whom
 RESERVED = re.compile(r'^(__|_[A-Z])')
 
 
-def nm(path, *flags):
-    """(defined, undefined) global symbol names of an object or archive."""
-    out = subprocess.run(['nm', '--format=posix', *flags, path], capture_output=True,
+def nm(paths, *flags):
+    """(defined, undefined) global symbol names of objects or archives."""
+    out = subprocess.run(['nm', '--format=posix', *flags, *paths], capture_output=True,
                          text=True, check=False)
     if out.returncode != 0:
-        raise RuntimeError('nm %s: %s' % (path, out.stderr.strip()))
+        raise RuntimeError('nm %s: %s' % (' '.join(paths), out.stderr.strip()))
     defined, undefined = set(), set()
     for line in out.stdout.splitlines():
         parts = line.split()
@@ -80,7 +80,7 @@ def system_symbols(cc, libs):
         if out.returncode != 0 or not os.path.isabs(path) or not os.path.exists(path):
             missing.append(lib)
             continue
-        have |= nm(path, '-D', '--defined-only')[0]
+        have |= nm([path], '-D', '--defined-only')[0]
     return have, missing
 
 
@@ -116,11 +116,7 @@ def main(argv):
         files.setdefault(layer, []).append(path)
     defined, undefined = {}, {}
     for layer, paths in files.items():
-        d, u = set(), set()
-        for p in objects(paths):
-            pd, pu = nm(p)
-            d |= pd
-            u |= pu
+        d, u = nm(objects(paths))
         defined[layer], undefined[layer] = d, u - d
     owner = {}
     for layer, names in defined.items():

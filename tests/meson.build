@@ -120,6 +120,12 @@ if have_figures
     workdir : meson.project_source_root(), timeout : 300)
 endif
 
+# ---- the walls between the layers: a probe per wall, compiled as that
+# layer's target is (tests/check_walls.py; TAP, one line per probe) ----
+test('walls', find_program('python3'),
+  args : [files('check_walls.py'), meson.project_build_root(), wall_system],
+  depends : symbols_checked, protocol : 'tap', suite : 'unit', timeout : 300)
+
 # ---- test setups: `meson test --setup NAME` ----
 # asan: for a build with -Db_sanitize=address,undefined; every UBSan report
 # fails the test, LeakSanitizer ignores Mesa's own allocations (lsan.supp).

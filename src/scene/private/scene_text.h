@@ -1,6 +1,6 @@
 /*
  * What the scene layer's files share and nothing above them sees
- * (src/scene/private: tests/check_layers.py keeps it so): message plumbing,
+ * (src/scene/private, not exported: tests/check_layers.py keeps it so): message plumbing,
  * a scene's fields by parameter, and the value texts' parts.
  */
 #ifndef MG_SCENE_TEXT_H
