@@ -17,6 +17,8 @@ if get_option('fuzz')
     error('-Dfuzz=true needs clang (CC=clang meson setup ...)')
   endif
   add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+  # and every program linked with the hooks' symbols (__sancov_lowest_stack)
+  add_project_link_arguments('-fsanitize=fuzzer-no-link', language : 'c')
 endif
 
 m_dep = cc.find_library('m')

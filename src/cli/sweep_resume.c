@@ -1,3 +1,6 @@
+#ifndef _XOPEN_SOURCE /* realpath; ncursesw's flags give it one when the tui is built */
+#define _XOPEN_SOURCE 700
+#endif
 /* Reading back an interrupted sweep's rows (sweep_resume.h). */
 #include "sweep_resume.h"
 
