@@ -8,13 +8,16 @@ another layer's inside, by any spelling, must not be found ("No such file"),
 and an include the layer may use must compile.  A probe that calls a function
 of a higher layer, declared by hand, compiles; tests/check_symbols.py, run
 on the build's libraries with the probe's object added to its layer, must
-then refuse it.  TAP output: one line per probe, "# SKIP" for a layer that
+then refuse it.  And tests/check_layers.py, over a copy of src/ with a probe
+file added, must refuse an include of another layer's inside by any spelling
+("x.h", <x.h>, "../LAYER/private/x.h").  TAP output: one line per probe, "# SKIP" for a layer that
 is not built in this configuration.
 
 usage: check_walls.py BUILD_ROOT SYSTEM_LIBS
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -79,6 +82,39 @@ CALLS = [
 ]
 
 
+# tests/check_layers.py over a copy of src/ with one probe file added:
+# (the probe's path under src, its include line, must the check pass?)
+LINES = [
+    ('render/probe.c', '#include <private/beam_impl.h>', False),
+    ('render/probe.c', '#include "private/beam_impl.h"', False),
+    ('render/probe.c', '#include "../core/private/hot.h"', False),
+    ('render/probe.c', '#include "../core/include/mg.h"', False),  # climbs out
+    ('cli/probe.c', '#include <world_impl.h>', False),
+    ('cli/probe.c', '#include "figure_impl.h"', False),
+    ('cli/probe.c', '#include "mg_shaders.h"', False),
+    ('tui/probe.c', '#include <cli.h>', False),
+    ('core/probe.c', '#include "scene_io.h"', False),
+    ('render/probe.c', '#include <mg.h>', True),
+    ('render/probe.c', '#include <GL/gl.h>', True),  # not maglev's gl.h
+    ('cli/probe.c', '#include <movie.h>', True),
+]
+
+
+def check_lines(tap, tmp):
+    for n, (where, line, legit) in enumerate(LINES):
+        what = 'check_layers.py %s src/%s: %s' % ('passes' if legit else 'refuses', where, line)
+        copy = os.path.join(tmp, 'lines%d' % n, 'src')
+        shutil.copytree(os.path.join(HERE, '..', 'src'), copy)
+        with open(os.path.join(copy, where), 'w', encoding='utf-8') as f:
+            f.write(line + '\n')
+        run = subprocess.run([sys.executable, os.path.join(HERE, 'check_layers.py'), copy,
+                              os.path.join(tmp, 'lines.stamp')],
+                             capture_output=True, text=True, check=False)
+        named = 'src/%s:1:' % where in run.stderr
+        tap.ok(run.returncode == 0 if legit else (run.returncode == 1 and named), what, run.stderr)
+        shutil.rmtree(os.path.dirname(copy))
+
+
 class Tap:
     def __init__(self):
         self.n, self.failed = 0, 0
@@ -87,7 +123,7 @@ class Tap:
         self.n += 1
         self.failed += not good
         print('%s %d - %s' % ('ok' if good else 'not ok', self.n, what))
-        for line in why.strip().splitlines()[:6]:
+        for line in ('' if good else why).strip().splitlines()[:6]:
             print('#   ' + line)
 
     def skip(self, what, why):
@@ -127,8 +163,9 @@ def main(argv):
     with open(os.path.join(build, 'meson-info', 'intro-targets.json'), encoding='utf-8') as f:
         targets = {t['name']: t for t in json.load(f) if t['name'] in LAYER}
     tap = Tap()
-    print('1..%d' % (len(INCLUDES) + len(CALLS) + 1))
+    print('1..%d' % (len(LINES) + len(INCLUDES) + len(CALLS) + 1))
     with tempfile.TemporaryDirectory() as tmp:
+        check_lines(tap, tmp)
         for n, (name, header, legit) in enumerate(INCLUDES):
             what = '%s (%s) %s #include %s' % (LAYER[name], name, 'may' if legit else 'may not',
                                                 header)
