@@ -334,4 +334,3 @@ summary({
   'shaders checked (glslangValidator)' : have_render and glslang.found(),
   'figures (-Dfigures)' : have_figures ? 'built (maglev plot; cairo: PNG, SVG, PDF)' : 'not built',
 }, section : 'Faces')
-
