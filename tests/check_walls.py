@@ -68,6 +68,9 @@ INCLUDES = [
     ('mgfigure', '"figure_impl.h"', True),
 ]
 
+# a legitimate include of another layer's header needs that layer built
+NEEDS = {'"tui.h"': 'mgtui', '"movie.h"': 'mgrender', '"figure.h"': 'mgfigure'}
+
 # (target, declaration, call, the symbol check must pass?)
 CALLS = [
     ('mgtui', 'int mg_cmd_run(int argc, char **argv);', 'mg_cmd_run(0, 0)', False),
@@ -169,8 +172,9 @@ def main(argv):
         for n, (name, header, legit) in enumerate(INCLUDES):
             what = '%s (%s) %s #include %s' % (LAYER[name], name, 'may' if legit else 'may not',
                                                 header)
-            if name not in targets:
-                tap.skip(what, '%s not built' % name)
+            need = NEEDS.get(header, name) if legit else name
+            if name not in targets or need not in targets:
+                tap.skip(what, '%s not built' % (name if name not in targets else need))
                 continue
             rc, err, _ = compile_probe(targets[name], '#include %s\nint mg_probe_unused;\n' % header,
                                        build, tmp, n)
