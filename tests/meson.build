@@ -17,6 +17,7 @@ c_tests = {
   'controller' : ['unit', 60],
   'tune' : ['unit', 60],
   'comfort' : ['unit', 60],
+  'results' : ['unit', 60],
   'bode' : ['unit', 60],
   'layout' : ['unit', 60],
   'convergence' : ['slow', 300],

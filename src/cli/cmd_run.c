@@ -4,6 +4,7 @@
 #include "girders_out.h"
 #include "json.h"
 #include "output.h"
+#include "results.h"
 #include "scene_io.h"
 
 #include <math.h>
@@ -170,6 +171,50 @@ static void json_snapshot(FILE *f, const char *name, const struct mg_peak *p, co
 	fprintf(f, "}%s\n", last ? "" : ",");
 }
 
+/* A car's peaks in the JSON (results.def: MG_IN_CAR, MG_RES_JSON), car -1 the train's. */
+static bool json_car_peak(const struct mg_result *r)
+{
+	return r->where == MG_IN_CAR && (r->flags & MG_RES_JSON) && (r->flags & MG_RES_AT);
+}
+
+static void json_peaks(FILE *f, const struct mg_scene *sc, const struct mg_summary *sum, int car)
+{
+	int last = -1;
+	for (int r = 0; r < MG_RES_COUNT; r++)
+		last = json_car_peak(&mg_results[r]) ? r : last;
+	for (int r = 0; r <= last; r++) {
+		const struct mg_result *x = &mg_results[r];
+		const struct mg_peak *p = NULL;
+		if (!json_car_peak(x))
+			continue;
+		mg_result_value(x->id, sc, sum, car, &p);
+		json_snapshot(f, x->name, p, x->si_unit, r == last);
+	}
+}
+
+/* Span j's object: each span result's value, and the time and train front at its peak. */
+static void json_span(FILE *f, const struct mg_scene *sc, const struct mg_summary *sum, int j)
+{
+	char key[64];
+	fputs("    {", f);
+	mg_json_int(f, "span", j + 1, true);
+	for (int r = 0; r < MG_RES_COUNT; r++) {
+		const struct mg_result *x = &mg_results[r];
+		const struct mg_peak *p = NULL;
+		if (x->where != MG_IN_SPAN || !(x->flags & MG_RES_JSON))
+			continue;
+		mg_json_field(f, x->name, mg_result_value(x->id, sc, sum, j, &p), false);
+		if (!p)
+			continue;
+		/* the spans' peaks carry the first car's values: x is the train's front */
+		snprintf(key, sizeof key, "t_%s", x->tag);
+		mg_json_field(f, key, p->at.t, false);
+		snprintf(key, sizeof key, "x_train_front_%s", x->tag);
+		mg_json_field(f, key, p->at.x_front, false);
+	}
+	fprintf(f, "}%s\n", j + 1 < sum->peaks.n_spans ? "," : "");
+}
+
 /* Three comfort values as a JSON array. */
 static void json_points(FILE *f, const double v[MG_COMFORT_POINTS])
 {
@@ -193,13 +238,8 @@ static void write_json_cars(FILE *f, const struct mg_scene *sc, const struct mg_
 	mg_json_int(f, "worst_car", mg_peaks_worst_car(pk) + 1, false);
 	fputs("},\n  \"cars\": [\n", f);
 	for (int c = 0; c < pk->n_cars; c++) {
-		const struct mg_car_peaks *p = &pk->car[c];
 		fprintf(f, "   {\"car\": %d, \"peaks\": {\n", c + 1);
-		json_snapshot(f, "body_acc", &p->body_acc, "m/s^2", false);
-		json_snapshot(f, "frame_acc", &p->frame_acc, "m/s^2", false);
-		json_snapshot(f, "gap_min", &p->gap_min, "m", false);
-		json_snapshot(f, "current_max", &p->current_max, "A", false);
-		json_snapshot(f, "voltage_max", &p->voltage_max, "V", true);
+		json_peaks(f, sc, sum, c);
 		fputs("    }, \"comfort\": {\"wk_rms\": ", f);
 		json_points(f, sum->comfort[c].wk_rms);
 		fputs(", \"sperling\": ", f);
@@ -249,11 +289,7 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	fprintf(f, ", \"nonfinite\": %s},\n",
 	        ev->status == MG_ERR_DIVERGED && ev->nonfinite ? "true" : "false");
 	fputs("  \"peaks\": {\n", f);
-	json_snapshot(f, "body_acc", &pk->body_acc, "m/s^2", false);
-	json_snapshot(f, "frame_acc", &pk->frame_acc, "m/s^2", false);
-	json_snapshot(f, "gap_min", &pk->gap_min, "m", false);
-	json_snapshot(f, "current_max", &pk->current_max, "A", false);
-	json_snapshot(f, "voltage_max", &pk->voltage_max, "V", true);
+	json_peaks(f, sc, sum, -1);
 	fputs("  },\n", f);
 	const struct mg_comfort_result *c = &sum->comfort[0];
 	fputs("  \"comfort\": {\"wk_rms\": [", f);
@@ -271,39 +307,21 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 	mg_json_bands(f, sc, bd->b, bd->n);
 	fputs(",\n", f);
 	fputs("  \"spans\": [\n", f);
-	for (int j = 0; j < pk->n_spans; j++) {
-		const struct mg_peak *u = &pk->span_deflection[j], *a = &pk->span_deck_acc[j];
-		const struct mg_peak *e = &pk->span_elastic[j], *ap = &pk->span_point_acc[j];
-		fputs("    {", f);
-		mg_json_int(f, "span", j + 1, true);
-		const double v[] = {u->value, u->at.t,       e->value,  e->at.t, a->value,
-		                    a->at.t,  a->at.x_front, ap->value, ap->at.t};
-		/* the spans' peaks carry the first car's values: x is the train's front */
-		const char *key[] = {"mid_deflection",
-		                     "t_deflection",
-		                     "mid_elastic",
-		                     "t_elastic",
-		                     "deck_acc",
-		                     "t_deck_acc",
-		                     "x_train_front_deck_acc",
-		                     "point_acc",
-		                     "t_point_acc"};
-		for (int i = 0; i < 9; i++)
-			mg_json_field(f, key[i], v[i], false);
-		fprintf(f, "}%s\n", j + 1 < pk->n_spans ? "," : "");
-	}
+	for (int j = 0; j < pk->n_spans; j++)
+		json_span(f, sc, sum, j);
 	fputs("  ]\n}\n", f);
 }
 
-static void print_peak(const char *name, const struct mg_peak *p, double scale, const char *unit)
+/* A line of the peak table: result r of the worst car (peak p), and the values at its instant. */
+static void print_peak(const struct mg_result *r, const struct mg_peak *p)
 {
 	char value[40];
-	snprintf(value, sizeof value, "%.4g %s", p->value * scale, unit);
+	snprintf(value, sizeof value, "%.4g %s", p->value * r->scale, r->show_unit);
 	char where[24] = "";
 	if (p->index)
 		snprintf(where, sizeof where, "magnet %d", p->index);
-	printf("  %-22s %-9s %14s %8.4f %8.2f %9.4f %9.4f %9.3f %8.2f %9.1f\n", name, where, value,
-	       p->at.t, p->at.x_car, p->at.body_acc, p->at.frame_acc, p->at.gap_min * 1e3,
+	printf("  %-22s %-9s %14s %8.4f %8.2f %9.4f %9.4f %9.3f %8.2f %9.1f\n", r->label, where,
+	       value, p->at.t, p->at.x_car, p->at.body_acc, p->at.frame_acc, p->at.gap_min * 1e3,
 	       p->at.current_max, p->at.voltage_max);
 }
 
@@ -445,17 +463,18 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 	printf("  %-22s %-9s %14s %8s %8s %9s %9s %9s %8s %9s\n", "", "", "", "", "", "[m/s^2]",
 	       "[m/s^2]", "[mm]", "[A]", "[V]");
 	int worst = mg_peaks_worst_car(pk);
-	const struct mg_car_peaks *cp = &pk->car[worst];
 	if (pk->n_cars > 1)
 		printf(
 		    "  (car %d, the worst ride of the %d: the largest car body acceleration; x is "
 		    "car %d's front)\n",
 		    worst + 1, pk->n_cars, worst + 1);
-	print_peak("car body acceleration", &cp->body_acc, 1.0, "m/s^2");
-	print_peak("frame acceleration", &cp->frame_acc, 1.0, "m/s^2");
-	print_peak("minimum gap", &cp->gap_min, 1e3, "mm");
-	print_peak("largest coil current", &cp->current_max, 1.0, "A");
-	print_peak("coil voltage, max |V|", &cp->voltage_max, 1.0, "V");
+	for (int r = 0; r < MG_RES_COUNT; r++) {
+		const struct mg_peak *p = NULL;
+		if (mg_results[r].where != MG_IN_CAR || !(mg_results[r].flags & MG_RES_TABLE))
+			continue;
+		mg_result_value(mg_results[r].id, sc, sum, worst, &p);
+		print_peak(&mg_results[r], p);
+	}
 	if (pk->n_cars > 1)
 		print_cars(sum);
 	const struct mg_comfort_result *c = &sum->comfort[worst];

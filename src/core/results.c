@@ -1,0 +1,77 @@
+/* The results of a run (results.def) as data and values. */
+#include "results.h"
+
+#include <math.h>
+#include <stdio.h>
+
+const struct mg_result mg_results[MG_RES_COUNT] = {
+#define MG_RESULT(id, name, symbol, label, si, show, scale, where, take, flags, tag, get)          \
+	{MG_RES_##id, name, symbol, label, si, show, scale, where, take, flags, tag},
+#include "results.def"
+#undef MG_RESULT
+};
+
+int mg_result_count(const struct mg_result *r, const struct mg_scene *scene)
+{
+	int spans = scene->guideway.n_spans;
+	switch (r->where) {
+	case MG_IN_RUN: return 1;
+	case MG_IN_CAR: return scene->train.cars < 1 ? 1 : scene->train.cars;
+	case MG_IN_SPAN: return spans;
+	case MG_IN_SUPPORT: return spans + 1;
+	case MG_IN_GIRDER: return mg_girder_count(scene);
+	}
+	return 1;
+}
+
+void mg_result_name(const struct mg_result *r, const struct mg_scene *scene, int i, char *buf,
+                    size_t len)
+{
+	if (r->where == MG_IN_CAR && scene->train.cars > 1)
+		snprintf(buf, len, "car%d_%s", i + 1, r->name);
+	else if (r->where == MG_IN_RUN || r->where == MG_IN_CAR)
+		snprintf(buf, len, "%s", r->name);
+	else
+		snprintf(buf, len, "%s_%d", r->name, i + (r->where == MG_IN_SUPPORT ? 0 : 1));
+}
+
+/* A peak's value, and the peak into *at; NaN for none. */
+static double peak(const struct mg_peak *p, const struct mg_peak **at)
+{
+	if (at)
+		*at = p;
+	return p ? p->value : NAN;
+}
+
+/* Span i's peak of one of pk's span arrays; i = -1: the worst span reached (NULL if none). */
+static const struct mg_peak *span(const struct mg_peaks *pk, const struct mg_peak *arr, int i)
+{
+	if (i < 0)
+		i = mg_peaks_worst_span(pk, arr);
+	return i >= 0 && i < pk->n_spans ? &arr[i] : NULL;
+}
+
+/* Car i's peak of a field (i = -1: the train's, the extreme over its cars) */
+#define CAR(field) (i < 0 ? &pk->field : &pk->car[i].field)
+/* Car i's ride comfort at point k (i = -1: the worst car's, whose body is shaken most) */
+#define RIDE(field, k) (*at = NULL, s->comfort[i < 0 ? mg_peaks_worst_car(pk) : i].field[k])
+/* Span i's peak of a span array */
+#define SPAN(arr) span(pk, pk->arr, i)
+
+double mg_result_value(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
+                       int i, const struct mg_peak **at_out)
+{
+	const struct mg_peaks *pk = &s->peaks;
+	const struct mg_peak *none = NULL, **at = at_out ? at_out : &none;
+	(void)sc;
+	switch (id) {
+#define MG_RESULT(rid, name, symbol, label, si, show, scale, where, take, flags, tag, get)         \
+	case MG_RES_##rid:                                                                         \
+		return (get);
+#include "results.def"
+#undef MG_RESULT
+	case MG_RES_COUNT: break;
+	}
+	*at = NULL;
+	return NAN;
+}

@@ -1,0 +1,58 @@
+/*
+ * The results of a run (results.def) as data: names, units, where they live
+ * (the run, each car, each span), how they are taken, and their values in a
+ * run's summary.  SI always; show_unit and scale are for the faces.
+ */
+#ifndef MG_RESULTS_H
+#define MG_RESULTS_H
+
+#include "mg.h"
+
+enum mg_where { MG_IN_RUN, MG_IN_CAR, MG_IN_SPAN, MG_IN_SUPPORT, MG_IN_GIRDER };
+enum mg_take { MG_TAKE_MAX, MG_TAKE_MIN, MG_TAKE_ABS, MG_TAKE_RMS, MG_TAKE_RATING };
+enum {
+	MG_RES_AT = 1 << 0,     /* a peak: its time and position */
+	MG_RES_MAGNET = 1 << 1, /* the peak's index is a magnet */
+	MG_RES_TABLE = 1 << 2,  /* a line of the run summary's peak table */
+	MG_RES_JSON = 1 << 3,   /* a key of the run's JSON */
+};
+
+enum mg_result_id {
+#define MG_RESULT(id, ...) MG_RES_##id,
+#include "results.def"
+#undef MG_RESULT
+	MG_RES_COUNT
+};
+
+struct mg_result {
+	enum mg_result_id id;
+	const char *name;   /* JSON key and CSV column */
+	const char *symbol; /* docs/model.md's short name */
+	const char *label;
+	const char *si_unit, *show_unit;
+	double scale; /* show_unit per si_unit */
+	enum mg_where where;
+	enum mg_take take;
+	unsigned flags;  /* MG_RES_* */
+	const char *tag; /* suffix of its time and position keys */
+};
+
+extern const struct mg_result mg_results[MG_RES_COUNT];
+
+/** How many values the result has in a run of scene: 1, C, N, N + 1 or the girders. */
+int mg_result_count(const struct mg_result *r, const struct mg_scene *scene);
+/** Its i-th name in a run of scene ("car2_body_acc" for i = 1 of a train, "body_acc" of
+ * one car, "deck_acc_3" for span i = 2) into buf. */
+void mg_result_name(const struct mg_result *r, const struct mg_scene *scene, int i, char *buf,
+                    size_t len);
+/**
+ * Its i-th value (SI) in the summary of a run of scene; i = -1 is the train's (the
+ * extreme over its cars, the worst car's ride, the worst span it reached).  at (may
+ * be NULL) is set to the peak the value is of (its time, position and the values at
+ * that instant), or NULL for a result with none (MG_RES_AT clear, a span not reached
+ * by i = -1: the value is then NaN).
+ */
+double mg_result_value(enum mg_result_id id, const struct mg_scene *scene,
+                       const struct mg_summary *sum, int i, const struct mg_peak **at);
+
+#endif

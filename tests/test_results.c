@@ -1,0 +1,159 @@
+/*
+ * The results table (src/core/results.def) walked row by row over the runs of
+ * one car and of a two-car train:
+ *  - every row has a name, symbol, quantity, SI and shown unit, a positive scale
+ *    and a key tag; the names of every instance are unique in a scene;
+ *  - the count per scene is C for a car's result, N for a span's;
+ *  - each value is the field of struct mg_summary it reads (listed here by hand,
+ *    apart from the table), of each car and span and of the train (i = -1: the
+ *    extreme over the cars, the worst car's ride, the worst span reached), and a
+ *    result with a time and position gives the peak it is of.
+ */
+#include "harness.h"
+#include "results.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* What result id reads for car or span i, -1 for the train's: written apart from the table. */
+static const struct mg_peak *want_peak(enum mg_result_id id, const struct mg_summary *s, int i)
+{
+	const struct mg_peaks *p = &s->peaks;
+	const struct mg_car_peaks *c = i >= 0 ? &p->car[i] : NULL;
+	switch (id) {
+	case MG_RES_BODY_ACC: return c ? &c->body_acc : &p->body_acc;
+	case MG_RES_FRAME_ACC: return c ? &c->frame_acc : &p->frame_acc;
+	case MG_RES_GAP_MIN: return c ? &c->gap_min : &p->gap_min;
+	case MG_RES_CURRENT_MAX: return c ? &c->current_max : &p->current_max;
+	case MG_RES_VOLTAGE_MAX: return c ? &c->voltage_max : &p->voltage_max;
+	case MG_RES_MID_DEFLECTION: return &p->span_deflection[i];
+	case MG_RES_MID_ELASTIC: return &p->span_elastic[i];
+	case MG_RES_DECK_ACC: return &p->span_deck_acc[i];
+	case MG_RES_POINT_ACC: return &p->span_point_acc[i];
+	default: return NULL;
+	}
+}
+
+static double want_ride(enum mg_result_id id, const struct mg_summary *s, int car)
+{
+	const struct mg_comfort_result *r = &s->comfort[car];
+	switch (id) {
+	case MG_RES_WK_MID: return r->wk_rms[0];
+	case MG_RES_WK_FRONT: return r->wk_rms[1];
+	case MG_RES_WK_REAR: return r->wk_rms[2];
+	case MG_RES_SPERLING_MID: return r->sperling[0];
+	case MG_RES_SPERLING_FRONT: return r->sperling[1];
+	case MG_RES_SPERLING_REAR: return r->sperling[2];
+	default: return NAN;
+	}
+}
+
+static void check_rows(void)
+{
+	for (int r = 0; r < MG_RES_COUNT; r++) {
+		const struct mg_result *x = &mg_results[r];
+		mg_check(x->id == (enum mg_result_id)r, "row %d: its id is its place", r);
+		mg_check(x->name && *x->name && x->symbol && *x->symbol && x->label && *x->label &&
+		             x->tag && *x->tag,
+		         "row %d (%s): name, symbol, quantity and tag", r, x->name);
+		mg_check(x->si_unit && *x->si_unit && x->show_unit && *x->show_unit && x->scale > 0,
+		         "%s: SI unit '%s', shown unit '%s', scale %g", x->name, x->si_unit,
+		         x->show_unit, x->scale);
+		mg_check(strcmp(x->si_unit, x->show_unit) != 0 || x->scale == 1.0,
+		         "%s: the same unit shown is not scaled", x->name);
+	}
+}
+
+/* Every instance's name in the scene, unique; counts C and N. */
+static void check_names(const struct mg_scene *sc, int cars)
+{
+	static char names[MG_RES_COUNT * (MG_MAX_SPANS + MG_MAX_CARS)][48];
+	int n = 0;
+	for (int r = 0; r < MG_RES_COUNT; r++) {
+		const struct mg_result *x = &mg_results[r];
+		int count = mg_result_count(x, sc);
+		int want = x->where == MG_IN_CAR    ? cars
+		           : x->where == MG_IN_SPAN ? sc->guideway.n_spans
+		                                    : -1;
+		mg_check(count == want, "%s: %d values in a run of %d cars, %d spans (want %d)",
+		         x->name, count, cars, sc->guideway.n_spans, want);
+		for (int i = 0; i < count; i++) {
+			mg_result_name(x, sc, i, names[n], sizeof names[n]);
+			for (int k = 0; k < n; k++)
+				if (strcmp(names[k], names[n]) == 0)
+					mg_check(false, "%s is named twice", names[n]);
+			n++;
+		}
+	}
+	char buf[48];
+	mg_result_name(&mg_results[MG_RES_DECK_ACC], sc, 2, buf, sizeof buf);
+	mg_check(strcmp(buf, "deck_acc_3") == 0, "span 3's deck_acc is '%s'", buf);
+	mg_result_name(&mg_results[MG_RES_BODY_ACC], sc, 1, buf, sizeof buf);
+	mg_check(strcmp(buf, cars > 1 ? "car2_body_acc" : "body_acc") == 0,
+	         "car 2's body_acc is '%s'", buf);
+}
+
+static int worst(const struct mg_peaks *p, const struct mg_peak *arr)
+{
+	int w = -1;
+	for (int j = 0; j < p->n_spans; j++)
+		if (p->span_reached[j] && (w < 0 || fabs(arr[j].value) > fabs(arr[w].value)))
+			w = j;
+	return w;
+}
+
+/* The value of result id, instance i, against the field it reads. */
+static void check_value(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
+                        int i, int worst_car)
+{
+	const struct mg_result *x = &mg_results[id];
+	const struct mg_peak *at = (const struct mg_peak *)1;
+	double got = mg_result_value(id, sc, s, i, &at);
+	if (!(x->flags & MG_RES_AT)) {
+		double want = want_ride(id, s, i < 0 ? worst_car : i);
+		mg_check(got == want && at == NULL, "%s[%d] = %.9g (summary %.9g), no peak",
+		         x->name, i, got, want);
+		return;
+	}
+	int j = i;
+	if (i < 0 && x->where == MG_IN_SPAN) {
+		const struct mg_peak *arr = want_peak(id, s, 0);
+		j = worst(&s->peaks, arr);
+		if (j < 0) {
+			mg_check(isnan(got) && at == NULL, "%s: no span reached: NaN", x->name);
+			return;
+		}
+	}
+	const struct mg_peak *want = want_peak(id, s, j);
+	mg_check(want && at == want && got == want->value, "%s[%d] = %.9g (summary %.9g)", x->name,
+	         i, got, want ? want->value : NAN);
+}
+
+static void check_run(struct mg_scene sc, int cars)
+{
+	struct mg_summary sum;
+	enum mg_status st = mg_run(&sc, NULL, NULL, &sum);
+	if (!mg_check(st == MG_OK && sum.event.status == MG_OK, "%d cars: the run completed", cars))
+		return;
+	check_names(&sc, cars);
+	int wc = mg_peaks_worst_car(&sum.peaks), seen = 0;
+	for (int r = 0; r < MG_RES_COUNT; r++) {
+		int count = mg_result_count(&mg_results[r], &sc);
+		for (int i = -1; i < count; i++, seen++)
+			check_value((enum mg_result_id)r, &sc, &sum, i, wc);
+	}
+	printf("%d cars, %d spans: %d values of %d results checked\n", cars, sc.guideway.n_spans,
+	       seen, MG_RES_COUNT);
+}
+
+int main(void)
+{
+	check_rows();
+	struct mg_scene one = mg_test_scene("scenes/default.scene");
+	check_run(one, 1);
+	struct mg_scene two = one;
+	two.train.cars = 2;
+	check_run(two, 2);
+	return mg_check_done();
+}
