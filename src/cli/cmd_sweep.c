@@ -23,23 +23,6 @@
 
 /* ---- CSV ---- */
 
-static void peak_header(FILE *f, const char *name, const char *unit)
-{
-	fprintf(f, ",%s [%s],%s_t [s],%s_x [m],%s_gap_min [m],%s_current_max [A]", name, unit, name,
-	        name, name, name);
-}
-
-/* Decimals of a run's times and positions (mg_decimals of dt and v dt). */
-struct digits {
-	int t, x;
-};
-
-static void peak_cells(FILE *f, const struct mg_peak *p, struct digits d)
-{
-	fprintf(f, ",%.9g,%.*f,%.*f,%.9g,%.9g", p->value + 0.0, d.t, p->at.t, d.x,
-	        p->at.x_front + 0.0, p->at.gap_min, p->at.current_max);
-}
-
 /*
  * The columns.  A train's (cars > 1, the most any run of the sweep has) add
  * the worst car (the largest car-body acceleration: its ride is in the
@@ -51,23 +34,7 @@ static void csv_header(FILE *f, const struct mg_axis *ax, int n_axes, int N, int
 	for (int a = 0; a < n_axes; a++) /* SI, as every other column */
 		fprintf(f, ",%s [%s]", ax[a].p->name, ax[a].p->si_unit);
 	fputs(",outcome,t_stop [s],event_magnet,event_magnet_x [m],event_span", f);
-	peak_header(f, "body_acc", "m/s^2");
-	peak_header(f, "frame_acc", "m/s^2");
-	peak_header(f, "deck_acc", "m/s^2");
-	fputs(",deck_acc_span", f);
-	peak_header(f, "departure_deck_acc", "m/s^2");
-	fputs(",point_acc [m/s^2],point_acc_span", f);
-	fputs(",gap_min [m],gap_min_magnet,gap_min_t [s],gap_min_x [m]", f);
-	fputs(",current_max [A],current_max_t [s],voltage_max [V],voltage_max_t [s]", f);
-	fputs(",wk_mid [m/s^2],wk_front [m/s^2],wk_rear [m/s^2]", f);
-	fputs(",sperling_mid,sperling_front,sperling_rear", f);
-	if (cars > 1) {
-		fputs(",worst_car", f);
-		for (int c = 1; c <= cars; c++)
-			fprintf(f, ",car%d_body_acc [m/s^2],car%d_sperling_mid", c, c);
-	}
-	for (int j = 1; j <= N; j++)
-		fprintf(f, ",deck_acc_%d [m/s^2],elastic_%d [m]", j, j);
+	mg_sweep_result_header(f, N, cars); /* results.def, sweep_file.c */
 	fputs(",check\n", f); /* last, whatever columns come before it (sweep_file.h) */
 }
 
@@ -75,59 +42,17 @@ static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_
                     int n_axes, int cars)
 {
 	const struct mg_summary *s = &r->sum;
-	const struct mg_peaks *p = &s->peaks;
-	struct digits d = {mg_decimals(r->scene.run.dt),
-	                   mg_decimals(r->scene.run.speed * r->scene.run.dt)};
+	int dt = mg_decimals(r->scene.run.dt),
+	    dx = mg_decimals(r->scene.run.speed * r->scene.run.dt);
 	fprintf(f, "%d", index);
 	for (int a = 0; a < n_axes; a++) /* the run's own value, in SI */
 		fprintf(f, ",%.15g", mg_param_number(&r->scene, ax[a].p));
 	const struct mg_event *e = &s->event;
 	bool contact = e->status == MG_ERR_CONTACT || e->status == MG_ERR_LOST;
-	fprintf(f, ",%s,%.*f,%d,%.*f,%d", mg_outcome_name(e->status), d.t,
-	        e->status == MG_OK ? s->steps * r->scene.run.dt : e->t, contact ? e->magnet : 0,
-	        d.x, contact ? e->x : 0.0, contact ? e->span : 0);
-	peak_cells(f, &p->body_acc, d);
-	peak_cells(f, &p->frame_acc, d);
-	/* spans the car never reached have no peaks: their cells stay empty */
-	int js = mg_peaks_worst_span(p, p->span_deck_acc);
-	if (js >= 0) {
-		peak_cells(f, &p->span_deck_acc[js], d);
-		fprintf(f, ",%d", js + 1);
-	} else {
-		fputs(",,,,,,", f);
-	}
-	if (p->span_reached[p->n_spans - 1])
-		peak_cells(f, &p->span_deck_acc[p->n_spans - 1], d);
-	else
-		fputs(",,,,,", f);
-	int jp = mg_peaks_worst_span(p, p->span_point_acc);
-	if (jp >= 0)
-		fprintf(f, ",%.9g,%d", p->span_point_acc[jp].value + 0.0, jp + 1);
-	else
-		fputs(",,", f);
-	fprintf(f, ",%.9g,%d,%.*f,%.*f", p->gap_min.value, p->gap_min.index, d.t, p->gap_min.at.t,
-	        d.x, p->gap_min.at.x_front);
-	fprintf(f, ",%.9g,%.*f,%.9g,%.*f", p->current_max.value, d.t, p->current_max.at.t,
-	        fabs(p->voltage_max.value), d.t, p->voltage_max.at.t);
-	int worst = mg_peaks_worst_car(p);
-	const struct mg_comfort_result *c = &s->comfort[worst];
-	fprintf(f, ",%.6g,%.6g,%.6g,%.5g,%.5g,%.5g", c->wk_rms[0], c->wk_rms[1], c->wk_rms[2],
-	        c->sperling[0], c->sperling[1], c->sperling[2]);
-	if (cars > 1) {
-		fprintf(f, ",%d", worst + 1);
-		for (int k = 0; k < cars; k++)
-			if (k < p->n_cars)
-				fprintf(f, ",%.9g,%.5g", p->car[k].body_acc.value + 0.0,
-				        s->comfort[k].sperling[0]);
-			else
-				fputs(",,", f);
-	}
-	for (int j = 0; j < p->n_spans; j++)
-		if (p->span_reached[j])
-			fprintf(f, ",%.9g,%.9g", p->span_deck_acc[j].value + 0.0,
-			        p->span_elastic[j].value + 0.0);
-		else
-			fputs(",,", f);
+	fprintf(f, ",%s,%.*f,%d,%.*f,%d", mg_outcome_name(e->status), dt,
+	        e->status == MG_OK ? s->steps * r->scene.run.dt : e->t, contact ? e->magnet : 0, dx,
+	        contact ? e->x : 0.0, contact ? e->span : 0);
+	mg_sweep_result_cells(f, &r->scene, s, cars); /* results.def, sweep_file.c */
 }
 
 /*

@@ -22,6 +22,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #define MG_SWEEP_IDENT "# maglev sweep runs="
 #define MG_SWEEP_END "# maglev sweep end rows="
@@ -49,5 +50,14 @@ const char *mg_sweep_row_verify(const char *line, uint64_t id, int fields, char 
 
 /** Fields of one line (a sweep writes no quoted commas). */
 int mg_sweep_fields(const char *line);
+
+struct mg_scene;
+struct mg_summary;
+/** The result columns of the header (results.def), for n_spans spans and a train of up to
+ * cars cars: each a leading comma. */
+void mg_sweep_result_header(FILE *f, int n_spans, int cars);
+/** A run's cells of those columns (SI; times and positions to mg_decimals of dt, v dt). */
+void mg_sweep_result_cells(FILE *f, const struct mg_scene *sc, const struct mg_summary *s,
+                           int cars);
 
 #endif
