@@ -5,6 +5,8 @@
 #include "cli.h"
 #include "csv_in.h"
 #include "params.h"
+#include "results.h"
+#include "sweep_file.h"
 #include "units.h"
 
 #include <math.h>
@@ -195,20 +197,7 @@ static const struct {
 	const char *name, *quantity;
 	bool any, magnitude;
 } sweep_columns[] = {
-    {"body_acc", "car body acceleration, peak", false, true},
-    {"frame_acc", "frame acceleration, peak", false, true},
-    {"deck_acc", "deck acceleration, largest span (EN 1990 band)", false, true},
-    {"departure_deck_acc", "deck acceleration, departure span (EN 1990 band)", false, true},
-    {"point_acc", "deck acceleration under the load, every mode", false, true},
-    {"gap_min", "smallest gap", false, false},
-    {"current_max", "largest current", false, false},
-    {"voltage_max", "largest coil voltage", false, false},
-    {"wk_mid", "W_k rms, car middle", false, false},
-    {"wk_front", "W_k rms, car front", false, false},
-    {"wk_rear", "W_k rms, car rear", false, false},
-    {"sperling_mid", "Sperling W_z, car middle", false, false},
-    {"sperling_front", "Sperling W_z, car front", false, false},
-    {"sperling_rear", "Sperling W_z, car rear", false, false},
+    /* the results' columns are the sweep's own (sweep_file.c: mg_sweep_result_column) */
     {"t_stop", "time the run ended", false, false},
     {"f", "frequency", true, false},
     {"log10_f", "frequency, log10 (f / 1 Hz)", true, false},
@@ -289,43 +278,38 @@ static void family_of(const char *label, char *out, size_t n)
 /* a sweep's own columns: the peaks, their companions, the per-span ones */
 static bool sweep_column(struct column_info *c, const char *si, bool sweep)
 {
+	struct mg_sweep_column_info rc;
+	if (sweep && mg_sweep_result_column(c->name, &rc)) {
+		snprintf(c->quantity, sizeof c->quantity, "%s", rc.quantity);
+		c->by_magnitude = rc.by_magnitude;
+		if (strcmp(si, rc.result->si_unit) == 0)
+			show_unit(si, rc.result->show_unit, c);
+		return true;
+	}
 	for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
 		if (strcmp(c->name, sweep_columns[i].name) == 0 &&
 		    (sweep || sweep_columns[i].any)) {
 			snprintf(c->quantity, sizeof c->quantity, "%s", sweep_columns[i].quantity);
 			c->by_magnitude = sweep && sweep_columns[i].magnitude;
-			if (strcmp(si, "m") == 0)
-				show_unit(si, "mm", c); /* the smallest gap */
 			return true;
 		}
 	if (!sweep)
 		return false;
-	int j;
-	char tail[8];
-	if (sscanf(c->name, "deck_acc_%d%7s", &j, tail) == 1) {
-		snprintf(c->quantity, sizeof c->quantity,
-		         "deck acceleration, span %d (EN 1990 band)", j);
-		c->by_magnitude = true;
-		return true;
-	}
-	if (sscanf(c->name, "elastic_%d%7s", &j, tail) == 1) {
-		snprintf(c->quantity, sizeof c->quantity, "elastic deflection, span %d", j);
-		show_unit(si, "mm", c);
-		return true;
-	}
 	for (size_t k = 0; k < sizeof companions / sizeof companions[0]; k++) {
 		size_t nl = strlen(c->name), sl = strlen(companions[k].suffix);
 		if (nl <= sl || strcmp(c->name + nl - sl, companions[k].suffix) != 0)
 			continue;
 		char base[96];
 		snprintf(base, sizeof base, "%.*s", (int)(nl - sl), c->name);
-		for (size_t i = 0; i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
-			if (strcmp(base, sweep_columns[i].name) == 0) {
-				snprintf(c->quantity, sizeof c->quantity, companions[k].what,
-				         sweep_columns[i].quantity);
-				show_unit(si, companions[k].unit[0] ? companions[k].unit : NULL, c);
-				return true;
-			}
+		const char *of = mg_sweep_result_column(base, &rc) ? rc.quantity : NULL;
+		for (size_t i = 0; !of && i < sizeof sweep_columns / sizeof sweep_columns[0]; i++)
+			if (strcmp(base, sweep_columns[i].name) == 0)
+				of = sweep_columns[i].quantity;
+		if (of) {
+			snprintf(c->quantity, sizeof c->quantity, companions[k].what, of);
+			show_unit(si, companions[k].unit[0] ? companions[k].unit : NULL, c);
+			return true;
+		}
 	}
 	return false;
 }

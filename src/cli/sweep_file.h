@@ -60,4 +60,15 @@ void mg_sweep_result_header(FILE *f, int n_spans, int cars);
 void mg_sweep_result_cells(FILE *f, const struct mg_scene *sc, const struct mg_summary *s,
                            int cars);
 
+struct mg_result;
+/* What a result column of a sweep is, for its readers (maglev plot). */
+struct mg_sweep_column_info {
+	const struct mg_result *result; /* results.def: its units */
+	char quantity[96];              /* "deck acceleration, span 3 (EN 1990 band)" */
+	bool by_magnitude;              /* a peak by |.| whose sign its cells keep */
+};
+/** The result column named name ("deck_acc", "departure_deck_acc", "elastic_3"): false if
+ * none (a time, position or other companion column is not one). */
+bool mg_sweep_result_column(const char *name, struct mg_sweep_column_info *out);
+
 #endif

@@ -1,0 +1,216 @@
+/*
+ * The result columns of a sweep's CSV file (sweep_file.h), from the results
+ * table (results.def): between the run's outcome and its check, written by
+ * `maglev sweep` and described for its readers (`maglev plot`).  A new column
+ * is a row of columns[], per_car[] or per_span[].
+ */
+#include "output.h"
+#include "results.h"
+#include "sweep_file.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* What a column gives of its result, in this order. */
+enum {
+	PART_MAGNET = 1 << 0, /* the peak's magnet: name_magnet */
+	PART_T = 1 << 1,      /* its time: name_t [s] */
+	PART_X = 1 << 2,      /* the train's front then: name_x [m] */
+	PART_AT = 1 << 3, /* the gap and current at that instant: name_gap_min, name_current_max */
+	PART_SPAN = 1 << 4,   /* the span it is of: name_span */
+	PART_ABS = 1 << 5,    /* the value's magnitude (its cells are not signed) */
+	PART_SIGNED = 1 << 6, /* a signed peak by magnitude: readers draw it by magnitude (plot) */
+};
+#define PEAK (PART_T | PART_X | PART_AT | PART_SIGNED)
+
+/* Which instance: the train's (-1 of mg_result_value), the last span's (the departure). */
+enum pick { PICK_TRAIN, PICK_LAST_SPAN };
+
+static const struct column {
+	enum mg_result_id id;
+	enum pick pick;
+	const char *prefix;
+	unsigned parts;
+	int digits;           /* significant digits of the value */
+	const char *quantity; /* what a reader says it is */
+} columns[] = {
+    {MG_RES_BODY_ACC, PICK_TRAIN, "", PEAK, 9, "car body acceleration, peak"},
+    {MG_RES_FRAME_ACC, PICK_TRAIN, "", PEAK, 9, "frame acceleration, peak"},
+    {MG_RES_DECK_ACC, PICK_TRAIN, "", PEAK | PART_SPAN, 9,
+     "deck acceleration, largest span (EN 1990 band)"},
+    {MG_RES_DECK_ACC, PICK_LAST_SPAN, "departure_", PEAK, 9,
+     "deck acceleration, departure span (EN 1990 band)"},
+    {MG_RES_POINT_ACC, PICK_TRAIN, "", PART_SPAN | PART_SIGNED, 9,
+     "deck acceleration under the load, every mode"},
+    {MG_RES_GAP_MIN, PICK_TRAIN, "", PART_MAGNET | PART_T | PART_X, 9, "smallest gap"},
+    {MG_RES_CURRENT_MAX, PICK_TRAIN, "", PART_T, 9, "largest current"},
+    {MG_RES_VOLTAGE_MAX, PICK_TRAIN, "", PART_T | PART_ABS, 9, "largest coil voltage"},
+    {MG_RES_WK_MID, PICK_TRAIN, "", 0, 6, "W_k rms, car middle"},
+    {MG_RES_WK_FRONT, PICK_TRAIN, "", 0, 6, "W_k rms, car front"},
+    {MG_RES_WK_REAR, PICK_TRAIN, "", 0, 6, "W_k rms, car rear"},
+    {MG_RES_SPERLING_MID, PICK_TRAIN, "", 0, 5, "Sperling W_z, car middle"},
+    {MG_RES_SPERLING_FRONT, PICK_TRAIN, "", 0, 5, "Sperling W_z, car front"},
+    {MG_RES_SPERLING_REAR, PICK_TRAIN, "", 0, 5, "Sperling W_z, car rear"},
+};
+
+/* Each car's (a train's), each span's: the result, its column's name and what it is. */
+static const struct {
+	enum mg_result_id id;
+	const char *name;
+	int digits;
+	unsigned parts;
+	const char *quantity; /* "%d": the span */
+} per_car[] = {{MG_RES_BODY_ACC, "body_acc", 9, 0, NULL},
+               {MG_RES_SPERLING_MID, "sperling_mid", 5, 0, NULL}},
+  per_span[] = {
+      {MG_RES_DECK_ACC, "deck_acc", 9, PART_SIGNED, "deck acceleration, span %d (EN 1990 band)"},
+      {MG_RES_MID_ELASTIC, "elastic", 9, 0, "elastic deflection, span %d"}};
+
+#define N_OF(a) ((int)(sizeof(a) / sizeof(a)[0]))
+
+/* ",name [unit]"; a unit of 1 (a ratio, an index) is not written */
+static void value_header(FILE *f, const char *name, const char *unit)
+{
+	fprintf(f, strcmp(unit, "1") ? ",%s [%s]" : ",%s", name, unit);
+}
+
+void mg_sweep_result_header(FILE *f, int n_spans, int cars)
+{
+	const struct mg_result *gap = &mg_results[MG_RES_GAP_MIN];
+	const struct mg_result *cur = &mg_results[MG_RES_CURRENT_MAX];
+	for (int c = 0; c < N_OF(columns); c++) {
+		const struct column *k = &columns[c];
+		const struct mg_result *r = &mg_results[k->id];
+		char name[64];
+		snprintf(name, sizeof name, "%s%s", k->prefix, r->name);
+		value_header(f, name, r->si_unit);
+		if (k->parts & PART_MAGNET)
+			fprintf(f, ",%s_magnet", name);
+		if (k->parts & PART_T)
+			fprintf(f, ",%s_t [s]", name);
+		if (k->parts & PART_X)
+			fprintf(f, ",%s_x [m]", name);
+		if (k->parts & PART_AT)
+			fprintf(f, ",%s_%s [%s],%s_%s [%s]", name, gap->name, gap->si_unit, name,
+			        cur->name, cur->si_unit);
+		if (k->parts & PART_SPAN)
+			fprintf(f, ",%s_span", name);
+	}
+	if (cars > 1) {
+		fputs(",worst_car", f);
+		for (int c = 1; c <= cars; c++)
+			for (int k = 0; k < N_OF(per_car); k++) {
+				char name[64];
+				snprintf(name, sizeof name, "car%d_%s", c, per_car[k].name);
+				value_header(f, name, mg_results[per_car[k].id].si_unit);
+			}
+	}
+	for (int j = 1; j <= n_spans; j++)
+		for (int k = 0; k < N_OF(per_span); k++) {
+			char name[64];
+			snprintf(name, sizeof name, "%s_%d", per_span[k].name, j);
+			value_header(f, name, mg_results[per_span[k].id].si_unit);
+		}
+}
+
+/* How many cells a column has: its value, and two for PART_AT */
+static int parts(unsigned p)
+{
+	int n = 1;
+	for (unsigned b = PART_MAGNET; b < PART_ABS; b <<= 1)
+		n += p & b ? (b == PART_AT ? 2 : 1) : 0;
+	return n;
+}
+
+/* One column's cells; a span the train never reached has none: its cells stay empty. */
+static void column_cells(FILE *f, const struct column *k, const struct mg_scene *sc,
+                         const struct mg_summary *s, int dt, int dx)
+{
+	const struct mg_peaks *pk = &s->peaks;
+	const struct mg_peak *p = NULL;
+	int i = k->pick == PICK_LAST_SPAN ? pk->n_spans - 1 : -1;
+	double v = mg_result_value(k->id, sc, s, i, &p);
+	bool none = (p == NULL && (mg_results[k->id].flags & MG_RES_AT)) ||
+	            (i >= 0 && !pk->span_reached[i]);
+	if (none) {
+		for (int n = parts(k->parts); n > 0; n--)
+			fputc(',', f);
+		return;
+	}
+	fprintf(f, ",%.*g", k->digits, (k->parts & PART_ABS ? fabs(v) : v) + 0.0);
+	if (k->parts & PART_MAGNET)
+		fprintf(f, ",%d", p->index);
+	if (k->parts & PART_T)
+		fprintf(f, ",%.*f", dt, p->at.t);
+	if (k->parts & PART_X)
+		fprintf(f, ",%.*f", dx, p->at.x_front + 0.0);
+	if (k->parts & PART_AT)
+		fprintf(f, ",%.9g,%.9g", p->at.gap_min, p->at.current_max);
+	if (k->parts & PART_SPAN) { /* the span the worst one is: its place after span 1's */
+		const struct mg_peak *first = NULL;
+		mg_result_value(k->id, sc, s, 0, &first);
+		fprintf(f, ",%d", (int)(p - first) + 1);
+	}
+}
+
+void mg_sweep_result_cells(FILE *f, const struct mg_scene *sc, const struct mg_summary *s, int cars)
+{
+	const struct mg_peaks *pk = &s->peaks;
+	int dt = mg_decimals(sc->run.dt), dx = mg_decimals(sc->run.speed * sc->run.dt);
+	for (int c = 0; c < N_OF(columns); c++)
+		column_cells(f, &columns[c], sc, s, dt, dx);
+	if (cars > 1) {
+		fprintf(f, ",%d", mg_peaks_worst_car(pk) + 1);
+		for (int c = 0; c < cars; c++)
+			for (int k = 0; k < N_OF(per_car); k++)
+				if (c < pk->n_cars)
+					fprintf(f, ",%.*g", per_car[k].digits,
+					        mg_result_value(per_car[k].id, sc, s, c, NULL) +
+					            0.0);
+				else
+					fputc(',', f);
+	}
+	for (int j = 0; j < pk->n_spans; j++)
+		for (int k = 0; k < N_OF(per_span); k++)
+			if (pk->span_reached[j])
+				fprintf(f, ",%.*g", per_span[k].digits,
+				        mg_result_value(per_span[k].id, sc, s, j, NULL) + 0.0);
+			else
+				fputc(',', f);
+}
+
+static void describe(struct mg_sweep_column_info *out, enum mg_result_id id, unsigned parts)
+{
+	out->result = &mg_results[id];
+	out->by_magnitude = (parts & PART_SIGNED) != 0;
+}
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+bool mg_sweep_result_column(const char *name, struct mg_sweep_column_info *out)
+{
+	memset(out, 0, sizeof *out);
+	for (int c = 0; c < N_OF(columns); c++) {
+		const struct column *k = &columns[c];
+		size_t np = strlen(k->prefix);
+		if (strncmp(name, k->prefix, np) == 0 &&
+		    strcmp(name + np, mg_results[k->id].name) == 0) {
+			describe(out, k->id, k->parts);
+			snprintf(out->quantity, sizeof out->quantity, "%s", k->quantity);
+			return true;
+		}
+	}
+	for (int k = 0; k < N_OF(per_span); k++) {
+		size_t n = strlen(per_span[k].name);
+		int j, used = 0;
+		if (strncmp(name, per_span[k].name, n) == 0 &&
+		    sscanf(name + n, "_%d%n", &j, &used) == 1 && name[n + (size_t)used] == '\0') {
+			describe(out, per_span[k].id, per_span[k].parts);
+			snprintf(out->quantity, sizeof out->quantity, per_span[k].quantity, j);
+			return true;
+		}
+	}
+	return false;
+}
+#pragma GCC diagnostic pop
