@@ -58,12 +58,13 @@ static const struct mg_peak *span(const struct mg_peaks *pk, const struct mg_pea
 /* Span i's peak of a span array */
 #define SPAN(arr) span(pk, pk->arr, i)
 
-double mg_result_value(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
-                       int i, const struct mg_peak **at_out)
+/* The value of result id, instance i, from pk and (for a ride's) s, which may be NULL
+ * for a result with MG_RES_AT (its getter reads pk only). */
+static double value_of(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
+                       const struct mg_peaks *pk, int i, const struct mg_peak **at)
 {
-	const struct mg_peaks *pk = &s->peaks;
-	const struct mg_peak *none = NULL, **at = at_out ? at_out : &none;
 	(void)sc;
+	(void)s;
 	switch (id) {
 #define MG_RESULT(rid, name, symbol, label, si, show, scale, where, take, flags, tag, get)         \
 	case MG_RES_##rid:                                                                         \
@@ -74,4 +75,20 @@ double mg_result_value(enum mg_result_id id, const struct mg_scene *sc, const st
 	}
 	*at = NULL;
 	return NAN;
+}
+
+double mg_result_value(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
+                       int i, const struct mg_peak **at)
+{
+	const struct mg_peak *none = NULL;
+	return value_of(id, sc, s, &s->peaks, i, at ? at : &none);
+}
+
+const struct mg_peak *mg_result_peak(enum mg_result_id id, const struct mg_scene *sc,
+                                     const struct mg_peaks *pk, int i)
+{
+	const struct mg_peak *at = NULL;
+	if (id >= 0 && id < MG_RES_COUNT && (mg_results[id].flags & MG_RES_AT))
+		value_of(id, sc, NULL, pk, i, &at);
+	return at;
 }

@@ -54,5 +54,9 @@ void mg_result_name(const struct mg_result *r, const struct mg_scene *scene, int
  */
 double mg_result_value(enum mg_result_id id, const struct mg_scene *scene,
                        const struct mg_summary *sum, int i, const struct mg_peak **at);
+/** The peak of a result with MG_RES_AT (its value, time, position and the values at that
+ * instant) in peaks pk of a run of scene, as mg_result_value's at; NULL for one without. */
+const struct mg_peak *mg_result_peak(enum mg_result_id id, const struct mg_scene *scene,
+                                     const struct mg_peaks *pk, int i);
 
 #endif

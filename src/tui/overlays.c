@@ -131,8 +131,9 @@ void tui_menu_draw(struct tui *t, struct rect body)
 		char line[120];
 		if (t->view == VIEW_SWEEP)
 			snprintf(line, sizeof line, "[%c] %-6s %s [%s]", on ? 'x' : ' ',
-			         sweep_channel_info[i].key, sweep_channel_info[i].label,
-			         sweep_channel_info[i].unit);
+			         mg_results[sweep_channel_info[i].id].symbol,
+			         sweep_channel_info[i].label,
+			         mg_results[sweep_channel_info[i].id].show_unit);
 		else
 			snprintf(line, sizeof line, "[%c] %-6s %s [%s]", on ? 'x' : ' ',
 			         channel_info[i].key, channel_info[i].label, channel_info[i].unit);

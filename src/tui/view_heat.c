@@ -141,7 +141,7 @@ static void draw_axes(const struct tui *t, struct rect m)
 /* the levels' glyphs with their lower bounds, then the top: as many digits as fit */
 static void draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi)
 {
-	const struct sweep_channel_info *ci = &sweep_channel_info[heat_channel(t)];
+	const struct mg_result *ci = &mg_results[sweep_channel_info[heat_channel(t)].id];
 	static const char *const formats[] = {"%s%.3g ", "%s%.2g "};
 	char text[400];
 	for (size_t f = 0; f < 2; f++) {
@@ -149,7 +149,8 @@ static void draw_scale(const struct tui *t, int y, struct rect r, double lo, dou
 		for (int k = 0; k < LEVELS; k++)
 			n += snprintf(text + n, sizeof text - (size_t)n, formats[f], level_glyph(k),
 			              lo + (hi - lo) * k / LEVELS);
-		snprintf(text + n, sizeof text - (size_t)n, "to %.3g %s, x contact", hi, ci->unit);
+		snprintf(text + n, sizeof text - (size_t)n, "to %.3g %s, x contact", hi,
+		         ci->show_unit);
 		if (n + 20 <= r.w)
 			break;
 	}
@@ -173,7 +174,7 @@ static void draw_readout(const struct tui *t, int y, struct rect r)
 {
 	const struct sweep *sw = &t->sweep;
 	enum sweep_channel c = heat_channel(t);
-	const struct sweep_channel_info *ci = &sweep_channel_info[c];
+	const struct mg_result *ci = &mg_results[sweep_channel_info[c].id];
 	double v1 = sw->from + sw->cur1 * sw->step, v2 = sw->from2 + sw->cur2 * sw->step2;
 	char where[200], what[200];
 	snprintf(where, sizeof where, "%s %g %s, %s %g %s: ", key_name(sw->key), v1,
@@ -187,8 +188,8 @@ static void draw_readout(const struct tui *t, int y, struct rect r)
 		snprintf(what, sizeof what, "%s at %.3f s",
 		         mg_status_str(sw->jobs[j].sum.event.status), sw->jobs[j].sum.event.t);
 	else
-		snprintf(what, sizeof what, "%s %.4g %s", ci->key, sweep_value(&sw->jobs[j], c),
-		         ci->unit);
+		snprintf(what, sizeof what, "%s %.4g %s", ci->symbol, sweep_value(&sw->jobs[j], c),
+		         ci->show_unit);
 	int x = r.x + term_put(y, r.x, r.w, R_DIM, where);
 	x += term_put(y, x, r.x + r.w - x, R_MARKER, what);
 	term_put(y, x, r.x + r.w - x, R_DIM, "  (, . < > move)");
@@ -198,10 +199,11 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 {
 	const struct sweep *sw = &t->sweep;
 	enum sweep_channel c = heat_channel(t);
-	const struct sweep_channel_info *ci = &sweep_channel_info[c];
+	const struct mg_result *ci = &mg_results[sweep_channel_info[c].id];
 	int bottom = r.y + r.h;
-	term_putf(y++, r.x, r.w, R_HEADER, "%s [%s] by %s and, up, %s [%s] (p: channel)", ci->key,
-	          ci->unit, key_name(sw->key), key_name(sw->key2), key_unit(sw->key2));
+	term_putf(y++, r.x, r.w, R_HEADER, "%s [%s] by %s and, up, %s [%s] (p: channel)",
+	          ci->symbol, ci->show_unit, key_name(sw->key), key_name(sw->key2),
+	          key_unit(sw->key2));
 	double lo, hi;
 	value_range(sw, c, &lo, &hi);
 	int ph = bottom - y - 3, pw = r.w - LABEL_W; /* axis, scale, readout below */

@@ -74,8 +74,8 @@ static void peaks_draw(struct tui *t, struct rect r)
 		run_read_live((struct tui_run *)pin, &pl);
 	/* a train: the peaks of the car shown ([ ]) */
 	int car = t->run->car, cars = live.peaks.n_cars;
-	const struct mg_car_peaks *p = &live.peaks.car[car];
-	const struct mg_car_peaks *q = pin && car < pl.peaks.n_cars ? &pl.peaks.car[car] : NULL;
+	bool q = pin && car < pl.peaks.n_cars;
+	const struct mg_scene *sc = &t->run->scene;
 	char out[200];
 	int y = r.y, bottom = r.y + r.h;
 	if (cars > 1)
@@ -97,15 +97,14 @@ static void peaks_draw(struct tui *t, struct rect r)
 		snprintf(head, sizeof head, "%-22s %-9s %14s %8s %8s", "peak", "where", "value",
 		         "t [s]", "x [m]");
 	term_put(y++, r.x, r.w, R_HEADER, head);
-	peak_row(y++, r.x, r.w, "car body acceleration", &p->body_acc, q ? &q->body_acc : NULL, 1.0,
-	         "m/s^2");
-	peak_row(y++, r.x, r.w, "frame acceleration", &p->frame_acc, q ? &q->frame_acc : NULL, 1.0,
-	         "m/s^2");
-	peak_row(y++, r.x, r.w, "minimum gap", &p->gap_min, q ? &q->gap_min : NULL, 1e3, "mm");
-	peak_row(y++, r.x, r.w, "largest coil current", &p->current_max, q ? &q->current_max : NULL,
-	         1.0, "A");
-	peak_row(y++, r.x, r.w, "coil voltage, max |V|", &p->voltage_max,
-	         q ? &q->voltage_max : NULL, 1.0, "V");
+	for (int k = 0; k < MG_RES_COUNT; k++) { /* results.def: the peak table's rows */
+		const struct mg_result *res = &mg_results[k];
+		if (res->where != MG_IN_CAR || !(res->flags & MG_RES_TABLE))
+			continue;
+		const struct mg_peak *pq = q ? mg_result_peak(res->id, sc, &pl.peaks, car) : NULL;
+		peak_row(y++, r.x, r.w, res->label, mg_result_peak(res->id, sc, &live.peaks, car),
+		         pq, res->scale, res->show_unit);
+	}
 	int st = atomic_load(&t->run->state);
 	if (st == RUN_DONE && y < bottom) {
 		const struct mg_comfort_result *c = &t->run->sum.comfort[car];

@@ -14,31 +14,24 @@
 /* ---- the speed sweep ---- */
 
 const struct sweep_channel_info sweep_channel_info[SW_COUNT] = {
-    [SW_BODY] = {"a_v", "car body acceleration", "m/s^2", 1.0},
-    [SW_FRAME] = {"a_b", "frame acceleration", "m/s^2", 1.0},
-    [SW_SPAN_ACC] = {"a_deck", "largest deck acceleration", "m/s^2", 1.0},
-    [SW_GAP_MIN] = {"h_min", "minimum gap", "mm", 1e3},
-    [SW_CURRENT] = {"i_max", "largest current", "A", 1.0},
-    [SW_WK] = {"W_k", "ride comfort, W_k rms mid", "m/s^2", 1.0},
+    [SW_BODY] = {MG_RES_BODY_ACC, "car body acceleration"},
+    [SW_FRAME] = {MG_RES_FRAME_ACC, "frame acceleration"},
+    [SW_SPAN_ACC] = {MG_RES_DECK_ACC, "largest deck acceleration"},
+    [SW_GAP_MIN] = {MG_RES_GAP_MIN, "minimum gap"},
+    [SW_CURRENT] = {MG_RES_CURRENT_MAX, "largest current"},
+    [SW_WK] = {MG_RES_WK_MID, "ride comfort, W_k rms mid"},
 };
 
 double sweep_value(const struct mg_job *j, enum sweep_channel c)
 {
-	const struct mg_peaks *p = &j->sum.peaks;
-	switch (c) {
-	case SW_BODY: return fabs(p->body_acc.value);
-	case SW_FRAME: return fabs(p->frame_acc.value);
-	case SW_SPAN_ACC: {
-		double m = 0;
-		for (int k = 0; k < p->n_spans; k++)
-			m = fmax(m, fabs(p->span_deck_acc[k].value));
-		return m;
+	const struct mg_result *r = &mg_results[sweep_channel_info[c].id];
+	double v = mg_result_value(r->id, &j->scene, &j->sum, -1, NULL);
+	if (r->where == MG_IN_SPAN) { /* every span's, reached or not */
+		v = 0.0;
+		for (int k = 0; k < mg_result_count(r, &j->scene) && k < j->sum.peaks.n_spans; k++)
+			v = fmax(v, fabs(mg_result_value(r->id, &j->scene, &j->sum, k, NULL)));
 	}
-	case SW_GAP_MIN: return p->gap_min.value * 1e3;
-	case SW_CURRENT: return p->current_max.value;
-	case SW_WK: return j->sum.comfort[0].wk_rms[0];
-	default: return NAN;
-	}
+	return (r->take == MG_TAKE_ABS ? fabs(v) : v) * r->scale;
 }
 
 /* The swept key as the view names it ("v" for run.speed), and its shown unit. */
@@ -70,7 +63,9 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
 {
 	const struct sweep *sw = &t->sweep;
 	const struct sweep_channel_info *ci = &sweep_channel_info[c];
-	/* the largest value and its speed */
+	const struct mg_result *res = &mg_results[ci->id];
+	bool least = res->take == MG_TAKE_MIN;
+	/* the largest value (the least of a minimum) and its speed */
 	double lo = INFINITY, hi = -INFINITY, best = NAN, best_v = NAN;
 	for (int i = 0; i < sw->n; i++) {
 		if (!atomic_load(&sw->jobs[i].done))
@@ -78,18 +73,18 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
 		double v = sweep_value(&sw->jobs[i], c);
 		lo = fmin(lo, v);
 		hi = fmax(hi, v);
-		bool better = c == SW_GAP_MIN ? !(v >= best) : !(v <= best);
+		bool better = least ? !(v >= best) : !(v <= best);
 		if (better) {
 			best = v;
 			best_v = sw->speed[i];
 		}
 	}
 	char title[160], peak[100] = "";
-	snprintf(title, sizeof title, "%s [%s] %s", ci->key, ci->unit, ci->label);
+	snprintf(title, sizeof title, "%s [%s] %s", res->symbol, res->show_unit, ci->label);
 	if (isfinite(best))
-		snprintf(peak, sizeof peak, "%s %.4g at %g %s", c == SW_GAP_MIN ? "min" : "max",
-		         best, best_v, sweep_unit(sw));
-	tui_plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
+		snprintf(peak, sizeof peak, "%s %.4g at %g %s", least ? "min" : "max", best, best_v,
+		         sweep_unit(sw));
+	tui_plot_header(r, title, sizeof title, res->symbol, res->show_unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
 		return;
@@ -180,9 +175,8 @@ static int no_peak_text(const struct tui *t, char *line, size_t size)
 	for (int k = 0; k < sw->n_refs; k++)
 		family_of(&sw->refs[k], kinds, &n_kinds);
 	double top = sw->speed[sw->n - 1], bottom = sw->speed[0];
-	int n =
-	    snprintf(line, size,
-	             "%s rises to %g km/h, no peak inside; i = 1:", sweep_channel_info[c].key, top);
+	int n = snprintf(line, size, "%s rises to %g km/h, no peak inside; i = 1:",
+	                 mg_results[sweep_channel_info[c].id].symbol, top);
 	int shown = 0, above = 0, below = 0;
 	for (int k = 0; k < sw->n_first && n < (int)size - 60; k++) {
 		const struct mg_resonance *f = &sw->first[k];
