@@ -7,7 +7,8 @@
  *  - each value is the field of struct mg_summary it reads (listed here by hand,
  *    apart from the table), of each car and span and of the train (i = -1: the
  *    extreme over the cars, the worst car's ride, the worst span reached), and a
- *    result with a time and position gives the peak it is of.
+ *    result with a time and position gives the peak it is of; the deflection
+ *    ratio L/u_d is the scene's span length over the summary's |u_d| peak.
  */
 #include "harness.h"
 #include "results.h"
@@ -31,6 +32,7 @@ static const struct mg_peak *want_peak(enum mg_result_id id, const struct mg_sum
 	case MG_RES_MID_ELASTIC: return &p->span_elastic[i];
 	case MG_RES_DECK_ACC: return &p->span_deck_acc[i];
 	case MG_RES_POINT_ACC: return &p->span_point_acc[i];
+	case MG_RES_DEFLECTION_RATIO: return &p->span_elastic[i]; /* L / |u_d| at u_d's peak */
 	default: return NULL;
 	}
 }
@@ -126,8 +128,12 @@ static void check_value(enum mg_result_id id, const struct mg_scene *sc, const s
 		}
 	}
 	const struct mg_peak *want = want_peak(id, s, j);
-	mg_check(want && at == want && got == want->value, "%s[%d] = %.9g (summary %.9g)", x->name,
-	         i, got, want ? want->value : NAN);
+	if (!mg_check(want && at == want, "%s[%d]: the peak it is of", x->name, i))
+		return;
+	/* the deflection ratio: the scene's span length (every span alike) over |u_d| */
+	double w = id == MG_RES_DEFLECTION_RATIO ? sc->guideway.span_length / fabs(want->value)
+	                                         : want->value;
+	mg_check(got == w, "%s[%d] = %.9g (from the summary %.9g)", x->name, i, got, w);
 }
 
 static void check_run(struct mg_scene sc, int cars)
@@ -151,6 +157,7 @@ int main(void)
 {
 	check_rows();
 	struct mg_scene one = mg_test_scene("scenes/default.scene");
+	mg_check(one.guideway.span_lengths.n == 0, "the default spans are all span_length long");
 	check_run(one, 1);
 	struct mg_scene two = one;
 	two.train.cars = 2;

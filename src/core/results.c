@@ -51,6 +51,16 @@ static const struct mg_peak *span(const struct mg_peaks *pk, const struct mg_pea
 	return i >= 0 && i < pk->n_spans ? &arr[i] : NULL;
 }
 
+/* L_j / |u_d| at span j's elastic peak p (M-9.5): the span's length over its largest
+ * elastic deflection, infinite for none; at is the elastic peak. */
+static double ratio(const struct mg_scene *sc, const struct mg_peaks *pk, const struct mg_peak *p,
+                    const struct mg_peak **at)
+{
+	if (at)
+		*at = p;
+	return p ? mg_span_length_of(sc, (int)(p - pk->span_elastic) + 1) / fabs(p->value) : NAN;
+}
+
 /* Car i's peak of a field (i = -1: the train's, the extreme over its cars) */
 #define CAR(field) (i < 0 ? &pk->field : &pk->car[i].field)
 /* Car i's ride comfort at point k (i = -1: the worst car's, whose body is shaken most) */
@@ -63,7 +73,6 @@ static const struct mg_peak *span(const struct mg_peaks *pk, const struct mg_pea
 static double value_of(enum mg_result_id id, const struct mg_scene *sc, const struct mg_summary *s,
                        const struct mg_peaks *pk, int i, const struct mg_peak **at)
 {
-	(void)sc;
 	(void)s;
 	switch (id) {
 #define MG_RESULT(rid, name, symbol, label, si, show, scale, where, take, flags, tag, get)         \
