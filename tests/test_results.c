@@ -8,9 +8,11 @@
  *    apart from the table), of each car and span and of the train (i = -1: the
  *    extreme over the cars, the worst car's ride, the worst span reached), and a
  *    result with a time and position gives the peak it is of; the deflection
- *    ratio L/u_d is the scene's span length over the summary's |u_d| peak.
+ *    ratio L/u_d is the scene's span length over the summary's |u_d| peak;
+ *  - params.def flags one default sweep key, run.speed, which faces call v.
  */
 #include "harness.h"
+#include "params.h"
 #include "results.h"
 
 #include <math.h>
@@ -153,9 +155,24 @@ static void check_run(struct mg_scene sc, int cars)
 	       seen, MG_RES_COUNT);
 }
 
+/* The default sweep key: one row of params.def flagged, run.speed, shown by its symbol v. */
+static void check_sweep_key(void)
+{
+	int flagged = 0;
+	for (int i = 0; i < mg_param_count; i++)
+		flagged += (mg_params[i].flags & MG_P_SWEEP) != 0;
+	const struct mg_param *k = mg_param_sweep_key(), *gap = mg_param_find("vehicle.gap");
+	mg_check(flagged == 1 && k && strcmp(k->name, "run.speed") == 0,
+	         "one default sweep key (%d flagged): %s", flagged, k ? k->name : "none");
+	mg_check(k && strcmp(mg_param_symbol(k, k->name), "v") == 0, "run.speed is shown as v");
+	mg_check(gap && strcmp(mg_param_symbol(gap, gap->key), "gap") == 0,
+	         "another key is shown as the caller names it");
+}
+
 int main(void)
 {
 	check_rows();
+	check_sweep_key();
 	struct mg_scene one = mg_test_scene("scenes/default.scene");
 	mg_check(one.guideway.span_lengths.n == 0, "the default spans are all span_length long");
 	check_run(one, 1);

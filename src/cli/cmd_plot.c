@@ -13,6 +13,7 @@
 #include "figure.h"
 #include "figure_cli.h"
 #include "output.h"
+#include "params.h"
 #include "plot_table.h"
 
 #include <math.h>
@@ -457,7 +458,8 @@ static void reference_lines(struct build *b)
 		b->fig.n_vlines = 1;
 		return;
 	}
-	if (!t->sweep || strcmp(b->xi.name, "run.speed") != 0 || t->n_refs == 0)
+	const struct mg_param *xp = mg_param_find(b->xi.name); /* the default sweep key's */
+	if (!t->sweep || !xp || !(xp->flags & MG_P_SWEEP) || t->n_refs == 0)
 		return;
 	int n = snprintf(b->subtitle, sizeof b->subtitle, "reference speeds:");
 	for (int i = 0; i < t->n_refs; i++) {

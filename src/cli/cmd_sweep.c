@@ -374,7 +374,7 @@ static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene
                       const struct grid *g, int rows)
 {
 	fprintf(f, MG_SWEEP_END "%d\n", rows);
-	const struct mg_param *speed = mg_param_find("run.speed");
+	const struct mg_param *speed = mg_param_sweep_key();
 	if (a->ax[0].p == speed || (a->n_axes > 1 && a->ax[1].p == speed))
 		reference_speeds(f, base, g->speed_lo, g->speed_hi);
 }

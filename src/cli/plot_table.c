@@ -351,7 +351,7 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 		show_unit(si, ch->show_unit, c);
 	} else if (p) {
 		snprintf(c->quantity, sizeof c->quantity, "%s",
-		         strcmp(p->name, "run.speed") == 0 ? "speed" : p->name);
+		         p->flags & MG_P_SWEEP ? p->key : p->name);
 		show_unit(si, p->show_unit, c);
 	} else if (strcmp(si, "m") == 0 &&
 	           (strstr(c->name, "deflection") || strstr(c->name, "heave"))) {

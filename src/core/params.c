@@ -31,6 +31,22 @@ static const char *const aliases[][2] = {
     {"irregularity.a_v", "irregularity.roughness"}, /* a_v is the car body's acceleration */
 };
 
+const struct mg_param *mg_param_sweep_key(void)
+{
+	for (int i = 0; i < mg_param_count; i++)
+		if (mg_params[i].flags & MG_P_SWEEP)
+			return &mg_params[i];
+	return NULL;
+}
+
+const char *mg_param_symbol(const struct mg_param *p, const char *fallback)
+{
+	if (!p || !(p->flags & MG_P_SWEEP))
+		return fallback;
+	const char *sp = strrchr(p->help, ' ');
+	return sp ? sp + 1 : p->help;
+}
+
 const struct mg_param *mg_param_find(const char *name)
 {
 	for (size_t a = 0; a < sizeof aliases / sizeof aliases[0]; a++)

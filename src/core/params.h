@@ -13,6 +13,7 @@ enum {
 	MG_P_AUTO = 1 << 0,   /* accepts "auto", stored as NAN */
 	MG_P_GT_MIN = 1 << 1, /* strictly greater than min */
 	MG_P_RIGID = 1 << 2,  /* accepts "rigid", stored as INFINITY */
+	MG_P_SWEEP = 1 << 3,  /* the default sweep key (one row): its symbol ends its help */
 };
 
 struct mg_param {
@@ -42,6 +43,11 @@ extern const int mg_param_count;
 
 /** The entry for "section.key", or NULL. */
 const struct mg_param *mg_param_find(const char *name);
+/** The default sweep key: the row flagged MG_P_SWEEP (run.speed). */
+const struct mg_param *mg_param_sweep_key(void);
+/** What the faces call key p: the default sweep key's symbol (the last word of its help,
+ * "v"), else fallback (its name or key, as the caller shows keys). */
+const char *mg_param_symbol(const struct mg_param *p, const char *fallback);
 /** The value of a REAL or INT parameter p of *scene as a double, in p's SI unit. */
 double mg_param_number(const struct mg_scene *scene, const struct mg_param *p);
 

@@ -167,7 +167,7 @@ static int parse_range(struct tui *t, const char *text, const struct mg_param **
  */
 static void range_done(struct tui *t, const char *text)
 {
-	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_find("run.speed");
+	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_sweep_key();
 	const struct mg_param *key2 = NULL;
 	char first[PARAM_TEXT];
 	snprintf(first, sizeof first, "%s", text);
@@ -453,7 +453,7 @@ static void act_tune(struct tui *t)
 static void act_range(struct tui *t)
 {
 	char text[320];
-	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_find("run.speed");
+	const struct mg_param *key = t->sweep.key ? t->sweep.key : mg_param_sweep_key();
 	int n = snprintf(text, sizeof text, "%s=%g:%g:%g", key->name, t->sweep.from, t->sweep.to,
 	                 t->sweep.step);
 	if (t->sweep.key2)

@@ -559,7 +559,7 @@ static void find_refs(struct sweep *sw, const struct mg_scene *scene, const stru
 {
 	sw->n_refs = 0;
 	sw->n_first = 0;
-	if (sw->key && strcmp(sw->key->name, "run.speed"))
+	if (sw->key && !(sw->key->flags & MG_P_SWEEP))
 		return;
 	sw->n_refs = mg_resonance_speeds(scene, p->speed[0] / 3.6, p->speed[p->n - 1] / 3.6,
 	                                 sw->refs, (int)(sizeof sw->refs / sizeof sw->refs[0]));
@@ -578,7 +578,7 @@ int sweep_start(struct sweep *sw, const struct mg_scene *scene, double from, dou
 	sw->from = from;
 	sw->to = to;
 	sw->step = step;
-	const struct mg_param *par = sw->key ? sw->key : mg_param_find("run.speed");
+	const struct mg_param *par = sw->key ? sw->key : mg_param_sweep_key();
 	sw->n1 = range_count(from, to, step, 2000);
 	sw->n2 = sw->key2 ? range_count(sw->from2, sw->to2, sw->step2, 2000) : 1;
 	if (sw->n1 == 0 || sw->n2 == 0 || sw->n1 * sw->n2 > 2000) {

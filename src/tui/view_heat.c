@@ -20,10 +20,12 @@ static const char *level_glyph(int k)
 	return term_utf8() ? utf8[k] : ascii[k];
 }
 
-/* the key as the heat map names it: "v" for run.speed, else its name in its section */
+/* the key as the heat map names it: the default sweep key's symbol ("v"), else its name in
+ * its section */
 static const char *key_name(const struct mg_param *p)
 {
-	return !p || !strcmp(p->name, "run.speed") ? "v" : p->key;
+	const struct mg_param *k = p ? p : mg_param_sweep_key(); /* params.def MG_P_SWEEP */
+	return mg_param_symbol(k, k->key);
 }
 
 static const char *key_unit(const struct mg_param *p)

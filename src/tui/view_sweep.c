@@ -34,10 +34,12 @@ double sweep_value(const struct mg_job *j, enum sweep_channel c)
 	return (r->take == MG_TAKE_ABS ? fabs(v) : v) * r->scale;
 }
 
-/* The swept key as the view names it ("v" for run.speed), and its shown unit. */
+/* The swept key as the view names it (the default sweep key by its symbol, "v"), and its
+ * shown unit. */
 static const char *sweep_name(const struct sweep *sw)
 {
-	return !sw->key || !strcmp(sw->key->name, "run.speed") ? "v" : sw->key->name;
+	const struct mg_param *p = sw->key ? sw->key : mg_param_sweep_key();
+	return mg_param_symbol(p, p->name);
 }
 
 static const char *sweep_unit(const struct sweep *sw)
