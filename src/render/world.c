@@ -294,7 +294,6 @@ struct mg_world *mg_world_create(struct mg_gfx *g, const struct mg_scene *scene,
 	w->prog = mg_gfx_mesh_program(g);
 	w->n_spans = scene->guideway.n_spans;
 	w->n_magnets = scene->vehicle.n_magnets;
-	w->cars = scene->train.cars < 1 ? 1 : scene->train.cars;
 	w->span_len = mg_span_length_of(scene, 1);
 	w->car_len = scene->vehicle.length;
 	w->car_pitch = scene->vehicle.length + scene->train.car_gap;
@@ -307,6 +306,7 @@ struct mg_world *mg_world_create(struct mg_gfx *g, const struct mg_scene *scene,
 		s_max = fmax(s_max, w->settle[j]);
 	struct mg_derived d;
 	mg_derive(scene, &d);
+	w->cars = d.cars; /* C >= 1 */
 	for (int k = 0; k < w->n_magnets; k++)
 		w->chi[k] = d.chi[k];
 	w->pier_height = fmax(8.0, exag * s_max + 4.0);
