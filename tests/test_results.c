@@ -77,9 +77,12 @@ static void check_names(const struct mg_scene *sc, int cars)
 	for (int r = 0; r < MG_RES_COUNT; r++) {
 		const struct mg_result *x = &mg_results[r];
 		int count = mg_result_count(x, sc);
-		int want = x->where == MG_IN_CAR    ? cars
-		           : x->where == MG_IN_SPAN ? sc->guideway.n_spans
-		                                    : -1;
+		int N = sc->guideway.n_spans;
+		int want = x->where == MG_IN_RUN       ? 1
+		           : x->where == MG_IN_CAR     ? cars
+		           : x->where == MG_IN_SPAN    ? N
+		           : x->where == MG_IN_SUPPORT ? N + 1
+		                                       : -1; /* a girder's: none yet */
 		mg_check(count == want, "%s: %d values in a run of %d cars, %d spans (want %d)",
 		         x->name, count, cars, sc->guideway.n_spans, want);
 		for (int i = 0; i < count; i++) {
