@@ -22,6 +22,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #define MG_SWEEP_IDENT "# maglev sweep runs="
 #define MG_SWEEP_END "# maglev sweep end rows="
@@ -49,5 +50,25 @@ const char *mg_sweep_row_verify(const char *line, uint64_t id, int fields, char 
 
 /** Fields of one line (a sweep writes no quoted commas). */
 int mg_sweep_fields(const char *line);
+
+struct mg_scene;
+struct mg_summary;
+/** The result columns of the header (results.def), for n_spans spans and a train of up to
+ * cars cars: each a leading comma. */
+void mg_sweep_result_header(FILE *f, int n_spans, int cars);
+/** A run's cells of those columns (SI; times and positions to mg_decimals of dt, v dt). */
+void mg_sweep_result_cells(FILE *f, const struct mg_scene *sc, const struct mg_summary *s,
+                           int cars);
+
+struct mg_result;
+/* What a result column of a sweep is, for its readers (maglev plot). */
+struct mg_sweep_column_info {
+	const struct mg_result *result; /* results.def: its units */
+	char quantity[96];              /* "deck acceleration, span 3 (EN 1990 band)" */
+	bool by_magnitude;              /* a peak by |.| whose sign its cells keep */
+};
+/** The result column named name ("deck_acc", "departure_deck_acc", "elastic_3"): false if
+ * none (a time, position or other companion column is not one). */
+bool mg_sweep_result_column(const char *name, struct mg_sweep_column_info *out);
 
 #endif
