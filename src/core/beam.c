@@ -12,6 +12,7 @@
  * the crossing instant.
  */
 #include "beam_impl.h"
+#include "guideway_ops.h"
 #include "hot.h"
 
 #include <math.h>
@@ -695,3 +696,207 @@ void mg_beam_eval(const struct mg_beam *b, double x, double *u, double *u_t, dou
 	if (u_tt)
 		*u_tt = rutt;
 }
+
+/* ---- the paper's spans behind struct guideway_ops (sim.c) ---- */
+
+/* The simple spans and what their static line needs (Eq. 19). */
+struct spans {
+	struct mg_beam *b;
+	int N, deck_modes;
+	double L;
+	double settle[MG_MAX_SPANS + 1]; /* support settlements s_j, m, down */
+};
+
+static void *spans_create(const struct mg_scene *scene, const struct mg_derived *d, int max_loads,
+                          enum mg_status *status)
+{
+	*status = MG_ERR_NOMEM;
+	struct spans *p = calloc(1, sizeof *p);
+	if (!p)
+		return NULL;
+	p->b = mg_beam_create_max(&scene->guideway, scene->run.speed, scene->run.dt, max_loads);
+	if (!p->b) {
+		free(p);
+		return NULL;
+	}
+	p->N = scene->guideway.n_spans;
+	p->L = scene->guideway.span_length;
+	p->deck_modes = d->deck_modes;
+	for (int j = 0; j <= p->N; j++)
+		p->settle[j] = mg_support_settlement(scene, j);
+	*status = MG_OK;
+	return p;
+}
+
+static void spans_destroy(void *gw)
+{
+	struct spans *p = gw;
+	if (!p)
+		return;
+	mg_beam_destroy(p->b);
+	free(p);
+}
+
+static int spans_modes(const void *gw)
+{
+	return ((const struct spans *)gw)->b->n_modes;
+}
+
+/* Eq. 19: straight between supports; the approach and departure at the end supports' level. */
+static void spans_static_line(const void *gw, double x, double *u, double *u_x)
+{
+	const struct spans *p = gw;
+	if (x <= 0.0) {
+		*u = p->settle[0];
+		*u_x = 0.0;
+		return;
+	}
+	if (x >= p->N * p->L) {
+		*u = p->settle[p->N];
+		*u_x = 0.0;
+		return;
+	}
+	int j = (int)floor(x / p->L);
+	if (j >= p->N)
+		j = p->N - 1;
+	double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
+	*u = p->settle[j] + slope * (x - j * p->L);
+	*u_x = slope;
+}
+
+static void spans_static_line_on(const void *gw, int span, double x, double *u, double *u_x)
+{
+	const struct spans *p = gw;
+	int j = span - 1;
+	double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
+	*u = p->settle[j] + slope * (x - j * p->L);
+	*u_x = slope;
+}
+
+static double spans_midspan_static(const void *gw, int span)
+{
+	const struct spans *p = gw;
+	return 0.5 * (p->settle[span - 1] + p->settle[span]);
+}
+
+/* The sine shapes at the loads on the spans; magnets are ordered along x, so those on the
+ * spans are one run, and their shapes are taken at once. */
+static void spans_place(void *gw, int n, const double *x1, const int *on1, int *span1,
+                        double *shape_s, double *shape_c, double *shape_x)
+{
+	const struct spans *p = gw;
+	int nm = p->b->n_modes, k_first = n, k_last = -1;
+	double L = p->L, theta[MG_MAX_LOADS];
+	for (int k = 0; k < n; k++) {
+		span1[k] = -1;
+		if (on1[k] >= 1 && on1[k] <= p->N) {
+			int j = on1[k] - 1; /* theta may be a rounding below 0 at a support */
+			span1[k] = j;
+			theta[k] = MG_PI * (x1[k] - j * L) / L;
+			k_first = k < k_first ? k : k_first;
+			k_last = k;
+		}
+	}
+	if (k_last < k_first)
+		return;
+	size_t at = (size_t)k_first * (size_t)nm;
+	beam_shapes_many(nm, k_last - k_first + 1, theta + k_first, shape_s + at, shape_c + at);
+	const double *beta = p->b->beta;
+	for (int k = k_first; k <= k_last; k++) {
+		const double *ck = shape_c + (size_t)k * nm;
+		double *xk = shape_x + (size_t)k * nm;
+		for (int m = 0; m < nm; m++)
+			xk[m] = beta[m] * ck[m];
+	}
+}
+
+static void spans_begin(void *gw, int n, const double *x0, const double *f0, const double *fd0,
+                        const double *s0, const double *c0, const int *span0)
+{
+	beam_begin(((struct spans *)gw)->b, n, x0, f0, fd0, s0, c0, span0);
+}
+
+static void spans_trial(void *gw, const double *f1, const double *fd1)
+{
+	beam_trial(((struct spans *)gw)->b, f1, fd1);
+}
+
+static const double *spans_trial_q(const void *gw, int j)
+{
+	return beam_trial_q(((const struct spans *)gw)->b, j);
+}
+
+static const double *spans_trial_v(const void *gw, int j)
+{
+	return beam_trial_v(((const struct spans *)gw)->b, j);
+}
+
+static int spans_entries(const void *gw)
+{
+	return ((const struct spans *)gw)->b->n_entries;
+}
+
+static void spans_entry(const void *gw, int i, int *span, int *load)
+{
+	const struct beam_entry *e = &((const struct spans *)gw)->b->entry[i];
+	*span = e->span;
+	*load = e->load;
+}
+
+static void spans_entry_response(const void *gw, int i, double g1, double tg1d, double *q,
+                                 double *v)
+{
+	beam_entry_response(((const struct spans *)gw)->b, i, g1, tg1d, q, v);
+}
+
+static void spans_commit(void *gw, int n, const double *x1, const double *f1, const double *s1,
+                         const int *span1)
+{
+	beam_commit(((struct spans *)gw)->b, n, x1, f1, s1, span1);
+}
+
+static void spans_deflection(const void *gw, double x, double *u, double *u_x)
+{
+	mg_beam_eval(((const struct spans *)gw)->b, x, u, NULL, u_x, NULL);
+}
+
+static void spans_midspan(const void *gw, int span, double *ud, double *deck, double *point)
+{
+	const struct spans *p = gw;
+	const struct mg_beam *b = p->b;
+	int nm = b->n_modes;
+	*ud = *deck = *point = 0.0;
+	if (nm == 0 || !b->active[span - 1])
+		return;
+	const double *q = b->q + (size_t)(span - 1) * nm;
+	const double *qdd = b->qdd + (size_t)(span - 1) * nm;
+	/* sin(n pi/2) = 1, 0, -1, 0, ... */
+	for (int n = 0; n < nm; n += 2) {
+		double sign = (n / 2) % 2 ? -1.0 : 1.0;
+		*ud += sign * q[n];
+		*point += sign * qdd[n];
+		if (n < p->deck_modes)
+			*deck += sign * qdd[n];
+	}
+}
+
+const struct guideway_ops mg_guideway_spans = {
+    .name = "spans",
+    .create = spans_create,
+    .destroy = spans_destroy,
+    .modes = spans_modes,
+    .static_line = spans_static_line,
+    .static_line_on = spans_static_line_on,
+    .midspan_static = spans_midspan_static,
+    .place = spans_place,
+    .begin = spans_begin,
+    .trial = spans_trial,
+    .trial_q = spans_trial_q,
+    .trial_v = spans_trial_v,
+    .entries = spans_entries,
+    .entry = spans_entry,
+    .entry_response = spans_entry_response,
+    .commit = spans_commit,
+    .deflection = spans_deflection,
+    .midspan = spans_midspan,
+};

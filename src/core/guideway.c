@@ -13,6 +13,7 @@
  * new segment takes its phase from the transcendental functions afresh.
  */
 #include "guideway_impl.h"
+#include "guideway_ops.h"
 #include "hot.h"
 
 #include <math.h>
@@ -727,11 +728,11 @@ void gw_eval(const struct mg_gway *w, double x, double *u, double *u_x)
 	}
 }
 
-void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, double *ud,
-                double *deck, double *point)
+/* gw_midspan() of span j (1..N) on girder gi. */
+static void midspan_of(const struct mg_gway *w, int gi, int j, double *ud, double *deck,
+                       double *point)
 {
 	*ud = *deck = *point = 0.0;
-	int gi = mg_girder_of_span(scene, j);
 	if (w->nm == 0 || !w->active[gi])
 		return;
 	const struct gw_type *t = type_at(w, gi);
@@ -745,3 +746,155 @@ void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, do
 			*deck += qdd[n] * phi[n];
 	}
 }
+
+void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, double *ud,
+                double *deck, double *point)
+{
+	midspan_of(w, mg_girder_of_span(scene, j), j, ud, deck, point);
+}
+
+/* ---- the girders behind struct guideway_ops (sim.c) ---- */
+
+/* The girders and the scene's facts their readers need. */
+struct girders {
+	struct mg_gway *w;
+	int girder_of[MG_MAX_SPANS + 1]; /* route span (1..N) -> girder */
+	double mid_static[MG_MAX_SPANS]; /* static line at each span's middle, m, down */
+};
+
+static void *girders_create(const struct mg_scene *scene, const struct mg_derived *d, int max_loads,
+                            enum mg_status *status)
+{
+	(void)d;
+	*status = MG_ERR_NOMEM;
+	struct girders *p = calloc(1, sizeof *p);
+	if (!p)
+		return NULL;
+	p->w = gw_create(scene, scene->run.speed, scene->run.dt, max_loads, status);
+	if (!p->w) {
+		free(p);
+		return NULL;
+	}
+	for (int j = 1; j <= scene->guideway.n_spans; j++) {
+		double x = 0.5 * (mg_support_x(scene, j - 1) + mg_support_x(scene, j)), u_x;
+		gw_static(p->w, x, &p->mid_static[j - 1], &u_x);
+		p->girder_of[j] = mg_girder_of_span(scene, j);
+	}
+	return p;
+}
+
+static void girders_destroy(void *gw)
+{
+	struct girders *p = gw;
+	if (!p)
+		return;
+	gw_destroy(p->w);
+	free(p);
+}
+
+static int girders_modes(const void *gw)
+{
+	return ((const struct girders *)gw)->w->nm;
+}
+
+static void girders_static_line(const void *gw, double x, double *u, double *u_x)
+{
+	gw_static(((const struct girders *)gw)->w, x, u, u_x);
+}
+
+static void girders_static_line_on(const void *gw, int span, double x, double *u, double *u_x)
+{
+	gw_static_on(((const struct girders *)gw)->w, span, x, u, u_x);
+}
+
+static double girders_midspan_static(const void *gw, int span)
+{
+	return ((const struct girders *)gw)->mid_static[span - 1];
+}
+
+static void girders_place(void *gw, int n, const double *x1, const int *on1, int *span1,
+                          double *shape_s, double *shape_c, double *shape_x)
+{
+	(void)shape_c;
+	gw_prepare(((struct girders *)gw)->w, n, x1, on1, span1, shape_s, shape_x);
+}
+
+/* The girders keep the loads' places and phases of the last commit themselves. */
+static void girders_begin(void *gw, int n, const double *x0, const double *f0, const double *fd0,
+                          const double *s0, const double *c0, const int *span0)
+{
+	(void)s0, (void)c0, (void)span0;
+	gw_begin(((struct girders *)gw)->w, n, x0, f0, fd0);
+}
+
+static void girders_trial(void *gw, const double *f1, const double *fd1)
+{
+	gw_trial(((struct girders *)gw)->w, f1, fd1);
+}
+
+static const double *girders_trial_q(const void *gw, int j)
+{
+	return gw_trial_q(((const struct girders *)gw)->w, j);
+}
+
+static const double *girders_trial_v(const void *gw, int j)
+{
+	return gw_trial_v(((const struct girders *)gw)->w, j);
+}
+
+static int girders_entries(const void *gw)
+{
+	return ((const struct girders *)gw)->w->n_entries;
+}
+
+static void girders_entry(const void *gw, int i, int *span, int *load)
+{
+	const struct gw_entry *e = &((const struct girders *)gw)->w->entry[i];
+	*span = e->girder;
+	*load = e->load;
+}
+
+static void girders_entry_response(const void *gw, int i, double g1, double tg1d, double *q,
+                                   double *v)
+{
+	gw_entry_response(((const struct girders *)gw)->w, i, g1, tg1d, q, v);
+}
+
+static void girders_commit(void *gw, int n, const double *x1, const double *f1, const double *s1,
+                           const int *span1)
+{
+	(void)x1, (void)span1;
+	gw_commit(((struct girders *)gw)->w, n, f1, s1);
+}
+
+static void girders_deflection(const void *gw, double x, double *u, double *u_x)
+{
+	gw_eval(((const struct girders *)gw)->w, x, u, u_x);
+}
+
+static void girders_midspan(const void *gw, int span, double *ud, double *deck, double *point)
+{
+	const struct girders *p = gw;
+	midspan_of(p->w, p->girder_of[span], span, ud, deck, point);
+}
+
+const struct guideway_ops mg_guideway_girders = {
+    .name = "girders",
+    .create = girders_create,
+    .destroy = girders_destroy,
+    .modes = girders_modes,
+    .static_line = girders_static_line,
+    .static_line_on = girders_static_line_on,
+    .midspan_static = girders_midspan_static,
+    .place = girders_place,
+    .begin = girders_begin,
+    .trial = girders_trial,
+    .trial_q = girders_trial_q,
+    .trial_v = girders_trial_v,
+    .entries = girders_entries,
+    .entry = girders_entry,
+    .entry_response = girders_entry_response,
+    .commit = girders_commit,
+    .deflection = girders_deflection,
+    .midspan = girders_midspan,
+};

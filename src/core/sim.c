@@ -129,11 +129,9 @@ static struct mg_sim *sim_create(const struct mg_scene *scene, const struct mg_r
 	s->K = d->loads;
 	s->nv = NV * s->C;
 	s->N = scene->guideway.n_spans;
-	s->nm = scene->guideway.n_modes;
 	s->n = s->nv + s->K;
 	s->T = scene->run.dt;
 	s->v = scene->run.speed;
-	s->L = scene->guideway.span_length;
 	s->sy = scene->controller.gap_sign == MG_GAP_PHYSICAL ? -1.0 : 1.0;
 	s->vmax = scene->controller.voltage_limit;
 	/* computed in the order the residual computes R0 gamma h, so rest is exact */
@@ -146,25 +144,17 @@ static struct mg_sim *sim_create(const struct mg_scene *scene, const struct mg_r
 	s->at_support =
 	    8.0 * DBL_EPSILON * (s->N + 2) * (d->route + d->train_length + scene->run.approach);
 
-	if (!girders) {
-		s->beam = mg_beam_create_max(&scene->guideway, s->v, s->T, s->K);
-	} else {
-		enum mg_status why;
-		s->gw = gw_create(scene, s->v, s->T, s->K, &why);
-		if (!s->gw) {
-			mg_sim_destroy(s);
-			*status = why;
-			return NULL;
-		}
-		s->nm = s->gw->nm;
+	s->ops = girders ? &mg_guideway_girders : &mg_guideway_spans;
+	enum mg_status gw_status;
+	s->guideway = s->ops->create(scene, d, s->K, &gw_status);
+	if (!s->guideway) {
+		mg_sim_destroy(s);
+		*status = gw_status;
+		return NULL;
 	}
-	for (int j = 1; j <= s->N; j++) {
-		double x = 0.5 * (mg_support_x(scene, j - 1) + mg_support_x(scene, j)), u_x;
-		if (s->gw)
-			gw_static(s->gw, x, &s->mid_static[j - 1], &u_x);
-		else
-			s->mid_static[j - 1] = 0.5 * (s->settle[j - 1] + s->settle[j]);
-	}
+	s->nm = s->ops->modes(s->guideway);
+	for (int j = 1; j <= s->N; j++)
+		s->mid_static[j - 1] = s->ops->midspan_static(s->guideway, j);
 	if (shared && mg_rail_fits(shared, scene)) {
 		s->shared_rail = shared;
 	} else {
@@ -191,9 +181,9 @@ static struct mg_sim *sim_create(const struct mg_scene *scene, const struct mg_r
 	s->jac = calloc(n * n, sizeof(double));
 	s->jac_inv = calloc(n * n, sizeof(double));
 	bool train_ok = s->C == 1 || jac_train_init(&s->train_jac, s->nv, s->K, s->dof);
-	if ((!s->beam && !s->gw) || !s->shared_rail || !s->shape_s || !s->shape_c || !s->shape_s0 ||
-	    !s->shape_c0 || !s->shape_x || !s->flex_q || !s->flex_v || !s->fu || !s->fv ||
-	    !s->jac || !s->jac_inv || !train_ok) {
+	if (!s->shared_rail || !s->shape_s || !s->shape_c || !s->shape_s0 || !s->shape_c0 ||
+	    !s->shape_x || !s->flex_q || !s->flex_v || !s->fu || !s->fv || !s->jac || !s->jac_inv ||
+	    !train_ok) {
 		mg_sim_destroy(s);
 		return NULL;
 	}
@@ -212,8 +202,8 @@ void mg_sim_destroy(struct mg_sim *s)
 {
 	if (!s)
 		return;
-	mg_beam_destroy(s->beam);
-	gw_destroy(s->gw);
+	if (s->ops)
+		s->ops->destroy(s->guideway);
 	mg_rail_destroy(s->rail);
 	free(s->shape_s);
 	free(s->shape_c);
@@ -270,12 +260,11 @@ void mg_sim_kick(struct mg_sim *s, double heave_rate, double pitch_rate)
 
 /* ---- one step ---- */
 
-/* prepare_step() on girders: places and shapes at t + T from the guideway (M-6.7). */
-static void prepare_girders(struct mg_sim *s)
+/* Geometry of the magnets at t + T, and the guideway's step without the f1 terms. */
+static void prepare_step(struct mg_sim *s)
 {
 	int K = s->K;
 	double T = s->T, v = s->v, t1 = (s->step + 1) * T;
-	s->n_touched = 0;
 	for (int k = 0; k < K; k++) {
 		double x = s->x[k] + v * T;
 		s->x1[k] = x;
@@ -286,14 +275,14 @@ static void prepare_girders(struct mg_sim *s)
 		s->ud_fix[k] = v * u_x;
 		s->u_dyn[k] = s->ud_dyn[k] = 0.0;
 		mg_rail_eval(s->shared_rail, x, &s->r1[k], &s->r1x[k]);
+		s->span1[k] = -1;
 	}
-	if (s->nm == 0) {
-		for (int k = 0; k < K; k++)
-			s->span1[k] = -1;
-		s->touched_k[0] = 0;
+	s->n_touched = 0;
+	s->touched_k[0] = 0;
+	if (s->nm == 0)
 		return;
-	}
-	gw_prepare(s->gw, K, s->x1, s->on1, s->span1, s->shape_s, s->shape_x);
+	s->ops->place(s->guideway, K, s->x1, s->on1, s->span1, s->shape_s, s->shape_c, s->shape_x);
+	/* magnets are ordered along x: those on one span (girder) are a run */
 	int k_last = -1;
 	for (int k = 0; k < K; k++) {
 		int j = s->span1[k];
@@ -306,60 +295,7 @@ static void prepare_girders(struct mg_sim *s)
 		}
 	}
 	s->touched_k[s->n_touched] = k_last + 1;
-	gw_begin(s->gw, K, s->x, s->G, s->Gd);
-}
-
-/* Geometry of the magnets at t + T, and the spans' step without the f1 terms. */
-static void prepare_step(struct mg_sim *s)
-{
-	if (s->gw) {
-		prepare_girders(s);
-		return;
-	}
-	int K = s->K, nm = s->nm;
-	double T = s->T, v = s->v, L = s->L, t1 = (s->step + 1) * T;
-	s->n_touched = 0;
-	double theta[MG_MAX_LOADS];
-	int k_first = K,
-	    k_last = -1; /* magnets are ordered along x: those on the spans are a run */
-	for (int k = 0; k < K; k++) {
-		double x = s->x[k] + v * T;
-		s->x1[k] = x;
-		int on = s->on1[k] = sim_span_of(s, k, t1);
-		double u, u_x;
-		sim_static_line_on(s, on, x, &u, &u_x);
-		s->u_fix[k] = u;
-		s->ud_fix[k] = v * u_x;
-		s->u_dyn[k] = s->ud_dyn[k] = 0.0;
-		mg_rail_eval(s->shared_rail, x, &s->r1[k], &s->r1x[k]);
-		s->span1[k] = -1;
-		if (nm > 0 && on >= 1 && on <= s->N) {
-			int j = on - 1; /* theta may be a rounding below 0 at a support */
-			s->span1[k] = j;
-			theta[k] = MG_PI * (x - j * L) / L;
-			k_first = k < k_first ? k : k_first;
-			k_last = k;
-			if (s->n_touched == 0 || s->touched[s->n_touched - 1] != j) {
-				s->touched_k[s->n_touched] = k;
-				s->touched[s->n_touched++] = j;
-			}
-		}
-	}
-	s->touched_k[s->n_touched] = k_last + 1;
-	if (k_last >= k_first) {
-		size_t at = (size_t)k_first * (size_t)nm;
-		beam_shapes_many(nm, k_last - k_first + 1, theta + k_first, s->shape_s + at,
-		                 s->shape_c + at);
-		const double *beta = s->beam->beta;
-		for (int k = k_first; k <= k_last; k++) {
-			const double *ck = s->shape_c + (size_t)k * nm;
-			double *xk = s->shape_x + (size_t)k * nm;
-			for (int n = 0; n < nm; n++)
-				xk[n] = beta[n] * ck[n];
-		}
-	}
-	if (nm > 0)
-		beam_begin(s->beam, K, s->x, s->G, s->Gd, s->shape_s0, s->shape_c0, s->span0);
+	s->ops->begin(s->guideway, K, s->x, s->G, s->Gd, s->shape_s0, s->shape_c0, s->span0);
 }
 
 /* Two doubles in one SIMD register (a GCC/Clang vector extension: element-wise
@@ -409,16 +345,13 @@ MG_HOT static void modal_sums(const struct mg_sim *s, int k0, int k1, const doub
  */
 static void trial_deflection(struct mg_sim *s, const double *G1, const double *Gd1)
 {
-	struct mg_beam *b = s->beam;
+	const struct guideway_ops *ops = s->ops;
 	double ux[MG_MAX_LOADS];
-	if (s->gw)
-		gw_trial(s->gw, G1, Gd1);
-	else
-		beam_trial(b, G1, Gd1);
+	ops->trial(s->guideway, G1, Gd1);
 	for (int t = 0; t < s->n_touched; t++) {
 		int j = s->touched[t], k0 = s->touched_k[t], k1 = s->touched_k[t + 1];
-		const double *q = s->gw ? gw_trial_q(s->gw, j) : beam_trial_q(b, j);
-		const double *qd = s->gw ? gw_trial_v(s->gw, j) : beam_trial_v(b, j);
+		const double *q = ops->trial_q(s->guideway, j);
+		const double *qd = ops->trial_v(s->guideway, j);
 		modal_sums(s, k0, k1, q, qd, s->u_dyn, s->ud_dyn, ux);
 		for (int k = k0; k < k1; k++)
 			s->ud_dyn[k] += s->v * ux[k];
@@ -436,24 +369,21 @@ static void build_flexibility(struct mg_sim *s, const double *g1)
 	double v = s->v, kap = s->d.kappa0;
 	memset(s->fu, 0, sizeof(double) * (size_t)K * (size_t)K);
 	memset(s->fv, 0, sizeof(double) * (size_t)K * (size_t)K);
-	const struct mg_beam *b = s->beam;
+	const struct guideway_ops *ops = s->ops;
 	double u[MG_MAX_LOADS], ud[MG_MAX_LOADS], ux[MG_MAX_LOADS];
-	int n_entries = s->gw ? s->gw->n_entries : b->n_entries;
+	int n_entries = ops->entries(s->guideway);
 	for (int i = 0; i < n_entries; i++) {
-		int span = s->gw ? s->gw->entry[i].girder : b->entry[i].span;
+		int span, m;
+		ops->entry(s->guideway, i, &span, &m);
 		int t = 0; /* the response is needed only if magnets are on the span at t + T */
 		while (t < s->n_touched && s->touched[t] != span)
 			t++;
 		if (t == s->n_touched)
 			continue;
-		int m = s->gw ? s->gw->entry[i].load : b->entry[i].load;
 		int k0 = s->touched_k[t], k1 = s->touched_k[t + 1];
 		double dG = 2.0 * kap * g1[m];
 		double dTGd = 2.0 * kap * (4.0 * g1[m] - 2.0 * s->gam[m] - s->T * s->gamd[m]);
-		if (s->gw)
-			gw_entry_response(s->gw, i, dG, dTGd, s->flex_q, s->flex_v);
-		else
-			beam_entry_response(b, i, dG, dTGd, s->flex_q, s->flex_v);
+		ops->entry_response(s->guideway, i, dG, dTGd, s->flex_q, s->flex_v);
 		modal_sums(s, k0, k1, s->flex_q, s->flex_v, u, ud, ux);
 		for (int k = k0; k < k1; k++) {
 			s->fu[k * K + m] += u[k];
@@ -723,10 +653,7 @@ static void accept(struct mg_sim *s, const double *X, double *hprev)
 		             s->d.inductance;
 	}
 	/* the last residual() left the beams' trial state of the accepted G, Gd */
-	if (s->gw)
-		gw_commit(s->gw, K, s->G, s->shape_s);
-	else if (s->nm > 0)
-		beam_commit(s->beam, K, s->x1, s->G, s->shape_s, s->span1);
+	s->ops->commit(s->guideway, K, s->x1, s->G, s->shape_s, s->span1);
 	memcpy(s->x, s->x1, sizeof(double) * (size_t)K);
 	memcpy(s->span0, s->span1, sizeof(int) * (size_t)K);
 	double *swap = s->shape_s0;

@@ -6,30 +6,11 @@
 
 /* ---- guideway geometry ---- */
 
-/* Static settlement line U(x) of Eq. 19 and its slope; the approach and
+/* Static settlement line U(x): Eq. 19 on the spans, the girders' (M-6.6); the approach and
  * departure lie at the level of the end supports. */
 void sim_static_line(const struct mg_sim *s, double x, double *u, double *u_x)
 {
-	if (s->gw) {
-		gw_static(s->gw, x, u, u_x);
-		return;
-	}
-	if (x <= 0.0) {
-		*u = s->settle[0];
-		*u_x = 0.0;
-		return;
-	}
-	if (x >= s->N * s->L) {
-		*u = s->settle[s->N];
-		*u_x = 0.0;
-		return;
-	}
-	int j = (int)floor(x / s->L);
-	if (j >= s->N)
-		j = s->N - 1;
-	double slope = (s->settle[j + 1] - s->settle[j]) / s->L;
-	*u = s->settle[j] + slope * (x - j * s->L);
-	*u_x = slope;
+	s->ops->static_line(s->guideway, x, u, u_x);
 }
 
 int sim_span_of(const struct mg_sim *s, int k, double t)
@@ -56,42 +37,13 @@ void sim_static_line_on(const struct mg_sim *s, int span, double x, double *u, d
 		*u_x = 0.0;
 		return;
 	}
-	if (s->gw) {
-		gw_static_on(s->gw, span, x, u, u_x);
-		return;
-	}
-	int j = span - 1;
-	double slope = (s->settle[j + 1] - s->settle[j]) / s->L;
-	*u = s->settle[j] + slope * (x - j * s->L);
-	*u_x = slope;
+	s->ops->static_line_on(s->guideway, span, x, u, u_x);
 }
 
 void mg_sim_midspan(const struct mg_sim *s, int span, double *u, double *deck, double *point)
 {
-	const struct mg_beam *b = s->beam;
-	double ud = 0.0, acc = 0.0, acc_deck = 0.0;
-	if (s->gw) {
-		gw_midspan(s->gw, &s->scene, span, &ud, &acc_deck, &acc);
-		if (u)
-			*u = s->mid_static[span - 1] + ud;
-		if (deck)
-			*deck = acc_deck;
-		if (point)
-			*point = acc;
-		return;
-	}
-	if (s->nm > 0 && b->active[span - 1]) {
-		const double *q = b->q + (size_t)(span - 1) * s->nm;
-		const double *qdd = b->qdd + (size_t)(span - 1) * s->nm;
-		/* sin(n pi/2) = 1, 0, -1, 0, ... */
-		for (int n = 0; n < s->nm; n += 2) {
-			double sign = (n / 2) % 2 ? -1.0 : 1.0;
-			ud += sign * q[n];
-			acc += sign * qdd[n];
-			if (n < s->d.deck_modes)
-				acc_deck += sign * qdd[n];
-		}
-	}
+	double ud, acc_deck, acc;
+	s->ops->midspan(s->guideway, span, &ud, &acc_deck, &acc);
 	if (u)
 		*u = s->mid_static[span - 1] + ud;
 	if (deck)
@@ -116,12 +68,7 @@ void mg_sim_deflection(const struct mg_sim *s, double x, double *u, double *u_x)
 {
 	double us, usx, ud = 0.0, udx = 0.0;
 	sim_static_line(s, x, &us, &usx);
-	if (s->gw) {
-		gw_eval(s->gw, x, &ud, &udx);
-	} else if (s->nm > 0) {
-		double ut, utt;
-		mg_beam_eval(s->beam, x, &ud, &ut, &udx, &utt);
-	}
+	s->ops->deflection(s->guideway, x, &ud, &udx);
 	if (u)
 		*u = us + ud;
 	if (u_x)

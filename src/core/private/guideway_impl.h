@@ -10,6 +10,7 @@
 
 #include "beam_impl.h"
 #include "girder_impl.h"
+#include "guideway_ops.h"
 
 /*
  * A girder's shape on its segment, along a load moving at speed v, is
@@ -118,8 +119,5 @@ void gw_eval(const struct mg_gway *w, double x, double *u, double *u_x);
 /** Span j's (1-based) mid-span u_d, deck (the EN band's modes) and every-mode accelerations. */
 void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, double *ud,
                 double *deck, double *point);
-
-/** For tests: mg_sim_create() on the girders' path whatever the guideway (sim.c). */
-struct mg_sim *mg_sim_create_girders(const struct mg_scene *scene, enum mg_status *status);
 
 #endif

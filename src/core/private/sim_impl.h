@@ -5,8 +5,7 @@
 #ifndef MG_SIM_IMPL_H
 #define MG_SIM_IMPL_H
 
-#include "beam_impl.h"
-#include "guideway_impl.h"
+#include "guideway_ops.h"
 #include "jacobian.h"
 #include "mg.h"
 
@@ -17,8 +16,10 @@
 struct mg_sim {
 	struct mg_scene scene;
 	struct mg_derived d;
-	struct mg_beam *beam; /* the paper's identical simply supported spans (M-6.1) */
-	struct mg_gway *gw;   /* or continuous, elastic, unequal girders (M-6.7) */
+	/* the guideway's modal integrator: the paper's identical simply supported spans
+	 * (M-6.1) or continuous, elastic, unequal girders (M-6.7); reached only through ops */
+	const struct guideway_ops *ops;
+	void *guideway;
 	struct mg_rail *rail; /* owned, or NULL when shared_rail is used */
 	const struct mg_rail *shared_rail;
 	double settle[MG_MAX_SPANS + 1];    /* support settlements s_j, m, down */
@@ -28,10 +29,10 @@ struct mg_sim {
 	double mid_static[MG_MAX_SPANS]; /* static line at each span's middle, m, down */
 	int K, N, nm,
 	    n; /* magnets of the train, spans, modes (per span or girder), unknowns nv + K */
-	int C, Kc, nv;      /* cars, magnets per car, vehicle DOF 4 C */
-	double T, v, L, sy; /* step, speed, span, gap sign (-1 physical) */
-	double vmax;        /* voltage limit, V, 0 = none */
-	double bias;        /* R0 gamma0 h0 = R0 i0, V: Ohm's law at rest, rounded as below */
+	int C, Kc, nv;   /* cars, magnets per car, vehicle DOF 4 C */
+	double T, v, sy; /* step, speed, gap sign (-1 physical) */
+	double vmax;     /* voltage limit, V, 0 = none */
+	double bias;     /* R0 gamma0 h0 = R0 i0, V: Ohm's law at rest, rounded as below */
 
 	/* vehicle: [u_b, theta_b, u_v, theta_v] of each car, up and nose-up positive */
 	double dq[MAXV], vq[MAXV], aq[MAXV];
@@ -59,7 +60,7 @@ struct mg_sim {
 	/* per-step work at t + T */
 	double x1[MG_MAX_LOADS];
 	int on1[MG_MAX_LOADS];       /* the span (1..N; 0 approach, N + 1 departure) by M-7.6 */
-	int span1[MG_MAX_LOADS];     /* 0-based span (girder for gw), -1 off the spans */
+	int span1[MG_MAX_LOADS];     /* 0-based span (or girder), -1 off the spans */
 	double *shape_s, *shape_c;   /* K * nm mode shapes at x1 */
 	double *shape_x;             /* K * nm: their slopes beta_n cos(beta_n xi) at x1, 1/m */
 	double *flex_q, *flex_v;     /* nm: a load's modal response, for the flexibility */
