@@ -17,7 +17,14 @@
  *  - the girders' modal step alone, under forces that vary smoothly in time
  *    and cross interior and elastic supports: its error falls as dt^4 (the
  *    force's cubic Hermite history is the only approximation), at least as
- *    fast as dt^2 asserted.
+ *    fast as dt^2 asserted;
+ *  - each table of struct guideway_ops alone (the spans', the girders'),
+ *    driven through its calls as sim.c drives it, for a constant force
+ *    crossing one undamped simple span: mid-span u_d and acceleration are the
+ *    modal series of the moving load (Fryba), per mode
+ *    q_n = 2P/(mL) (sin(w t) - (w/omega) sin(omega t)) / (omega^2 - w^2),
+ *    w = n pi v / L, within 1e-9 of its size (the step is exact for a
+ *    constant force); the static line of two settled supports is straight.
  */
 #include "guideway_impl.h"
 #include "harness.h"
@@ -256,8 +263,100 @@ static void test_forced_order(void)
 	         e[0], e[1], e[2], order);
 }
 
+/* One table alone, sim.c's calls: a constant force P crossing span 1 of s at speed v. */
+static void ops_alone(const struct guideway_ops *ops, const struct mg_scene *s, double P,
+                      double t_end, double *err_u, double *err_a, double *err_deck, double *size_u,
+                      double *size_a, double *err_static, double *err_read)
+{
+	enum mg_status st;
+	struct mg_derived d;
+	mg_derive(s, &d);
+	*err_u = *err_a = *err_deck = *err_static = *err_read = INFINITY;
+	*size_u = *size_a = 1.0;
+	void *gw = ops->create(s, &d, 1, &st);
+	if (!gw)
+		return;
+	int nm = ops->modes(gw);
+	double L = s->guideway.span_length, v = s->run.speed, dt = s->run.dt;
+	double m = s->guideway.mass, ei = s->guideway.ei, s0 = s->settlement.supports.v[0];
+	double s1 = s->settlement.supports.v[1];
+	double us, usx, ul, ulx;
+	ops->static_line(gw, 0.25 * L, &us, &usx);
+	ops->static_line_on(gw, 1, 0.25 * L, &ul, &ulx);
+	*err_static = fmax(fabs(ops->midspan_static(gw, 1) - 0.5 * (s0 + s1)),
+	                   fmax(fabs(us - (0.75 * s0 + 0.25 * s1)), fabs(ul - us)));
+	*err_static = fmax(*err_static, fmax(fabs(usx - (s1 - s0) / L), fabs(ulx - usx)));
+	double *shape = calloc((size_t)(6 * nm), sizeof *shape);
+	double *sh0 = shape, *c0 = shape + nm, *sh1 = shape + 2 * nm, *c1 = shape + 3 * nm;
+	double *sx1 = shape + 4 * nm;
+	int span0 = -1, span1, steps = (int)lround(t_end / dt);
+	double x0 = -0.5 * v * dt, zero = 0.0; /* enters the span half a step in */
+	*err_u = *err_a = *err_deck = *size_u = *size_a = 0.0;
+	for (int i = 0; i < steps; i++) {
+		double x1 = x0 + v * dt, *swap;
+		int on1 = x1 < 0.0 ? 0 : x1 <= L ? 1 : 2;
+		ops->place(gw, 1, &x1, &on1, &span1, sh1, c1, sx1);
+		ops->begin(gw, 1, &x0, &P, &zero, sh0, c0, &span0);
+		ops->trial(gw, &P, &zero);
+		ops->commit(gw, 1, &x1, &P, sh1, &span1);
+		swap = sh0, sh0 = sh1, sh1 = swap;
+		swap = c0, c0 = c1, c1 = swap;
+		span0 = span1;
+		x0 = x1;
+		double t = (i + 1) * dt - 0.5 * dt, want_u = 0.0, want_a = 0.0,
+		       want_deck = 0.0; /* on the span */
+		for (int n = 1; n <= nm; n += 2) {
+			double w = n * MG_PI * v / L, om = pow(n * MG_PI / L, 2) * sqrt(ei / m);
+			double amp = 2.0 * P / (m * L) / (om * om - w * w),
+			       sign = n % 4 == 1 ? 1 : -1;
+			want_u += sign * amp * (sin(w * t) - w / om * sin(om * t));
+			want_a += sign * amp * (-w * w * sin(w * t) + w * om * sin(om * t));
+			if (n <= d.deck_modes) /* the EN 1990 band: modes up to f_deck (M-9.4) */
+				want_deck = want_a;
+		}
+		double ud, deck, point, u, u_x;
+		ops->midspan(gw, 1, &ud, &deck, &point);
+		ops->deflection(gw, 0.5 * L, &u, &u_x);
+		*err_u = fmax(*err_u, fabs(ud - want_u));
+		*err_a = fmax(*err_a, fabs(point - want_a));
+		*err_deck = fmax(*err_deck, fabs(deck - want_deck));
+		*size_u = fmax(*size_u, fabs(want_u));
+		*size_a = fmax(*size_a, fabs(want_a));
+		*err_read = i ? fmax(*err_read, fabs(u - ud)) : fabs(u - ud);
+	}
+	free(shape);
+	ops->destroy(gw);
+}
+
+static void test_ops_alone(void)
+{
+	struct mg_scene s = mg_test_scene("scenes/default.scene");
+	s.guideway.n_spans = 1;
+	s.guideway.n_modes = 9;
+	s.guideway.damping = 0.0;
+	s.settlement.profile = MG_SETTLE_LIST;
+	s.settlement.supports.n = 2;
+	s.settlement.supports.v[0] = 0.01;
+	s.settlement.supports.v[1] = 0.03;
+	s.run.speed = 50.0;
+	s.run.dt = 1e-3;
+	const struct guideway_ops *table[2] = {&mg_guideway_spans, &mg_guideway_girders};
+	for (int i = 0; i < 2; i++) {
+		double eu, ea, ed, su, sa, es, er;
+		ops_alone(table[i], &s, 1e5, 0.4, &eu, &ea, &ed, &su, &sa, &es, &er);
+		mg_check(
+		    eu < 1e-9 * su && ea < 1e-9 * sa && ed < 1e-9 * sa && es < 1e-15 &&
+		        er <= 1e-9 * su,
+		    "%s table alone, 1e5 N at 50 m/s over an undamped span: mid-span u_d %.1e, "
+		    "acceleration %.1e, deck band's %.1e of the modal series (%.3g mm, %.3g "
+		    "m/s^2); static line %.1e m off straight; deflection(L/2) - u_d %.1e m",
+		    table[i]->name, eu / su, ea / sa, ed / sa, su * 1e3, sa, es, er);
+	}
+}
+
 int main(void)
 {
+	test_ops_alone();
 	test_forced_order();
 	test_same_as_sine();
 	test_slow_two_span();

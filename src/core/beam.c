@@ -865,19 +865,24 @@ static void spans_midspan(const void *gw, int span, double *ud, double *deck, do
 	const struct spans *p = gw;
 	const struct mg_beam *b = p->b;
 	int nm = b->n_modes;
-	*ud = *deck = *point = 0.0;
-	if (nm == 0 || !b->active[span - 1])
-		return;
-	const double *q = b->q + (size_t)(span - 1) * nm;
-	const double *qdd = b->qdd + (size_t)(span - 1) * nm;
-	/* sin(n pi/2) = 1, 0, -1, 0, ... */
-	for (int n = 0; n < nm; n += 2) {
-		double sign = (n / 2) % 2 ? -1.0 : 1.0;
-		*ud += sign * q[n];
-		*point += sign * qdd[n];
-		if (n < p->deck_modes)
-			*deck += sign * qdd[n];
+	/* sums in locals: through the pointers they would be stored at every mode (the faces
+	 * read every span at every step) */
+	double u = 0.0, acc = 0.0, acc_deck = 0.0;
+	if (nm > 0 && b->active[span - 1]) {
+		const double *q = b->q + (size_t)(span - 1) * nm;
+		const double *qdd = b->qdd + (size_t)(span - 1) * nm;
+		/* sin(n pi/2) = 1, 0, -1, 0, ... */
+		for (int n = 0; n < nm; n += 2) {
+			double sign = (n / 2) % 2 ? -1.0 : 1.0;
+			u += sign * q[n];
+			acc += sign * qdd[n];
+			if (n < p->deck_modes)
+				acc_deck += sign * qdd[n];
+		}
 	}
+	*ud = u;
+	*deck = acc_deck;
+	*point = acc;
 }
 
 const struct guideway_ops mg_guideway_spans = {
