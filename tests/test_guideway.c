@@ -280,12 +280,16 @@ static void ops_alone(const struct guideway_ops *ops, const struct mg_scene *s, 
 	double L = s->guideway.span_length, v = s->run.speed, dt = s->run.dt;
 	double m = s->guideway.mass, ei = s->guideway.ei, s0 = s->settlement.supports.v[0];
 	double s1 = s->settlement.supports.v[1];
-	double us, usx, ul, ulx;
-	ops->static_line(gw, 0.25 * L, &us, &usx);
-	ops->static_line_on(gw, 1, 0.25 * L, &ul, &ulx);
+	double us, usx, ul[2] = {-1.0, -1.0}, ulx[2] = {-1.0, -1.0}, xq = 0.25 * L,
+	                xs[2] = {xq, xq};
+	int on[2] = {1, 2}; /* the second is past the spans: left as it was */
+	ops->static_line(gw, xq, &us, &usx);
+	ops->static_lines_on(gw, 2, on, xs, ul, ulx);
 	*err_static = fmax(fabs(ops->midspan_static(gw, 1) - 0.5 * (s0 + s1)),
-	                   fmax(fabs(us - (0.75 * s0 + 0.25 * s1)), fabs(ul - us)));
-	*err_static = fmax(*err_static, fmax(fabs(usx - (s1 - s0) / L), fabs(ulx - usx)));
+	                   fmax(fabs(us - (0.75 * s0 + 0.25 * s1)), fabs(ul[0] - us)));
+	*err_static = fmax(*err_static, fmax(fabs(usx - (s1 - s0) / L), fabs(ulx[0] - usx)));
+	if (ul[1] != -1.0 || ulx[1] != -1.0)
+		*err_static = INFINITY;
 	double *shape = calloc((size_t)(6 * nm), sizeof *shape);
 	double *sh0 = shape, *c0 = shape + nm, *sh1 = shape + 2 * nm, *c1 = shape + 3 * nm;
 	double *sx1 = shape + 4 * nm;

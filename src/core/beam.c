@@ -711,14 +711,15 @@ static void *spans_create(const struct mg_scene *scene, const struct mg_derived 
                           enum mg_status *status)
 {
 	*status = MG_ERR_NOMEM;
-	struct spans *p = calloc(1, sizeof *p);
-	if (!p)
-		return NULL;
-	p->b = mg_beam_create_max(&scene->guideway, scene->run.speed, scene->run.dt, max_loads);
-	if (!p->b) {
-		free(p);
+	/* the beam first: its arrays then lie on the heap as when sim.c made it itself */
+	struct mg_beam *b =
+	    mg_beam_create_max(&scene->guideway, scene->run.speed, scene->run.dt, max_loads);
+	struct spans *p = b ? calloc(1, sizeof *p) : NULL;
+	if (!p) {
+		mg_beam_destroy(b);
 		return NULL;
 	}
+	p->b = b;
 	p->N = scene->guideway.n_spans;
 	p->L = scene->guideway.span_length;
 	p->deck_modes = d->deck_modes;
@@ -764,13 +765,18 @@ static void spans_static_line(const void *gw, double x, double *u, double *u_x)
 	*u_x = slope;
 }
 
-static void spans_static_line_on(const void *gw, int span, double x, double *u, double *u_x)
+static void spans_static_lines_on(const void *gw, int n, const int *span, const double *x,
+                                  double *u, double *u_x)
 {
 	const struct spans *p = gw;
-	int j = span - 1;
-	double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
-	*u = p->settle[j] + slope * (x - j * p->L);
-	*u_x = slope;
+	for (int k = 0; k < n; k++) {
+		if (span[k] < 1 || span[k] > p->N)
+			continue;
+		int j = span[k] - 1;
+		double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
+		u[k] = p->settle[j] + slope * (x[k] - j * p->L);
+		u_x[k] = slope;
+	}
 }
 
 static double spans_midspan_static(const void *gw, int span)
@@ -821,14 +827,11 @@ static void spans_trial(void *gw, const double *f1, const double *fd1)
 	beam_trial(((struct spans *)gw)->b, f1, fd1);
 }
 
-static const double *spans_trial_q(const void *gw, int j)
+static void spans_trial_state(const void *gw, int j, const double **q, const double **v)
 {
-	return beam_trial_q(((const struct spans *)gw)->b, j);
-}
-
-static const double *spans_trial_v(const void *gw, int j)
-{
-	return beam_trial_v(((const struct spans *)gw)->b, j);
+	const struct mg_beam *b = ((const struct spans *)gw)->b;
+	*q = beam_trial_q(b, j);
+	*v = beam_trial_v(b, j);
 }
 
 static int spans_entries(const void *gw)
@@ -891,13 +894,12 @@ const struct guideway_ops mg_guideway_spans = {
     .destroy = spans_destroy,
     .modes = spans_modes,
     .static_line = spans_static_line,
-    .static_line_on = spans_static_line_on,
+    .static_lines_on = spans_static_lines_on,
     .midspan_static = spans_midspan_static,
     .place = spans_place,
     .begin = spans_begin,
     .trial = spans_trial,
-    .trial_q = spans_trial_q,
-    .trial_v = spans_trial_v,
+    .trial_state = spans_trial_state,
     .entries = spans_entries,
     .entry = spans_entry,
     .entry_response = spans_entry_response,

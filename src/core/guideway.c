@@ -758,6 +758,7 @@ void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, do
 /* The girders and the scene's facts their readers need. */
 struct girders {
 	struct mg_gway *w;
+	int N;                           /* route spans */
 	int girder_of[MG_MAX_SPANS + 1]; /* route span (1..N) -> girder */
 	double mid_static[MG_MAX_SPANS]; /* static line at each span's middle, m, down */
 };
@@ -775,7 +776,8 @@ static void *girders_create(const struct mg_scene *scene, const struct mg_derive
 		free(p);
 		return NULL;
 	}
-	for (int j = 1; j <= scene->guideway.n_spans; j++) {
+	p->N = scene->guideway.n_spans;
+	for (int j = 1; j <= p->N; j++) {
 		double x = 0.5 * (mg_support_x(scene, j - 1) + mg_support_x(scene, j)), u_x;
 		gw_static(p->w, x, &p->mid_static[j - 1], &u_x);
 		p->girder_of[j] = mg_girder_of_span(scene, j);
@@ -802,9 +804,13 @@ static void girders_static_line(const void *gw, double x, double *u, double *u_x
 	gw_static(((const struct girders *)gw)->w, x, u, u_x);
 }
 
-static void girders_static_line_on(const void *gw, int span, double x, double *u, double *u_x)
+static void girders_static_lines_on(const void *gw, int n, const int *span, const double *x,
+                                    double *u, double *u_x)
 {
-	gw_static_on(((const struct girders *)gw)->w, span, x, u, u_x);
+	const struct girders *p = gw;
+	for (int k = 0; k < n; k++)
+		if (span[k] >= 1 && span[k] <= p->N)
+			gw_static_on(p->w, span[k], x[k], &u[k], &u_x[k]);
 }
 
 static double girders_midspan_static(const void *gw, int span)
@@ -832,14 +838,11 @@ static void girders_trial(void *gw, const double *f1, const double *fd1)
 	gw_trial(((struct girders *)gw)->w, f1, fd1);
 }
 
-static const double *girders_trial_q(const void *gw, int j)
+static void girders_trial_state(const void *gw, int j, const double **q, const double **v)
 {
-	return gw_trial_q(((const struct girders *)gw)->w, j);
-}
-
-static const double *girders_trial_v(const void *gw, int j)
-{
-	return gw_trial_v(((const struct girders *)gw)->w, j);
+	const struct mg_gway *w = ((const struct girders *)gw)->w;
+	*q = gw_trial_q(w, j);
+	*v = gw_trial_v(w, j);
 }
 
 static int girders_entries(const void *gw)
@@ -884,13 +887,12 @@ const struct guideway_ops mg_guideway_girders = {
     .destroy = girders_destroy,
     .modes = girders_modes,
     .static_line = girders_static_line,
-    .static_line_on = girders_static_line_on,
+    .static_lines_on = girders_static_lines_on,
     .midspan_static = girders_midspan_static,
     .place = girders_place,
     .begin = girders_begin,
     .trial = girders_trial,
-    .trial_q = girders_trial_q,
-    .trial_v = girders_trial_v,
+    .trial_state = girders_trial_state,
     .entries = girders_entries,
     .entry = girders_entry,
     .entry_response = girders_entry_response,

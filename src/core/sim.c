@@ -269,14 +269,14 @@ static void prepare_step(struct mg_sim *s)
 		double x = s->x[k] + v * T;
 		s->x1[k] = x;
 		s->on1[k] = sim_span_of(s, k, t1);
-		double u, u_x;
-		sim_static_line_on(s, s->on1[k], x, &u, &u_x);
-		s->u_fix[k] = u;
-		s->ud_fix[k] = v * u_x;
 		s->u_dyn[k] = s->ud_dyn[k] = 0.0;
 		mg_rail_eval(s->shared_rail, x, &s->r1[k], &s->r1x[k]);
 		s->span1[k] = -1;
 	}
+	double u_x[MG_MAX_LOADS];
+	sim_static_lines_on(s, K, s->on1, s->x1, s->u_fix, u_x);
+	for (int k = 0; k < K; k++)
+		s->ud_fix[k] = v * u_x[k];
 	s->n_touched = 0;
 	s->touched_k[0] = 0;
 	if (s->nm == 0)
@@ -350,8 +350,8 @@ static void trial_deflection(struct mg_sim *s, const double *G1, const double *G
 	ops->trial(s->guideway, G1, Gd1);
 	for (int t = 0; t < s->n_touched; t++) {
 		int j = s->touched[t], k0 = s->touched_k[t], k1 = s->touched_k[t + 1];
-		const double *q = ops->trial_q(s->guideway, j);
-		const double *qd = ops->trial_v(s->guideway, j);
+		const double *q, *qd;
+		ops->trial_state(s->guideway, j, &q, &qd);
 		modal_sums(s, k0, k1, q, qd, s->u_dyn, s->ud_dyn, ux);
 		for (int k = k0; k < k1; k++)
 			s->ud_dyn[k] += s->v * ux[k];

@@ -29,15 +29,17 @@ int sim_span_of(const struct mg_sim *s, int k, double t)
 	return lo;             /* between supports lo - 1 and lo */
 }
 
-void sim_static_line_on(const struct mg_sim *s, int span, double x, double *u, double *u_x)
+void sim_static_lines_on(const struct mg_sim *s, int n, const int *span, const double *x, double *u,
+                         double *u_x)
 {
-	if (span < 1 ||
-	    span > s->N) { /* the approach and departure lie at the end supports' level */
-		*u = s->settle[span < 1 ? 0 : s->N];
-		*u_x = 0.0;
-		return;
+	s->ops->static_lines_on(s->guideway, n, span, x, u, u_x);
+	for (int k = 0; k < n; k++) {
+		if (span[k] < 1 || span[k] > s->N) {
+			/* the approach and departure lie at the end supports' level */
+			u[k] = s->settle[span[k] < 1 ? 0 : s->N];
+			u_x[k] = 0.0;
+		}
 	}
-	s->ops->static_line_on(s->guideway, span, x, u, u_x);
 }
 
 void mg_sim_midspan(const struct mg_sim *s, int span, double *u, double *deck, double *point)

@@ -33,8 +33,12 @@ struct guideway_ops {
 
 	/** The static settlement line U (m, down) and U' at route x (approach, departure too). */
 	void (*static_line)(const void *gw, double x, double *u, double *u_x);
-	/** static_line() on route span (1..N) at x, which may lie a rounding off that span. */
-	void (*static_line_on)(const void *gw, int span, double x, double *u, double *u_x);
+	/**
+	 * static_line() at n loads x, each on route span[k], which x may lie a rounding off: the
+	 * loads on spans 1..N only (the others are left).  One call a step for all the loads.
+	 */
+	void (*static_lines_on)(const void *gw, int n, const int *span, const double *x, double *u,
+	                        double *u_x);
 	/** U at the middle of route span (1..N), m, down. */
 	double (*midspan_static)(const void *gw, int span);
 
@@ -53,9 +57,8 @@ struct guideway_ops {
 	              const double *s0, const double *c0, const int *span0);
 	/** The trial state at t + dt for forces f1 and rates fd1 at t + dt. */
 	void (*trial)(void *gw, const double *f1, const double *fd1);
-	/** Unit j's trial modal displacements (m sqrt(kg) or m) and velocities: modes() each. */
-	const double *(*trial_q)(const void *gw, int j);
-	const double *(*trial_v)(const void *gw, int j);
+	/** Unit j's trial modal displacements q and velocities v: modes() each. */
+	void (*trial_state)(const void *gw, int j, const double **q, const double **v);
 	/** Entries of this step: one per load and unit it touches during the step. */
 	int (*entries)(const void *gw);
 	/** Entry i's unit (0-based) and load. */

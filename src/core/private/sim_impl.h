@@ -101,7 +101,8 @@ void sim_static_line(const struct mg_sim *s, double x, double *u, double *u_x);
  * it enters, whatever side of the support its summed position x has fallen.
  */
 int sim_span_of(const struct mg_sim *s, int k, double t);
-/** sim_static_line() at x on span (1..N; 0 the approach, N + 1 the departure). */
-void sim_static_line_on(const struct mg_sim *s, int span, double x, double *u, double *u_x);
+/** sim_static_line() at n loads x, each on span[k] (1..N; 0 the approach, N + 1 the departure). */
+void sim_static_lines_on(const struct mg_sim *s, int n, const int *span, const double *x, double *u,
+                         double *u_x);
 
 #endif
