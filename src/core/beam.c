@@ -702,9 +702,8 @@ void mg_beam_eval(const struct mg_beam *b, double x, double *u, double *u_t, dou
 /* The simple spans and what their static line needs (Eq. 19). */
 struct spans {
 	struct mg_beam *b;
-	int N, deck_modes;
-	double L;
-	double settle[MG_MAX_SPANS + 1]; /* support settlements s_j, m, down */
+	int N, deck_modes;                  /* spans; modes in the EN 1990 band (M-9.4) */
+	double L, settle[MG_MAX_SPANS + 1]; /* span, m; support settlements s_j, m, down */
 };
 
 static void *spans_create(const struct mg_scene *scene, const struct mg_derived *d, int max_loads,
@@ -732,9 +731,8 @@ static void *spans_create(const struct mg_scene *scene, const struct mg_derived 
 static void spans_destroy(void *gw)
 {
 	struct spans *p = gw;
-	if (!p)
-		return;
-	mg_beam_destroy(p->b);
+	if (p)
+		mg_beam_destroy(p->b);
 	free(p);
 }
 
@@ -743,40 +741,34 @@ static int spans_modes(const void *gw)
 	return ((const struct spans *)gw)->b->n_modes;
 }
 
-/* Eq. 19: straight between supports; the approach and departure at the end supports' level. */
+/* Eq. 19 on span j (0-based): straight between its supports. */
+static void span_line(const struct spans *p, int j, double x, double *u, double *u_x)
+{
+	double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
+	*u = p->settle[j] + slope * (x - j * p->L);
+	*u_x = slope;
+}
+
+/* The approach and departure lie at the end supports' level. */
 static void spans_static_line(const void *gw, double x, double *u, double *u_x)
 {
 	const struct spans *p = gw;
-	if (x <= 0.0) {
-		*u = p->settle[0];
-		*u_x = 0.0;
-		return;
-	}
-	if (x >= p->N * p->L) {
-		*u = p->settle[p->N];
+	if (x <= 0.0 || x >= p->N * p->L) {
+		*u = p->settle[x <= 0.0 ? 0 : p->N];
 		*u_x = 0.0;
 		return;
 	}
 	int j = (int)floor(x / p->L);
-	if (j >= p->N)
-		j = p->N - 1;
-	double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
-	*u = p->settle[j] + slope * (x - j * p->L);
-	*u_x = slope;
+	span_line(p, j < p->N ? j : p->N - 1, x, u, u_x);
 }
 
 static void spans_static_lines_on(const void *gw, int n, const int *span, const double *x,
                                   double *u, double *u_x)
 {
 	const struct spans *p = gw;
-	for (int k = 0; k < n; k++) {
-		if (span[k] < 1 || span[k] > p->N)
-			continue;
-		int j = span[k] - 1;
-		double slope = (p->settle[j + 1] - p->settle[j]) / p->L;
-		u[k] = p->settle[j] + slope * (x[k] - j * p->L);
-		u_x[k] = slope;
-	}
+	for (int k = 0; k < n; k++)
+		if (span[k] >= 1 && span[k] <= p->N)
+			span_line(p, span[k] - 1, x[k], &u[k], &u_x[k]);
 }
 
 static double spans_midspan_static(const void *gw, int span)
@@ -868,8 +860,7 @@ static void spans_midspan(const void *gw, int span, double *ud, double *deck, do
 	const struct spans *p = gw;
 	const struct mg_beam *b = p->b;
 	int nm = b->n_modes;
-	/* sums in locals: through the pointers they would be stored at every mode (the faces
-	 * read every span at every step) */
+	/* sums in locals, not stored through the pointers at every mode */
 	double u = 0.0, acc = 0.0, acc_deck = 0.0;
 	if (nm > 0 && b->active[span - 1]) {
 		const double *q = b->q + (size_t)(span - 1) * nm;

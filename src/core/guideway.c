@@ -758,9 +758,8 @@ void gw_midspan(const struct mg_gway *w, const struct mg_scene *scene, int j, do
 /* The girders and the scene's facts their readers need. */
 struct girders {
 	struct mg_gway *w;
-	int N;                           /* route spans */
-	int girder_of[MG_MAX_SPANS + 1]; /* route span (1..N) -> girder */
-	double mid_static[MG_MAX_SPANS]; /* static line at each span's middle, m, down */
+	int N, girder_of[MG_MAX_SPANS + 1]; /* route spans; span (1..N) -> its girder */
+	double mid_static[MG_MAX_SPANS];    /* static line at each span's middle, m, down */
 };
 
 static void *girders_create(const struct mg_scene *scene, const struct mg_derived *d, int max_loads,
@@ -788,9 +787,8 @@ static void *girders_create(const struct mg_scene *scene, const struct mg_derive
 static void girders_destroy(void *gw)
 {
 	struct girders *p = gw;
-	if (!p)
-		return;
-	gw_destroy(p->w);
+	if (p)
+		gw_destroy(p->w);
 	free(p);
 }
 
