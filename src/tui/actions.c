@@ -251,7 +251,7 @@ static void render_done(struct tui *t, const char *text)
 		tui_message(t, R_WARN, "no render: no folder");
 		return;
 	}
-	if (render_start(&t->render, t->exe, &t->scene, dir, view, why, sizeof why) != 0)
+	if (render_job_start(&t->render, t->exe, &t->scene, dir, view, why, sizeof why) != 0)
 		tui_message(t, R_ERROR, "render: %s", why);
 	else
 		tui_message(t, R_GOOD, "render (%s view) started into %s (R stops it)", view, dir);
@@ -469,8 +469,8 @@ static void act_render(struct tui *t)
 	tui_message(t, R_ERROR, "render: this maglev was built without the renderer (-Drender)");
 	return;
 #endif
-	if (render_busy(&t->render)) {
-		render_stop(&t->render);
+	if (render_job_busy(&t->render)) {
+		render_job_stop(&t->render);
 		tui_message(t, R_WARN, "render stopped");
 		return;
 	}
@@ -496,7 +496,7 @@ static void act_redraw(struct tui *t)
 
 void tui_act_quit(struct tui *t)
 {
-	if (render_busy(&t->render) && !t->quit_armed) {
+	if (render_job_busy(&t->render) && !t->quit_armed) {
 		t->quit_armed = true;
 		tui_message(t, R_WARN, "a render is running: q again quits and stops it");
 		return;

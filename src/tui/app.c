@@ -143,7 +143,7 @@ static bool pump(struct tui *t, bool *busy_for_wait)
 		t->pin_pending = false;
 		tui_act_pin(t);
 	}
-	if ((t->render.fd >= 0 || render_busy(&t->render)) && render_poll(&t->render)) {
+	if ((t->render.fd >= 0 || render_job_busy(&t->render)) && render_job_poll(&t->render)) {
 		struct render_job *rj = &t->render;
 		if (rj->saw_unknown)
 			tui_message(t, R_ERROR,
@@ -156,7 +156,8 @@ static bool pump(struct tui *t, bool *busy_for_wait)
 	}
 	bool run_busy = runner_busy(&t->runner) && atomic_load(&t->run->state) != RUN_PAUSED;
 	bool sweeping = sweep_busy(&t->sweep) || t->sweep_due > 0;
-	bool busy = run_busy || t->tuning || sweeping || render_busy(&t->render) || t->loop_busy;
+	bool busy =
+	    run_busy || t->tuning || sweeping || render_job_busy(&t->render) || t->loop_busy;
 	if (busy_for_wait)
 		*busy_for_wait = run_busy || t->tuning || sweeping || t->loop_busy;
 	return busy;
@@ -372,7 +373,7 @@ stop_jobs:
 	tune_stop(&t->tune);
 	tune_join(&t->tune);
 	loop_free(&t->loop);
-	render_stop(&t->render);
+	render_job_stop(&t->render);
 	term_stop(); /* does nothing if it never started */
 	if (o->timing)
 		fprintf(stderr,

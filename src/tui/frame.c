@@ -127,7 +127,7 @@ static void draw_status(struct tui *t, int y, int cols)
 		n += (size_t)snprintf(extra + n, sizeof extra - n, " | sweep %d/%d",
 		                      sweep_done_count(&t->sweep), t->sweep.n);
 	struct render_job *rj = &t->render;
-	if (render_busy(rj))
+	if (render_job_busy(rj))
 		n +=
 		    (size_t)snprintf(extra + n, sizeof extra - n, " | render %d/~%d frames, %.0f s",
 		                     rj->frames, rj->frames_due, mg_now_s() - rj->started);

@@ -299,17 +299,17 @@ void render_init(struct render_job *rj);
  * Writes scene to a temporary file and starts `EXE render FILE --out DIR`
  * with its output on a pipe.  0, or -1 with why.
  */
-int render_start(struct render_job *rj, const char *exe, const struct mg_scene *scene,
-                 const char *out_dir, const char *view, char *why, size_t len);
+int render_job_start(struct render_job *rj, const char *exe, const struct mg_scene *scene,
+                     const char *out_dir, const char *view, char *why, size_t len);
 /** Reads what the child wrote, counts its frames; reaps it when it ends.  True if it ended. */
-bool render_poll(struct render_job *rj);
+bool render_job_poll(struct render_job *rj);
 /**
  * Terminates a running child (SIGTERM) and reaps it; one that has not
  * ended RENDER_STOP_GRACE s later (stuck in a long set-up) is killed.
  */
-void render_stop(struct render_job *rj);
+void render_job_stop(struct render_job *rj);
 #define RENDER_STOP_GRACE 0.25 /* s: quitting must be quick whatever the child does */
-bool render_busy(const struct render_job *rj);
+bool render_job_busy(const struct render_job *rj);
 
 /** Copies src into dst[len], cut to fit, always terminated. */
 static inline void str_copy(char *dst, size_t len, const char *src)
@@ -320,5 +320,8 @@ static inline void str_copy(char *dst, size_t len, const char *src)
 	memcpy(dst, src, n);
 	dst[n] = '\0';
 }
+
+/** The calling worker thread at nice (the UI keeps the terminal responsive); best effort. */
+void jobs_yield_to_ui(int nice);
 
 #endif
