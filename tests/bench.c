@@ -1,7 +1,7 @@
 /*
  * Benchmark (meson test --benchmark): whole runs as `maglev run` does them
  * (set-up, every step, the peaks after each step), repeated, for the cases
- * issue 12 names: the default scene (one car, 12 simply supported spans, 400
+ * that matter: the default scene (one car, 12 simply supported spans, 400
  * km/h), a 5-car train on the same guideway, two-span continuous girders at
  * equal modes (c n per girder for n per span), the same on elastic bearings,
  * and the default scene at 100 km/h (the long run).  Prints the minimum and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark: whole processes, start-up included (issue 13): `maglev --version`
+# Benchmark: whole processes, start-up included: `maglev --version`
 # against a bare C program built here (the floor of any process on this
 # machine), `maglev run default` at 400 km/h and at 100 km/h, `maglev sweep
 # default --speed 100:700:10`; the median of 21 runs each and, where GNU time

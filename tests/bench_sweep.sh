@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark: the 244-run sweep of issue 3 (MG-1 and MG-2, with and without
+# Benchmark: the 244-run sweep of the paper's figures (MG-1 and MG-2, with and without
 # settlement, 100 to 700 km/h every 10 km/h, 12 spans), on all cores.
 # Prints wall times; asserts nothing about them.
 # usage: bench_sweep.sh MAGLEV   (run from the project root)

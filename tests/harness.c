@@ -10,12 +10,30 @@
 
 static int n_pass, n_fail, n_skip;
 
+/* TAP (meson's protocol : 'tap'): "ok N - text", "not ok N - text",
+ * "ok N - text # SKIP", the plan "1..N" at the end. */
+static int n_checks(void)
+{
+	return n_pass + n_fail + n_skip;
+}
+
+/* A description in one line: a newline would end the TAP line. */
+static void print_one_line(const char *fmt, va_list ap)
+{
+	char text[2048];
+	vsnprintf(text, sizeof text, fmt, ap);
+	for (char *c = text; *c; c++)
+		if (*c == '\n')
+			*c = ' ';
+	fputs(text, stdout);
+}
+
 bool mg_check(bool ok, const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	printf("%s: ", ok ? "ok" : "FAIL");
-	vprintf(fmt, ap);
+	printf("%s %d - ", ok ? "ok" : "not ok", n_checks() + 1);
+	print_one_line(fmt, ap);
 	printf("\n");
 	va_end(ap);
 	if (ok)
@@ -24,6 +42,21 @@ bool mg_check(bool ok, const char *fmt, ...)
 		n_fail++;
 	fflush(stdout);
 	return ok;
+}
+
+void mg_note(const char *fmt, ...)
+{
+	char text[8192];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(text, sizeof text, fmt, ap);
+	va_end(ap);
+	for (char *line = text; *line;) {
+		size_t n = strcspn(line, "\n");
+		printf("# %.*s\n", (int)n, line);
+		line += n + (line[n] == '\n');
+	}
+	fflush(stdout);
 }
 
 bool mg_check_rel(double got, double want, double tol, const char *what)
@@ -44,17 +77,29 @@ void mg_skip(const char *fmt, ...)
 {
 	va_list ap;
 	va_start(ap, fmt);
-	printf("SKIP: ");
-	vprintf(fmt, ap);
-	printf("\n");
+	printf("ok %d - ", n_checks() + 1);
+	print_one_line(fmt, ap);
+	printf(" # SKIP\n");
 	va_end(ap);
 	n_skip++;
 	fflush(stdout);
 }
 
+int mg_skip_all(const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	printf("1..0 # SKIP ");
+	print_one_line(fmt, ap);
+	printf("\n");
+	va_end(ap);
+	fflush(stdout);
+	return 0;
+}
+
 int mg_check_done(void)
 {
-	printf("%d passed, %d failed, %d skipped\n", n_pass, n_fail, n_skip);
+	printf("1..%d\n# %d passed, %d failed, %d skipped\n", n_checks(), n_pass, n_fail, n_skip);
 	return n_fail ? 1 : 0;
 }
 

@@ -1,3 +1,5 @@
+# Every test speaks TAP (protocol : 'tap'): one "ok N", "not ok N" or "ok N # SKIP" line
+# per check (tests/harness.c, tests/lib.sh), so a skipped check shows in meson test.
 # Unit tests: fast, each asserts a physical or visible fact (suite 'unit').
 # Slow checks (convergence studies over whole runs) are in suite 'slow'.
 # Benchmarks run only with `meson test --benchmark`; they never assert a time.
@@ -30,53 +32,57 @@ foreach name, how : c_tests
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : name in ['beam', 'guideway', 'train', 'girder_shapes'] ? core_private_inc : [],
     link_with : harness, dependencies : [scene_dep])
-  test(name, exe, suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
+  test(name, exe, protocol : 'tap', suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
 endforeach
 
 # M-4.5: the refusals (unit) and the convergence study that sets their thresholds (slow)
 test_resolution = executable('test_resolution', 'test_resolution.c', link_with : harness,
   dependencies : [scene_dep])
-test('resolution', test_resolution, suite : 'unit', workdir : meson.project_source_root(),
+test('resolution', test_resolution, protocol : 'tap', suite : 'unit', workdir : meson.project_source_root(),
   timeout : 60)
-test('resolution_convergence', test_resolution, args : ['--convergence'], suite : 'slow',
+test('resolution_convergence', test_resolution, protocol : 'tap', args : ['--convergence'], suite : 'slow',
   workdir : meson.project_source_root(), timeout : 300)
 
 bash = find_program('bash')
 subdir('fuzz')
-test('cli', bash, args : [files('test_cli.sh'), maglev],
+test('cli', bash, protocol : 'tap', args : [files('test_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
-test('girders_cli', bash, args : [files('test_girders_cli.sh'), maglev],
+test('girders_cli', bash, protocol : 'tap', args : [files('test_girders_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('summary', bash, args : [files('test_summary.sh'), maglev],
+test('summary', bash, protocol : 'tap', args : [files('test_summary.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('resolution_cli', bash, args : [files('test_resolution.sh'), maglev],
+test('resolution_cli', bash, protocol : 'tap', args : [files('test_resolution.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('csv', bash, args : [files('test_csv.sh'), maglev],
+test('csv', bash, protocol : 'tap', args : [files('test_csv.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('attack', bash, args : [files('test_attack.sh'), maglev],
+test('attack', bash, protocol : 'tap', args : [files('test_attack.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
-test('hostile', bash, args : [files('test_hostile.sh'), maglev],
+test('hostile', bash, protocol : 'tap', args : [files('test_hostile.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 600)
-test('faults', bash, args : [files('test_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
-test('install', bash, args : [files('test_install.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('bode_cli', bash, args : [files('test_bode_cli.sh'), maglev],
+test('faults', bash, protocol : 'tap', args : [files('test_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+test('install', bash, protocol : 'tap', args : [files('test_install.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+test('bode_cli', bash, protocol : 'tap', args : [files('test_bode_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
-test('sweep_dist', bash, args : [files('test_sweep_dist.sh'), maglev],
+test('sweep_dist', bash, protocol : 'tap', args : [files('test_sweep_dist.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
-test('study', bash, args : [files('test_study.sh'), maglev],
+test('study', bash, protocol : 'tap', args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the terminal explorer, read from its dumped screen (only when it is built)
 if tui_dep.found()
   # a LAPACK whose dgesv fails (LD_PRELOAD): the girder's modes fail in the explorer
   fail_dgesv = shared_module('fail_dgesv', 'fail_dgesv.c', dependencies : [lapacke_dep])
-  test('tui', bash, args : [files('test_tui.sh'), maglev],
+  test('tui', bash, protocol : 'tap', args : [files('test_tui.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
-  test('tui_save', bash, args : [files('test_tui_save.sh'), maglev, fail_dgesv],
+  # whole-screen goldens: tests/screens/NAME.keys run, NAME.screen expected
+  # (MAGLEV_REGEN_SCREENS=1 rewrites them)
+  test('screens', bash, protocol : 'tap', args : [files('test_screens.sh'), maglev],
+    suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+  test('tui_save', bash, protocol : 'tap', args : [files('test_tui_save.sh'), maglev, fail_dgesv],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   # in a real terminal (tmux; skipped without it): resize, idle CPU, the tty given back
-  test('tui_terminal', bash, args : [files('test_tui_terminal.sh'), maglev],
+  test('tui_terminal', bash, protocol : 'tap', args : [files('test_tui_terminal.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120, is_parallel : false)
-  test('tui_faults', bash, args : [files('test_tui_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300, is_parallel : false)
+  test('tui_faults', bash, protocol : 'tap', args : [files('test_tui_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300, is_parallel : false)
 endif
 
 bench_exe = executable('bench', 'bench.c', link_with : harness, dependencies : [scene_dep])
@@ -98,10 +104,10 @@ if have_render
     exe = executable('test_' + name, 'test_' + name + '.c',
       link_with : [harness, render_util], dependencies : [scene_dep, render_dep])
     env = name == 'egl' ? gl_env + ['ASAN_OPTIONS=detect_leaks=0'] : gl_env
-    test(name, exe, suite : 'unit', workdir : meson.project_source_root(), timeout : 120,
+    test(name, exe, protocol : 'tap', suite : 'unit', workdir : meson.project_source_root(), timeout : 120,
       env : env)
   endforeach
-  test('render_cli', bash, args : [files('test_render_cli.sh'), maglev],
+  test('render_cli', bash, protocol : 'tap', args : [files('test_render_cli.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300, env : gl_env)
   benchmark('render_1280x720', bash, args : [files('bench_render.sh'), maglev],
     workdir : meson.project_source_root(), timeout : 300)
@@ -111,8 +117,8 @@ endif
 if have_figures
   test_figure = executable('test_figure', 'test_figure.c',
     link_with : harness, dependencies : [scene_dep, figure_dep, dependency('libpng')])
-  test('figure', test_figure, suite : 'unit', workdir : meson.project_source_root(), timeout : 60)
-  test('figure_cli', bash, args : [files('test_figure_cli.sh'), maglev],
+  test('figure', test_figure, protocol : 'tap', suite : 'unit', workdir : meson.project_source_root(), timeout : 60)
+  test('figure_cli', bash, protocol : 'tap', args : [files('test_figure_cli.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   benchmark('plot', bash, args : [files('bench_plot.sh'), maglev],
     workdir : meson.project_source_root(), timeout : 300)

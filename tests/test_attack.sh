@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The attacker's round of issue 16, one check (or a few) per defect found,
+# Defects an attacker found, one check (or a few) per defect found,
 # each failing on the code before the fix: unbounded reads, temporary files
 # left by a second Ctrl-C, shards taken on trust, tune --write breaking a
 # scene, invalid JSON and CSV, a render folder of older frames, empty
@@ -137,7 +137,6 @@ if $have_render; then
 fi
 
 # ---- messages that misled
-said() { grep -qF -- "$1" "$tmp/err"; }
 check "1e-320 for a gap: the key's range, not a double's" bash -c \
 	"! '$maglev' run '$scene' --set vehicle.gap=1e-320 2>'$tmp/err' && grep -qF 'vehicle.gap takes (0 mm, 200 mm]' '$tmp/err'"
 check "1e308 km/h: the key's range" bash -c \

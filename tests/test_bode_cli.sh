@@ -31,8 +31,7 @@ check "--csv: gain_db = 20 log10 magnitude, magnitude = |re + j im|" \
 refuse() { # DESCRIPTION MESSAGE ARGS...
 	local what=$1 msg=$2
 	shift 2
-	check "$what: exit 2" exit_code 2 "$maglev" bode default "$@"
-	check "$what: says so" grep -q -- "$msg" "$tmp/err"
+	check_refused "$what" 2 "$msg" "$maglev" bode default "$@"
 }
 refuse "--magnet 9 of 8" "the car has 8 magnets" --magnet 9
 refuse "--magnet 0" "a magnet number 1..K" --magnet 0
@@ -41,7 +40,7 @@ refuse "--car 0" "a car number 1..C" --car 0
 refuse "--car 4 of 3" "the train has 3 cars" --set train.cars=3 --car 4
 refuse "--from 0" "from 0.0001 to below 100000" --from 0
 refuse "--to below --from" "above --from" --from 10 --to 5
-# the range bode answers: 1e-4 Hz to 1e5 Hz (issue 21: 1e-300 to 1e300 gave 48 of 50 rows inf,inf,nan)
+# the range bode answers: 1e-4 Hz to 1e5 Hz (1e-300 to 1e300 once gave 48 of 50 rows inf,inf,nan)
 refuse "--from 1e-300 --to 1e300" "from 0.0001 to below 100000, the range bode answers (got 1e-300)" \
 	--from 1e-300 --to 1e300 --points 50 --csv "$tmp/huge.csv"
 check "--from 1e-300: no file written" test ! -e "$tmp/huge.csv"
@@ -53,7 +52,7 @@ check "--from 1e-4 --to 1e5 (the bounds): exit 0, every row finite, both ends th
 	sed -n 2p '$tmp/edge.csv' | grep -q '^0.0001,' && tail -1 '$tmp/edge.csv' | grep -q '^100000,'"
 check "help bode states the range" bash -c "'$maglev' help bode | tr -s ' \n' ' ' | grep -q '1e-4 Hz at least' && \
 	'$maglev' help bode | tr -s ' \n' ' ' | grep -q '1e5 Hz at most'"
-# --magnet K picks magnet K of car --car C: any magnet of the train (issue 21), said in the help
+# --magnet K picks magnet K of car --car C: any magnet of the train, said in the help
 check "help bode: --magnet is of car --car C, any magnet of the train" bash -c \
 	"'$maglev' help bode | tr -s ' \n' ' ' | grep -q 'of car C (--car): any magnet of the train is --car C --magnet K'"
 check "--car 2 --magnet 5 of a 3-car train: that loop is broken" bash -c \

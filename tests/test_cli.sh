@@ -151,7 +151,7 @@ check "tune --write: the scene still runs" exit_code 0 "$maglev" run "$tmp/tune.
 check "tune of the paper's law: no crossing, said plainly" bash -c "'$maglev' tune scenes/yau2009-mg1.scene | grep -q 'no classical crossing'"
 check "tune --write without gains: exit 2, file untouched" bash -c "cp scenes/yau2009-mg1.scene '$tmp/p.scene'; '$maglev' tune '$tmp/p.scene' --write >/dev/null 2>&1; [ \$? -eq 2 ] && cmp -s scenes/yau2009-mg1.scene '$tmp/p.scene'"
 
-# issue 21: modes of one 200-span girder: a compact support summary, no "of each" for one
+# modes of one 200-span girder: a compact support summary, no "of each" for one
 # girder, progress on stderr only when it is a terminal (the eigen-solution takes seconds)
 long=(--set guideway.spans=200 --set guideway.continuous=200 --set guideway.modes=2)
 check "modes, one 200-span girder: exit 0" exit_code 0 "$maglev" modes scenes/default.scene "${long[@]}"
@@ -175,7 +175,7 @@ if command -v script >/dev/null; then
 else
 	skip "modes' progress on a terminal (no script(1) to make one)"
 fi
-# issue 21: a rigid guideway is said so, not "f1 0 Hz" or "0 modes"; -0 is printed 0
+# a rigid guideway is said so, not "f1 0 Hz" or "0 modes"; -0 is printed 0
 check "run, guideway.modes = 0: 'rigid guideway, no modes'" bash -c \
 	"'$maglev' run scenes/default.scene --set guideway.modes=0 --set guideway.spans=2 | \
 	grep '^guideway ' | grep -q 'f1 6.481 Hz, rigid guideway, no modes (guideway.modes = 0)$'"

@@ -76,7 +76,7 @@ static void deck_convergence(struct mg_scene base, double kmh, bool rough)
 	const char *rail = rough ? "rough" : "smooth";
 	struct mg_summary ref = run(s);
 	double deck20 = worst(&ref.peaks, ref.peaks.span_deck_acc);
-	printf("  %g km/h %s rail, largest span peak by modes: deck / every mode [m/s^2]:", kmh,
+	printf("#  %g km/h %s rail, largest span peak by modes: deck / every mode [m/s^2]:", kmh,
 	       rail);
 	double spread = 0.0;
 	for (int i = 0; i < 4; i++) {
@@ -105,7 +105,7 @@ static void deck_convergence(struct mg_scene base, double kmh, bool rough)
 	         fabs(fine.peaks.span_deck_acc[j - 1].value));
 	double pa = worst(&ref.peaks, ref.peaks.span_point_acc);
 	double pb = worst(&fine.peaks, fine.peaks.span_point_acc);
-	printf("  (every-mode point-load value, not asserted: dt 1 ms %.4f, 0.25 ms %.4f m/s^2, "
+	printf("#  (every-mode point-load value, not asserted: dt 1 ms %.4f, 0.25 ms %.4f m/s^2, "
 	       "%+.1f %%)\n",
 	       pa, pb, 100 * (pb / pa - 1));
 	if (!rough)
@@ -173,9 +173,10 @@ int main(void)
 	         "%.2e m, order %.2f (>= 2 within 10 %%)",
 	         e[0], e[1], e[2], order);
 	order = girder_order(MG_LAW_FLUX_GAP, e);
-	printf("  (flux-gap, the rate feedback meeting the kinks at girder ends: %.2e %.2e %.2e m, "
-	       "order %.2f, not asserted)\n",
-	       e[0], e[1], e[2], order);
+	printf(
+	    "#  (flux-gap, the rate feedback meeting the kinks at girder ends: %.2e %.2e %.2e m, "
+	    "order %.2f, not asserted)\n",
+	    e[0], e[1], e[2], order);
 
 	struct mg_scene base = mg_test_scene("scenes/default.scene");
 	const double speeds[2] = {400.0, 700.0};

@@ -3,7 +3,7 @@
 # read_csv(path, comment='#') and numpy genfromtxt(path, delimiter=',',
 # names=True), one call each, every row and column there, the values SI;
 # times and positions to the resolution of the step; a run's CSV carries the
-# scene it was run with.  Skipped (77) where no python3 has numpy and pandas.
+# scene it was run with.  Skipped as a whole (TAP "1..0 # SKIP") where no python3 has numpy and pandas.
 # usage: test_csv.sh MAGLEV   (run from the project root)
 set -u
 maglev=$1
@@ -19,8 +19,7 @@ for c in python3 /usr/bin/python3; do
 	fi
 done
 if [ -z "$py" ]; then
-	echo "SKIP: no python3 with numpy and pandas (apt-get install python3-numpy python3-pandas)"
-	exit 77
+	skip_all "no python3 with numpy and pandas (apt-get install python3-numpy python3-pandas)"
 fi
 
 "$maglev" sweep scenes/default.scene --set guideway.spans=2 --set settlement.profile=none --speed 300:500:100 \

@@ -12,8 +12,7 @@ int main(void)
 	struct mg_gfx_config cfg = {MG_BACKEND_EGL, 64, 32, 4, NULL};
 	struct mg_gfx *g = mg_gfx_create(&cfg, err, sizeof err);
 	if (!g) {
-		printf("skip: %s\n", err);
-		return 77;
+		return mg_skip_all("no EGL context here: %s", err);
 	}
 	const char *v = mg_gfx_version(g);
 	int major = 0, minor = 0;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Output faults (issue 6): a read-only folder, a full disk, a directory or a
+# Output faults: a read-only folder, a full disk, a directory or a
 # missing folder in the way, Ctrl-C and SIGTERM mid-way, an output that is
 # the input.  Every command that writes must say which path and why, exit 1
 # (130 if interrupted), and leave no partial file under the final name and
@@ -28,9 +28,6 @@ on_fail() { sed 's/^/    /' "$tmp/err" 2>/dev/null | head -5; }
 
 no_temp() { # no temporary file under DIR...
 	[ -z "$(find "$@" -name '*.tmp.*' 2>/dev/null)" ]
-}
-said() { # the message names the path and the reason
-	grep -qF -- "$1" "$tmp/err"
 }
 whole_csv() { # not empty, and the last line ends
 	[ -s "$1" ] && [ "$(tail -c 1 "$1" | od -An -c | tr -d ' ')" = '\n' ]
@@ -64,9 +61,7 @@ write_to() { # WRITER PATH
 	esac
 }
 refused() { # WRITER PATH WHY: exit 1, "PATH: WHY" said, nothing under PATH, no temporary file
-	write_to "$1" "$2" >"$tmp/out" 2>"$tmp/err"
-	local rc=$?
-	[ $rc -eq 1 ] && said "$2: $3" && ! test -e "$2" && no_temp "$(dirname "$2")"
+	exit_code 1 write_to "$1" "$2" && said "$2: $3" && ! test -e "$2" && no_temp "$(dirname "$2")"
 }
 refused_all() { # DIR WHY WHAT: every writer to DIR/out.WRITER (a figure's named .png)
 	local w name
@@ -173,7 +168,7 @@ if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=256k tmpfs "$full" 2>/dev/null; 
 	check "full disk: study leaves no report" test ! -e "$full/study/report.md"
 	check "full disk: no temporary file" no_temp "$full"
 	check "full disk: nothing else was left" test "$(ls -A "$full" | tr '\n' ' ')" = "filler old.csv t.scene "
-	# a sweep that fills the disk keeps its finished rows, resumable (issue 21): 8 KiB freed
+	# a sweep that fills the disk keeps its finished rows and --resume goes on once 8 KiB are freed
 	sw=(sweep "$scene" --set guideway.spans=4 --speed 100:700:40 -q)
 	"$maglev" "${sw[@]}" --csv "$tmp/sw_ref.csv"
 	truncate -s $(($(stat -c %s "$full/filler") - 8192)) "$full/filler"
@@ -286,7 +281,7 @@ if $have_render; then
 		[ \$? -eq 2 ] && grep -q 'that is the CSV being read' '$tmp/err' && cmp -s '$tmp/run.csv' '$tmp/r.csv'"
 fi
 
-# ---- every writer refuses an output that is one of its inputs (issue 21): one check ----
+# ---- every writer refuses an output that is one of its inputs: one check ----
 # (mg_refuse_input: one device and inode, links followed, else one resolved name), per command
 mkdir -p "$tmp/in"
 mg=$maglev
@@ -372,7 +367,7 @@ if $have_render; then
 		"'$maglev' plot '$tmp/run.csv' --size 160x100 --out '$tmp/figlink.png' >/dev/null && test -L '$tmp/figlink.png' && test -s '$tmp/fig.png'"
 fi
 
-# a damaged module (issue 21): cut short at any length, or not an ELF library of this
+# a damaged module: cut short at any length, or not an ELF library of this
 # machine, it is refused by its headers before the loader maps it (a mapping past the
 # file's end was SIGBUS at the first touch): exit 2, the file named, never a signal
 moddir=$(dirname "$maglev")
@@ -410,7 +405,4 @@ for mod in maglev-figure.so maglev-render.so; do
 done
 
 check "no temporary file anywhere" no_temp "$tmp"
-if [ $((pass + fail)) -eq 0 ]; then
-	exit 77
-fi
 finish

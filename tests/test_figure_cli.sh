@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# maglev plot as an author meets it (issue 15): each figure's structure read back from what
+# maglev plot as an author meets it: each figure's structure read back from what
 # the program says it drew and from the file itself (the SVG as XML, one path per curve;
 # the PDF's page), against the CSV's data.  usage: test_figure_cli.sh MAGLEV (project root)
 set -u

@@ -388,7 +388,7 @@ static void test_joints_and_girders(void)
 				inner_whole += sky == 0 && unlike == 0;
 			}
 			printf(
-			    "  continuous %d, support %d: %d rows, %d sky, %d dark, %d unlike the "
+			    "#  continuous %d, support %d: %d rows, %d sky, %d dark, %d unlike the "
 			    "girder\n",
 			    cont, j, rows, sky, dark, unlike);
 		}

@@ -477,7 +477,7 @@ static void test_stiffness_grid(void)
 			struct mg_girder *g = mg_girder_create(&s, 0, &st);
 			if (!g) {
 				if (fails++ < 5)
-					printf("  %d span(s) at k = %.4g N/m: %s\n", spans, k,
+					printf("#  %d span(s) at k = %.4g N/m: %s\n", spans, k,
 					       mg_status_str(st));
 				continue;
 			}

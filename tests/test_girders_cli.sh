@@ -12,12 +12,10 @@ trap 'rm -rf "$tmp"' EXIT
 refused() { # DESCRIPTION PATTERN --set ...
 	local what=$1 pattern=$2
 	shift 2
-	"$maglev" check scenes/default.scene "$@" >"$tmp/out" 2>"$tmp/err"
-	local rc=$?
-	if [ $rc -eq 2 ] && grep -q -- "$pattern" "$tmp/err"; then
+	if refused_by 2 "$pattern" "$maglev" check scenes/default.scene "$@"; then
 		ok "$what: refused with '$pattern'"
 	else
-		bad "$what: exit $rc, expected 2 and '$pattern'" "$tmp/err"
+		bad "$what: expected exit 2 and '$pattern'" "$tmp/err"
 	fi
 }
 refused "0 cars" "train.cars: must be >= 1" --set train.cars=0

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hostile values that parse (issue 6; docs/model.md sec. 12): each either runs
+# Hostile values that parse (docs/model.md sec. 12): each either runs
 # to a reported outcome or is refused up front with the key and the reason;
 # never a hang (every command runs under a hard time limit), a NaN in the
 # output, or memory beyond the 1 GiB limit (checked against the process's
@@ -77,7 +77,7 @@ check "10 min: 100,000 waves on a 3 mm rail table is refused (synthesis time)" \
 check "10 min: 64 magnets x 200 modes x 200 spans at 10 km/h is refused, blamed on the magnets and modes" \
 	refused vehicle.magnets "would take about .*64 magnets \\(train.cars 1 x vehicle.magnets 64\\) on girders of 200 modes \\(guideway.modes 200 x guideway.continuous 1\\) take most: .*run.dt" \
 	vehicle.magnets=64 guideway.modes=200 guideway.spans=200 "run.speed=10 km/h"
-# issue 21: the keys that make the run long are named, not run.dt
+# a run too long for its train is blamed on the keys that make it long, not on run.dt
 check "10 min: 4 cars of 64 magnets over 100 spans at 10 km/h: blamed on train.cars and vehicle.magnets, not run.dt" \
 	refused train.cars "would take about .*256 magnets \\(train.cars 4 x vehicle.magnets 64\\) solved together" \
 	train.cars=4 vehicle.magnets=64 guideway.modes=1 guideway.spans=100 "run.speed=10 km/h"
@@ -111,7 +111,7 @@ timeout -s KILL "$limit" "$maglev" run "$scene" --set "vehicle.gap=1 um" --csv "
 check "diverged: the CSV is whole, with the rest state and no row of the failed step" \
 	bash -c "t=\$($(declare -f csv_whole); csv_whole '$tmp/d.csv') && awk -v t=\$t 'BEGIN {exit !(t == 0)}'"
 
-# found by a new user trying to break it (issue 6 closing note)
+# a sweep writing its rows to a full stdout
 check "a sweep's rows to a full stdout: exit 1, said so" bash -c \
 	"'$maglev' sweep '$scene' --set guideway.spans=1 --speed 300:400:100 -q >/dev/full 2>'$tmp/err'; \
 	[ \$? -eq 1 ] && grep -q 'standard output: write failed' '$tmp/err'"

@@ -2,7 +2,7 @@
 # maglev installed like a Unix tool: `meson install` into a scratch DESTDIR,
 # then the installed binary, scenes, man page and bash completion, and the
 # help they all follow (src/cli/help.c).  A piece whose tool is missing is
-# skipped (and the test with it, exit 77), never passed.
+# skipped (shown as "# SKIP"), never passed.
 # usage: test_install.sh MAGLEV   (MAGLEV in its build folder; run from the project root)
 set -u
 maglev=$1
@@ -12,8 +12,7 @@ trap 'rm -rf "$tmp"' EXIT
 . "$(dirname "$0")/lib.sh"
 
 if ! command -v meson >/dev/null; then
-	echo "SKIP: no meson to install with"
-	exit 77
+	skip_all "no meson to install with"
 fi
 dest=$tmp/dest
 if ! meson install -C "$build" --destdir "$dest" --no-rebuild --quiet >"$tmp/install.log" 2>&1; then
@@ -177,5 +176,4 @@ for cmd in $commands; do
 	check "completion: the options of $cmd are those of its help ($want)" test "$got" = "$want"
 done
 
-finish || exit 1
-[ "$skipped" -eq 0 ] || exit 77
+finish

@@ -283,7 +283,7 @@ int main(void)
 	}
 	double mean = sum / n, var = sum2 / n - mean * mean;
 	mg_check_rel(var, band, 0.02, "sample variance over 100 km vs PSD integral (m^2)");
-	printf("   rms %.3f mm over the band %g..%g m\n", 1e3 * sqrt(var), irr.wavelength_min,
+	printf("#   rms %.3f mm over the band %g..%g m\n", 1e3 * sqrt(var), irr.wavelength_min,
 	       irr.wavelength_max);
 
 	/* determinism */

@@ -217,7 +217,7 @@ static void test_settled_pier(void)
 		       px[2]; /* on the bearing under the next girder's end, clear of the joint */
 		mg_world_project(w, MG_VIEW_SIDE, &vs, p, px);
 		top[i] = first_below_sky(&im, (int)lround(px[0])); /* the girder's top there */
-		printf("  pier %d: column %.1f, girder top row %d\n", 5 + i, px[0], top[i]);
+		printf("#  pier %d: column %.1f, girder top row %d\n", 5 + i, px[0], top[i]);
 	}
 	double p1[3] = {0, 0, 0}, p2[3] = {0, 1, 0}, a1[2], a2[2];
 	mg_world_project(w, MG_VIEW_SIDE, &vs, p1, a1);

@@ -84,7 +84,7 @@ static void test_resolved_bump(void)
 		ok = ok && mg_scene_check(&s, pr, 4) == 0 && run(&s, &sum);
 		double a = fabs(sum.peaks.body_acc.value);
 		lo = fmin(lo, a), hi = fmax(hi, a);
-		printf("   bump at %.2f m: a_v %.4f m/s^2\n", positions[i], a);
+		printf("#   bump at %.2f m: a_v %.4f m/s^2\n", positions[i], a);
 	}
 	mg_check(ok && hi / lo - 1.0 < 0.005,
 	         "0.1 m bump at dt 0.05 ms: accepted, completed, a_v %.4f..%.4f m/s^2 over the "

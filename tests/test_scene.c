@@ -31,7 +31,7 @@ static int count_differences(const struct mg_scene *a, const struct mg_scene *b,
 	for (int i = 0; i < mg_param_count; i++)
 		if (!mg_same_param(a, b, &mg_params[i])) {
 			if (what)
-				printf("  %s: %s differs\n", what, mg_params[i].name);
+				printf("#  %s: %s differs\n", what, mg_params[i].name);
 			n++;
 		}
 	return n;
@@ -48,7 +48,7 @@ static bool has_diag(const struct mg_diags *d, const char *text)
 static void print_diags(const struct mg_diags *d)
 {
 	for (int i = 0; i < d->n; i++)
-		printf("  | %s\n", d->text[i]);
+		printf("#  | %s\n", d->text[i]);
 }
 
 static double parse_ok(const char *text, const char *si, const char *show)
@@ -56,7 +56,7 @@ static double parse_ok(const char *text, const char *si, const char *show)
 	double v = NAN;
 	char why[200] = "";
 	if (mg_quantity_parse(text, si, show, &v, why, sizeof why) != 0)
-		printf("  unexpected: %s\n", why);
+		printf("#  unexpected: %s\n", why);
 	return v;
 }
 
@@ -170,7 +170,7 @@ static void test_units(void)
 		if (mg_quantity_parse(text, un[1], un[0], &back, NULL, 0) != 0 ||
 		    !same_bits(back, v)) {
 			if (bad++ < 5)
-				printf("  %.17g %s -> '%s' -> %.17g\n", v, un[1], text, back);
+				printf("#  %.17g %s -> '%s' -> %.17g\n", v, un[1], text, back);
 		}
 	}
 	mg_check(bad == 0, "%d random values formatted and read back exactly (%d failures)", tried,
@@ -189,7 +189,7 @@ static void test_units(void)
 		mg_check(v == 1.5 && strcmp(buf, "12.5 mm") == 0, "in %s, '1.5 m' = %g and \"%s\"",
 		         set, v, buf);
 	} else {
-		printf("note: no locale with a decimal comma installed; locale check not run\n");
+		mg_skip("a decimal-comma locale (none installed)");
 	}
 	setlocale(LC_NUMERIC, "C");
 }
@@ -508,7 +508,7 @@ static void test_open_and_set(void)
 		mg_param_get_text(&def, &mg_params[i], text, sizeof text);
 		if (mg_param_set_text(&back, &mg_params[i], text, why, sizeof why) ||
 		    !mg_same_param(&def, &back, &mg_params[i])) {
-			printf("  %s: '%s' %s\n", mg_params[i].name, text, why);
+			printf("#  %s: '%s' %s\n", mg_params[i].name, text, why);
 			bad++;
 		}
 	}

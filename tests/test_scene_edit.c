@@ -16,7 +16,7 @@ static bool same_scene(const struct mg_scene *a, const struct mg_scene *b)
 {
 	for (int i = 0; i < mg_param_count; i++)
 		if (!mg_same_param(a, b, &mg_params[i])) {
-			printf("  differs: %s\n", mg_params[i].name);
+			printf("#  differs: %s\n", mg_params[i].name);
 			return false;
 		}
 	return true;
@@ -32,7 +32,7 @@ static struct mg_scene edited(const char *text, const char *const sets[], int n)
 	for (int i = 0; i < n; i++)
 		errors += mg_scene_set(&s, sets[i], "test", &d);
 	for (int i = 0; i < d.n; i++)
-		printf("  %s\n", d.text[i]);
+		printf("#  %s\n", d.text[i]);
 	mg_check(errors == 0, "the case reads and its edits are accepted");
 	return s;
 }
@@ -49,7 +49,7 @@ static void check_edit(const char *what, const char *text, const char *const set
 		return;
 	if (!mg_check(strcmp(got, want) == 0, "%s: the text is the expected one, byte for byte",
 	              what))
-		printf("--- got:\n%s--- want:\n%s---\n", got, want);
+		mg_note("--- got:\n%s--- want:\n%s---\n", got, want);
 	mg_check(changed == want_changed, "%s: %d keys edited (got %d)", what, want_changed,
 	         changed);
 	struct mg_scene back = mg_scene_default();

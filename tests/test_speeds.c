@@ -33,7 +33,7 @@ int main(void)
 			runs++;
 			done += st == MG_DONE;
 			if (st != MG_DONE)
-				printf("   %d km/h: %s at t = %.3f s\n", kmh, mg_status_str(st),
+				printf("#   %d km/h: %s at t = %.3f s\n", kmh, mg_status_str(st),
 				       mg_sim_event(sim)->t);
 			mg_sim_destroy(sim);
 		}

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sweeps past one machine (issue 13): an interrupted sweep resumed to the
+# Sweeps past one machine: an interrupted sweep resumed to the
 # bytes of an uninterrupted one, --resume refusing another sweep's file, the
 # shards of GNU parallel merged to the one-machine file (skipped without
 # parallel), the Slurm job-array script's body run with its variables set by
@@ -47,8 +47,7 @@ refuse() { # DESCRIPTION MESSAGE ARGS...: --resume of full.csv's copy with ARGS 
 	local what=$1 msg=$2
 	shift 2
 	cp "$tmp/full.csv" "$tmp/other.csv"
-	check "--resume refuses $what: exit 2" exit_code 2 "$maglev" "$@" --csv "$tmp/other.csv" --resume
-	check "--resume refuses $what: says so" grep -q "$msg" "$tmp/err"
+	check_refused "--resume refuses $what" 2 "$msg" "$maglev" "$@" --csv "$tmp/other.csv" --resume
 	check "--resume refuses $what: the file is left whole" cmp "$tmp/full.csv" "$tmp/other.csv"
 }
 refuse "another range" "another grid or shard (runs=16 shard=1/1" sweep scenes/default.scene --speed 100:700:10 "${cheap[@]}"
@@ -58,7 +57,7 @@ refuse "another axis" "another header" sweep scenes/default.scene --over vehicle
 check "--resume without --csv: exit 2" exit_code 2 "$maglev" "${sweep[@]}" --resume
 check "--resume without --csv: says why" grep -q -- "--resume needs --csv" "$tmp/err"
 
-# ---- issue 21: resume and merge verify every row they keep ----
+# ---- resume and merge verify every row they keep ----
 # a file cut before its end (Ctrl-C twice, SIGKILL: no end line) resumed under another scene
 head -8 "$tmp/full.csv" >"$tmp/part_a.csv"
 cp "$tmp/part_a.csv" "$tmp/part_b.csv"
@@ -97,7 +96,7 @@ tamper() { # DESCRIPTION SED MESSAGE: a row of part_a edited: resume and merge r
 }
 tamper "changed to 999999" '5s/^2,\([^,]*\),\([^,]*\),[^,]*,/2,\1,\2,999999,/' "its check is not that of its text"
 tamper "cut to 3 fields" '5s/^\([^,]*,[^,]*,[^,]*\),.*/\1/' "not a whole row of this sweep (3 fields"
-sed 2d "$tmp/part_a.csv" >"$tmp/old.csv" # as maglev before issue 21 wrote a cut file
+sed 2d "$tmp/part_a.csv" >"$tmp/old.csv" # a cut file as older maglevs wrote it: no identity line
 check "a file without its identity line before the rows: refused (nothing in it verifiable)" bash -c \
 	"! '$maglev' ${sweep[*]} --csv '$tmp/old.csv' --resume 2>'$tmp/err' && grep -q \"old.csv:2: no '# maglev sweep' line before the rows\" '$tmp/err'"
 # merge takes what resume wrote: shard 1/2 cut, resumed, merged with 2/2
@@ -200,5 +199,4 @@ else
 	skip "sweep memory (no /usr/bin/time: apt-get install time)"
 fi
 
-finish || exit 1
-[ "$skipped" -eq 0 ] || exit 77
+finish

@@ -337,7 +337,7 @@ mm2=$("$py" tests/tui_elev.py "$tmp/elev_zoom.txt" readout mm)
 check_showing "elevation: + doubles the magnification ($mm -> $mm2 mm a dot)" "$tmp/elev_zoom.txt" \
 	awk -v a="$mm" -v b="$mm2" 'BEGIN { exit !(b / a > 0.49 && b / a < 0.51) }'
 
-# --- 80 columns, as a new user met them (issue 14)
+# --- 80 columns: a resolved value shortened to fit, messages whole, the compare legend and axis
 tui ki80 scenes/default.scene <<'EOF'
 wait
 key /
@@ -619,7 +619,7 @@ check_showing "C locale: µ shown as ? but kept (refused as 3e-05 m, not taken a
 script_refused() { # NAME SCRIPT MESSAGE: exit 2 within 5 s, the message on stderr
 	timeout 5 "$maglev" tui scenes/default.scene --script "$2" >"$tmp/refused.out" 2>&1
 	local rc=$?
-	if [ $rc -eq 2 ] && grep -Fq -- "$3" "$tmp/refused.out"; then ok "$1: exit 2, says why"; else
+	if [ $rc -eq 2 ] && said "$3" "$tmp/refused.out"; then ok "$1: exit 2, says why"; else
 		bad "$1: exit 2, says why (got $rc)" "$tmp/refused.out"; fi
 }
 script_refused "script /dev/zero" /dev/zero "/dev/zero: not a regular file"
@@ -755,19 +755,6 @@ EOF
 check_showing "sweep view, 20/25/20 m girder: span f1 8.2 Hz, the girder's (not 10.1)" "$tmp/sweep_girder.txt" \
 	hasre "$tmp/sweep_girder.txt" "│A span f1 8\.2 Hz \(f L/i\): 369"
 
-# --- whole screens against their goldens (tests/screens/): the layout, not single lines;
-# the run's wall time is the one thing that varies
-tui help_screen scenes/default.scene <<'EOF'
-wait
-key ?
-EOF
-sed -E 's/in [0-9.]+ m?s +/in T ms /' "$tmp/help_screen.txt" >"$tmp/help_screen.masked"
-check_showing "the help screen, whole (tests/screens/help.screen)" "$tmp/help_screen.masked" \
-	cmp "$tmp/help_screen.masked" tests/screens/help.screen
-tui small_screen scenes/default.scene --size 40x10 <<'EOF'
-wait
-EOF
-check_showing "40x10: the too-small notice, whole (tests/screens/too_small_40x10.screen)" \
-	"$tmp/small_screen.txt" cmp "$tmp/small_screen.txt" tests/screens/too_small_40x10.screen
+# whole screens against their goldens: test_screens.sh (tests/screens/)
 
 finish

@@ -4,11 +4,11 @@
 # resized to 1x1, locales that are not UTF-8, terminals it cannot drive, no
 # terminal at all, a flood of keys and absurd values.  Every case ends with
 # the terminal as it was: `stty -g` unchanged, the cursor shown, out of the
-# alternate screen and of application cursor keys.  Skipped (77) without tmux.
+# alternate screen and of application cursor keys.  Skipped as a whole ("1..0 # SKIP") without tmux.
 # usage: test_tui_faults.sh MAGLEV   (run from the project root)
 set -u
 maglev=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-command -v tmux >/dev/null || { echo "skip: no tmux"; exit 77; }
+command -v tmux >/dev/null || { echo "1..0 # SKIP no tmux"; exit 0; }
 tmp=$(mktemp -d)
 mpid=
 cleanup() {
@@ -47,6 +47,7 @@ launch() {
 	n=$((n + 1))
 	S=c$n
 	d=$tmp/$S
+	tty_dir=$d
 	mkdir -p "$d"
 	{
 		echo "while [ ! -e '$d/go' ]; do sleep 0.05; done"
@@ -96,14 +97,9 @@ find_pid() {
 	mpid=$(pgrep -P "$pp" -f -- "$maglev" | head -1)
 	[ -n "$mpid" ]
 }
-# ended: the explorer is gone and the shell after it has run
-ended() { within 15 test -s "$d/after" && within 5 shows SHELL-AGAIN; }
-tty_back() { # the terminal as it was before the explorer
+tty_back() { # the terminal as it was before the explorer (restored, ended: tests/lib.sh)
 	cmp -s "$d/before" "$d/after" && [ "$(flag alternate_on)" = 0 ] &&
 		[ "$(flag cursor_flag)" = 1 ] && [ "$(flag keypad_cursor_flag)" = 0 ]
-}
-restored() { # ended, with exit status $1, the terminal as it was and nothing of ours on it
-	ended && [ "$(cat "$d/rc")" = "$1" ] && tty_back && ! shows "1 run 2"
 }
 err_line() { # stderr is one line, with the text
 	[ "$(wc -l <"$d/err")" -eq 1 ] && grep -Fq -- "$1" "$d/err"
@@ -266,7 +262,6 @@ small_msg() { # the screen shows only the message, centred, for a WxH pane
 	lead=${line%%[! ]*}
 	[ $((${#lead} - (w - ${#line}))) -le 1 ] && [ $((${#lead} - (w - ${#line}))) -ge -1 ]
 }
-title_is() { screen | head -1 | grep -Eq -- "$1"; }
 launch 80x24 "${utf8[@]}" -- tui "$tmp/s.scene"
 opened && find_pid
 tm resize-window -t "$S" -x 40 -y 10

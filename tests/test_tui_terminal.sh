@@ -1,20 +1,18 @@
 #!/usr/bin/env bash
 # The explorer in a real terminal (tmux): `maglev` alone opens it, keys are
 # answered, a resize redraws, idle costs no CPU, and q, Ctrl-C and SIGTERM
-# all give the terminal back as it was.  Skipped (77) without tmux.
+# all give the terminal back as it was.  Skipped as a whole ("1..0 # SKIP") without tmux.
 # usage: test_tui_terminal.sh MAGLEV   (run from the project root)
 set -u
 maglev=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
-command -v tmux >/dev/null || { echo "skip: no tmux"; exit 77; }
+command -v tmux >/dev/null || { echo "1..0 # SKIP no tmux"; exit 0; }
 tmp=$(mktemp -d)
+trap 'tm kill-server 2>/dev/null; rm -rf "$tmp" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
 . "$(dirname "$0")/lib.sh"
 S=t
 tmux_session maglev-test
-trap 'tm kill-server 2>/dev/null; rm -rf "$tmp" "${TMUX_TMPDIR:-/tmp}/tmux-$(id -u)/$sock"' EXIT
 on_fail() { screen | sed 's/^/    | /'; }
-# up to 5 s for the title line to match an extended regex, or the pane to show a text
-title_line_is() { screen | head -1 | grep -Eq -- "$1"; }
-title_is() { within 5 title_line_is "$1"; }
+# up to 5 s for the pane to show a text (title_is, restored: tests/lib.sh)
 pane_shows() { within 5 shows "$1"; }
 
 # start NAME: the explorer in a fresh 80x24 session; the shell records the tty state
@@ -30,11 +28,6 @@ start() {
 		sleep 0.2
 	done
 	pane_shows "1 run 2 peaks"
-}
-restored() { # the explorer ended, its status as given, and the tty is as it was
-	for _ in $(seq 50); do [ -s "$tmp/after" ] && break; sleep 0.1; done
-	[ -s "$tmp/after" ] && cmp -s "$tmp/before" "$tmp/after" && [ "$(cat "$tmp/rc")" = "$1" ] &&
-		pane_shows SHELL-AGAIN && ! screen | grep -Fq "1 run 2 peaks"
 }
 
 check "maglev alone in a terminal opens the explorer on the default scene" start
