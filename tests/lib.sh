@@ -1,7 +1,7 @@
 # Shared by every shell test (sourced after they set $tmp and their EXIT trap).
 # Every test speaks TAP (meson's protocol : 'tap'): one line per check,
 #   ok N - DESCRIPTION            a check that held
-#   not ok N - DESCRIPTION        a check that failed, what it saw after it as '# ' lines
+#   not ok N - DESCRIPTION        a check that failed (and on stderr, with what it saw)
 #   ok N - DESCRIPTION # SKIP WHY a check that cannot be made here: shown, never a pass
 # and the plan "1..N" at the end (finish).  Anything else the test prints on
 # stdout is a '# ' comment.  A test that ends before finish says "Bail out!".
@@ -47,6 +47,9 @@ on_fail() { :; }
 exec 3>&1                                   # the TAP stream: the test's own stdout
 exec 1> >(sed -u 's/^/# /' >&3)             # everything else printed is a comment
 comment() { sed 's/^/# /' >&3; }            # stdin, as '# ' lines after the last check
+# what a failed check saw goes to stderr: meson test --print-errorlogs shows a TAP
+# test's stderr (its stdout it has read as checks), and testlog.txt keeps both
+seen() { sed 's/^/    | /' >&2; }
 
 ok() { # DESCRIPTION: a check that held
 	checks=$((checks + 1))
@@ -56,7 +59,8 @@ ok() { # DESCRIPTION: a check that held
 bad() { # DESCRIPTION [FILE]: a check that failed, FILE (a dumped screen, stderr) shown
 	checks=$((checks + 1))
 	echo "not ok $checks - $1" >&3
-	if [ -n "${2:-}" ] && [ -f "$2" ]; then comment <"$2"; else on_fail 2>&1 | comment; fi
+	echo "not ok $checks - $1" >&2
+	if [ -n "${2:-}" ] && [ -f "$2" ]; then seen <"$2"; else on_fail 2>&1 | seen; fi
 	fail=$((fail + 1))
 }
 
@@ -138,7 +142,7 @@ same_screen() { # NAME FILE: a check; on a difference the diff, golden first
 		ok "screen $name: the whole screen as tests/screens/$name.screen"
 	else
 		bad "screen $name: the whole screen as tests/screens/$name.screen (MAGLEV_REGEN_SCREENS=1 rewrites it)"
-		{ diff -u --label "golden $name.screen" --label "got" "$want" "$got" || :; } | comment
+		{ diff -u --label "golden $name.screen" --label "got" "$want" "$got" || :; } | seen
 	fi
 }
 
