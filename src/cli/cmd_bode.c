@@ -190,15 +190,9 @@ static int parse(int argc, char **argv, struct mg_scene_args *args, struct mg_lo
 	return MG_EXIT_OK;
 }
 
-int mg_cmd_bode(int argc, char **argv)
+/* Check: the figure's format, before the scene is read. */
+static int bode_check_format(const char *out)
 {
-	struct mg_scene_args args = {0};
-	struct mg_loop lp;
-	struct grid g;
-	const char *csv = NULL, *out = NULL;
-	int rc = parse(argc, argv, &args, &lp, &g, &csv, &out);
-	if (rc)
-		return rc;
 #if !MG_HAVE_FIGURES
 	if (out) {
 		fprintf(stderr, "maglev bode: --out: this build has no figures (cairo: apt-get "
@@ -217,11 +211,13 @@ int mg_cmd_bode(int argc, char **argv)
 		        out);
 		return MG_EXIT_USAGE;
 	}
-	struct mg_scene sc;
-	rc = mg_load_scene(&args, &sc);
-	if (rc)
-		return rc;
-	const struct mg_input in = {args.path, "the scene"};
+	return MG_EXIT_OK;
+}
+
+/* Check: no output is the scene read, nor the other output. */
+static int bode_check_files(const char *csv, const char *out, const char *scene_path)
+{
+	const struct mg_input in = {scene_path, "the scene"};
 	if (mg_refuse_input("bode", "--csv", csv, &in, 1, NULL) ||
 	    mg_refuse_input("bode", "--out", out, &in, 1, NULL))
 		return MG_EXIT_USAGE;
@@ -230,27 +226,39 @@ int mg_cmd_bode(int argc, char **argv)
 		        "maglev bode: --csv and --out both name %s; give each its own file\n", csv);
 		return MG_EXIT_USAGE;
 	}
-	if (lp.magnet > sc.vehicle.n_magnets) {
+	return MG_EXIT_OK;
+}
+
+/* Check: the magnet and car asked for exist in the scene. */
+static int bode_check_loop(const struct mg_scene *sc, const struct mg_loop *lp)
+{
+	if (lp->magnet > sc->vehicle.n_magnets) {
 		fprintf(stderr, "maglev bode: --magnet: the car has %d magnets (got %d)\n",
-		        sc.vehicle.n_magnets, lp.magnet);
+		        sc->vehicle.n_magnets, lp->magnet);
 		return MG_EXIT_USAGE;
 	}
-	if (lp.car > sc.train.cars) {
+	if (lp->car > sc->train.cars) {
 		fprintf(stderr, "maglev bode: --car: the train has %d car%s (train.cars; got %d)\n",
-		        sc.train.cars, sc.train.cars > 1 ? "s" : "", lp.car);
+		        sc->train.cars, sc->train.cars > 1 ? "s" : "", lp->car);
 		return MG_EXIT_USAGE;
 	}
-	bool flexible = lp.flexible && sc.guideway.n_modes > 0;
-	int j = (sc.guideway.n_spans + 1) / 2;
-	int gi = mg_girder_of_span(&sc, j), first, count;
-	mg_girder_spans(&sc, gi, &first, &count);
-	if (sc.train.cars > 1)
+	return MG_EXIT_OK;
+}
+
+/* Report: what the linear model is (the car's place, the girder or a rigid guideway). */
+static void bode_report_model(const struct mg_scene *sc, const struct mg_loop *lp)
+{
+	bool flexible = lp->flexible && sc->guideway.n_modes > 0;
+	int j = (sc->guideway.n_spans + 1) / 2;
+	int gi = mg_girder_of_span(sc, j), first, count;
+	mg_girder_spans(sc, gi, &first, &count);
+	if (sc->train.cars > 1)
 		printf(
 		    "linear model about hovering rest (docs/model.md sec. 8.3), the whole train of "
 		    "%d cars and its couplers (k_c = %g kN/m, c_c = %g kN*s/m), car %d's middle "
 		    "over span %d's middle",
-		    sc.train.cars, sc.train.coupler_stiffness / 1e3, sc.train.coupler_damping / 1e3,
-		    lp.car, j);
+		    sc->train.cars, sc->train.coupler_stiffness / 1e3,
+		    sc->train.coupler_damping / 1e3, lp->car, j);
 	else
 		printf(
 		    "linear model about hovering rest (docs/model.md sec. 8.3), the car's middle "
@@ -258,37 +266,47 @@ int mg_cmd_bode(int argc, char **argv)
 		    j);
 	if (flexible)
 		printf(", on girder %d (%d span%s) with its %d modes", gi + 1, count,
-		       count > 1 ? "s" : "", count * sc.guideway.n_modes);
+		       count > 1 ? "s" : "", count * sc->guideway.n_modes);
 	else
 		printf(", on a rigid guideway%s",
-		       lp.flexible ? " (guideway.modes = 0)" : " (--rigid)");
+		       lp->flexible ? " (guideway.modes = 0)" : " (--rigid)");
 	printf("%s\n\n",
-	       flexible && sc.train.cars > 1 ? " (the magnets off it on rigid ground)" : "");
+	       flexible && sc->train.cars > 1 ? " (the magnets off it on rigid ground)" : "");
+}
+
+/* Compute and report: the margins of the loop asked for and of every loop together. */
+static int bode_margins(const struct mg_scene *sc, const struct mg_loop *lp)
+{
 	struct mg_margins m, all;
-	struct mg_loop every = {MG_LOOP_ALL, lp.flexible, lp.car};
-	enum mg_status st = mg_loop_margins(&sc, &lp, &m);
+	struct mg_loop every = {MG_LOOP_ALL, lp->flexible, lp->car};
+	enum mg_status st = mg_loop_margins(sc, lp, &m);
 	if (st == MG_OK)
-		st = mg_loop_margins(&sc, &every, &all);
+		st = mg_loop_margins(sc, &every, &all);
 	if (st != MG_OK) {
 		fprintf(stderr, "maglev bode: %s\n", mg_status_str(st));
 		return MG_EXIT_IO;
 	}
-	print_margins(&sc, &lp, &m);
+	print_margins(sc, lp, &m);
 	putchar('\n');
-	print_margins(&sc, &every, &all);
-	if (!csv && !out)
-		return MG_EXIT_OK;
-	double *f = malloc(sizeof(double) * (size_t)g.points * 4), *re = f + g.points,
-	       *im = re + g.points, *phase = im + g.points;
+	print_margins(sc, &every, &all);
+	return MG_EXIT_OK;
+}
+
+/* Compute and write: the response on the grid into csv (or a temporary file for the figure). */
+static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, const struct grid *g,
+                         const char *csv, const char *out)
+{
+	double *f = malloc(sizeof(double) * (size_t)g->points * 4);
 	if (!f)
 		return MG_EXIT_IO;
-	for (int i = 0; i < g.points; i++)
-		f[i] = grid_f(&g, i);
-	st = mg_open_loop(&sc, &lp, f, g.points, re, im);
+	double *re = f + g->points, *im = re + g->points, *phase = im + g->points;
+	for (int i = 0; i < g->points; i++)
+		f[i] = grid_f(g, i);
+	enum mg_status st = mg_open_loop(sc, lp, f, g->points, re, im);
 	char tmp[] = "/tmp/maglev-bode-XXXXXX", err[512];
 	const char *path = csv;
 	struct mg_out o = {0};
-	int fd = -1;
+	int fd = -1, rc = MG_EXIT_OK;
 	if (st == MG_OK && !csv && (fd = mkstemp(tmp)) >= 0) {
 		close(fd);
 		path = tmp;
@@ -297,7 +315,7 @@ int mg_cmd_bode(int argc, char **argv)
 		fprintf(stderr, "maglev bode: %s\n", st != MG_OK ? mg_status_str(st) : err);
 		rc = MG_EXIT_IO;
 	} else {
-		write_csv(o.f, &g, re, im, phase);
+		write_csv(o.f, g, re, im, phase);
 		if (!mg_out_close(&o, true, err, sizeof err)) {
 			fprintf(stderr, "maglev bode: %s\n", err);
 			rc = MG_EXIT_IO;
@@ -305,10 +323,37 @@ int mg_cmd_bode(int argc, char **argv)
 	}
 #if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
-		rc = draw(path, out, &lp, sc.train.cars > 1);
+		rc = draw(path, out, lp, sc->train.cars > 1);
+#else
+	(void)out;
 #endif
 	if (path == tmp)
 		unlink(tmp);
 	free(f);
 	return rc;
+}
+
+int mg_cmd_bode(int argc, char **argv)
+{
+	struct mg_scene_args args = {0};
+	struct mg_loop lp;
+	struct grid g;
+	const char *csv = NULL, *out = NULL;
+	int rc = parse(argc, argv, &args, &lp, &g, &csv, &out);
+	if (rc == MG_EXIT_OK)
+		rc = bode_check_format(out);
+	struct mg_scene sc;
+	if (rc == MG_EXIT_OK)
+		rc = mg_load_scene(&args, &sc);
+	if (rc == MG_EXIT_OK)
+		rc = bode_check_files(csv, out, args.path);
+	if (rc == MG_EXIT_OK)
+		rc = bode_check_loop(&sc, &lp);
+	if (rc != MG_EXIT_OK)
+		return rc;
+	bode_report_model(&sc, &lp);
+	rc = bode_margins(&sc, &lp);
+	if (rc != MG_EXIT_OK || (!csv && !out))
+		return rc;
+	return bode_response(&sc, &lp, &g, csv, out);
 }
