@@ -147,11 +147,18 @@ fi
 # memory: the 1 GiB limit is enforced by refusing; a big accepted table stays below it
 # (not under AddressSanitizer, whose shadow memory and quarantine are not ours)
 if [ -r /proc/self/status ] && ! ldd "$maglev" 2>/dev/null | grep -q libasan; then
-	peak_kb() { # runs the command, prints its peak resident set (VmHWM) in kB
-		"$@" >/dev/null 2>&1 &
+	peak_kb() { # runs the command, prints its peak resident set in kB
+		if [ -x /usr/bin/time ]; then # GNU time: the kernel's maximum, read at the exit
+			timeout -s KILL "$limit" /usr/bin/time -f %M -o "$tmp/rss" "$@" >/dev/null 2>&1
+			cat "$tmp/rss"
+			return
+		fi
+		# else VmHWM polled: its last reading before the exit (may miss the very end)
+		"$@" >/dev/null 2>&1 3>&- &
 		local pid=$! hwm=0 now
-		# (its output away from the test's, or meson would wait for the sleep)
-		(sleep "$limit"; kill -9 "$pid") >/dev/null 2>&1 &
+		# (its output, and the TAP stream on fd 3, away from the test's, or meson would wait
+		# for the sleep)
+		(sleep "$limit"; kill -9 "$pid") >/dev/null 2>&1 3>&- &
 		local watchdog=$!
 		while kill -0 "$pid" 2>/dev/null; do
 			now=$(awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null)
