@@ -214,21 +214,6 @@ static int bode_check_format(const char *out)
 	return MG_EXIT_OK;
 }
 
-/* Check: no output is the scene read, nor the other output. */
-static int bode_check_files(const char *csv, const char *out, const char *scene_path)
-{
-	const struct mg_input in = {scene_path, "the scene"};
-	if (mg_refuse_input("bode", "--csv", csv, &in, 1, NULL) ||
-	    mg_refuse_input("bode", "--out", out, &in, 1, NULL))
-		return MG_EXIT_USAGE;
-	if (csv && out && mg_file_same(csv, out)) {
-		fprintf(stderr,
-		        "maglev bode: --csv and --out both name %s; give each its own file\n", csv);
-		return MG_EXIT_USAGE;
-	}
-	return MG_EXIT_OK;
-}
-
 /* Check: the magnet and car asked for exist in the scene. */
 static int bode_check_loop(const struct mg_scene *sc, const struct mg_loop *lp)
 {
@@ -345,8 +330,8 @@ int mg_cmd_bode(int argc, char **argv)
 	struct mg_scene sc;
 	if (rc == MG_EXIT_OK)
 		rc = mg_load_scene(&args, &sc);
-	if (rc == MG_EXIT_OK)
-		rc = bode_check_files(csv, out, args.path);
+	if (rc == MG_EXIT_OK && mg_refuse_outputs("bode", args.path, "--csv", csv, "--out", out))
+		rc = MG_EXIT_USAGE;
 	if (rc == MG_EXIT_OK)
 		rc = bode_check_loop(&sc, &lp);
 	if (rc != MG_EXIT_OK)

@@ -290,6 +290,67 @@ static void ticker_stop(struct ticker *t)
 		fprintf(stderr, "\r%*s\r", 60, "");
 }
 
+/* The girders' modes, found one after another (a ticker on a terminal); NULL if one fails. */
+static struct mg_girder **find_girders(const struct mg_scene *sc, int ng)
+{
+	struct mg_girder **g = calloc((size_t)ng, sizeof *g);
+	if (!g)
+		return NULL;
+	bool ok = true;
+	struct ticker tk;
+	ticker_start(&tk, sc, ng);
+	for (int i = 0; i < ng && ok; i++) {
+		enum mg_status st;
+		atomic_store(&tk.at, i);
+		g[i] = mg_girder_create(sc, i, &st);
+		if (!g[i]) {
+			fprintf(stderr, "maglev modes: girder %d: %s\n", i + 1, mg_status_str(st));
+			ok = false;
+		}
+	}
+	ticker_stop(&tk);
+	if (!ok) {
+		for (int i = 0; i < ng; i++)
+			mg_girder_destroy(g[i]);
+		free(g);
+		return NULL;
+	}
+	return g;
+}
+
+/* Report: each run of alike girders once, then the reference speeds. */
+static void report_girders(const struct mg_scene *sc, struct mg_girder *const *g, int ng)
+{
+	printf("natural modes of the girders (docs/model.md sec. 6.5): Bernoulli-Euler, EI %g "
+	       "kN*m^2, m %g t/m, damping ratio c/(2 m omega)\n\n",
+	       sc->guideway.ei / 1e3, sc->guideway.mass / 1e3);
+	for (int i = 0; i < ng;) {
+		int j = i;
+		while (j + 1 < ng && alike(sc, i, j + 1))
+			j++;
+		print_girder(sc, g[i], i, j);
+		i = j + 1;
+	}
+	print_speeds(sc, g[0]);
+}
+
+/* Write: the shapes' CSV. */
+static int write_csv(const char *csv, const struct mg_scene *sc, struct mg_girder *const *g, int ng)
+{
+	char err[512];
+	struct mg_out o = {0};
+	if (!mg_out_open(&o, csv, err, sizeof err)) {
+		fprintf(stderr, "maglev modes: %s\n", err);
+		return MG_EXIT_IO;
+	}
+	write_shapes(o.f, sc, g, ng);
+	if (!mg_out_close(&o, true, err, sizeof err)) {
+		fprintf(stderr, "maglev modes: %s\n", err);
+		return MG_EXIT_IO;
+	}
+	return MG_EXIT_OK;
+}
+
 int mg_cmd_modes(int argc, char **argv)
 {
 	struct mg_scene_args args = {0};
@@ -316,65 +377,19 @@ int mg_cmd_modes(int argc, char **argv)
 	int rc = mg_load_scene(&args, &sc);
 	if (rc)
 		return rc;
-	const struct mg_input in = {args.path, "the scene"};
-	if (mg_refuse_input("modes", "--csv", csv, &in, 1, NULL) ||
-	    mg_refuse_input("modes", "--out", out, &in, 1, NULL))
+	if (mg_refuse_outputs("modes", args.path, "--csv", csv, "--out", out))
 		return MG_EXIT_USAGE;
-	if (csv && out && mg_file_same(csv, out)) {
-		fprintf(stderr,
-		        "maglev modes: --csv and --out both name %s; give each its own file\n",
-		        csv);
-		return MG_EXIT_USAGE;
-	}
 	if (sc.guideway.n_modes == 0) {
 		printf("guideway.modes = 0: a rigid guideway has no modes\n");
 		return MG_EXIT_OK;
 	}
 	int ng = mg_girder_count(&sc);
-	struct mg_girder **g = calloc((size_t)ng, sizeof *g);
+	struct mg_girder **g = find_girders(&sc, ng);
 	if (!g)
 		return MG_EXIT_IO;
-	rc = MG_EXIT_OK;
-	struct ticker tk;
-	ticker_start(&tk, &sc, ng);
-	for (int i = 0; i < ng && rc == MG_EXIT_OK; i++) {
-		enum mg_status st;
-		atomic_store(&tk.at, i);
-		g[i] = mg_girder_create(&sc, i, &st);
-		if (!g[i]) {
-			fprintf(stderr, "maglev modes: girder %d: %s\n", i + 1, mg_status_str(st));
-			rc = MG_EXIT_IO;
-		}
-	}
-	ticker_stop(&tk);
-	if (rc == MG_EXIT_OK) {
-		printf(
-		    "natural modes of the girders (docs/model.md sec. 6.5): Bernoulli-Euler, EI %g "
-		    "kN*m^2, m %g t/m, damping ratio c/(2 m omega)\n\n",
-		    sc.guideway.ei / 1e3, sc.guideway.mass / 1e3);
-		for (int i = 0; i < ng;) {
-			int j = i;
-			while (j + 1 < ng && alike(&sc, i, j + 1))
-				j++;
-			print_girder(&sc, g[i], i, j);
-			i = j + 1;
-		}
-		print_speeds(&sc, g[0]);
-	}
-	if (rc == MG_EXIT_OK && csv) {
-		char err[512];
-		struct mg_out o = {0};
-		if (!mg_out_open(&o, csv, err, sizeof err)) {
-			fprintf(stderr, "maglev modes: %s\n", err);
-			rc = MG_EXIT_IO;
-		} else {
-			write_shapes(o.f, &sc, g, ng);
-			if (!mg_out_close(&o, true, err, sizeof err)) {
-				fprintf(stderr, "maglev modes: %s\n", err);
-				rc = MG_EXIT_IO;
-			}
-		}
-	}
+	report_girders(&sc, g, ng);
+	if (csv)
+		rc = write_csv(csv, &sc, g, ng);
 #if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
 		rc = draw_shapes(out, &sc, g[0]);

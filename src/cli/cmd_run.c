@@ -571,16 +571,8 @@ int mg_cmd_run(int argc, char **argv)
 		return rc;
 
 	/* an output that is the scene being read would destroy it: refused before the run */
-	const struct mg_input in = {o.scene.path, "the scene"};
-	if (mg_refuse_input("run", "--csv", o.csv, &in, 1, NULL) ||
-	    mg_refuse_input("run", "--json", o.json, &in, 1, NULL))
+	if (mg_refuse_outputs("run", o.scene.path, "--csv", o.csv, "--json", o.json))
 		return MG_EXIT_USAGE;
-	if (o.csv && o.json && (strcmp(o.csv, o.json) == 0 || mg_file_same(o.csv, o.json))) {
-		fprintf(stderr,
-		        "maglev run: --csv and --json both name %s; give each its own file\n",
-		        o.csv);
-		return MG_EXIT_USAGE;
-	}
 
 	/* both outputs are opened before the run, so that an unwritable path
 	 * fails at once, and after the handler, so that Ctrl-C removes them */

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 volatile sig_atomic_t mg_interrupted;
@@ -79,6 +80,21 @@ bool mg_refuse_input(const char *cmd, const char *option, const char *out,
 			        hint ? hint : "choose another file");
 			return true;
 		}
+	return false;
+}
+
+bool mg_refuse_outputs(const char *cmd, const char *scene, const char *option_a, const char *a,
+                       const char *option_b, const char *b)
+{
+	const struct mg_input in = {scene, "the scene"};
+	if (mg_refuse_input(cmd, option_a, a, &in, 1, NULL) ||
+	    mg_refuse_input(cmd, option_b, b, &in, 1, NULL))
+		return true;
+	if (a && b && (strcmp(a, b) == 0 || mg_file_same(a, b))) {
+		fprintf(stderr, "maglev %s: %s and %s both name %s; give each its own file\n", cmd,
+		        option_a, option_b, a);
+		return true;
+	}
 	return false;
 }
 

@@ -46,6 +46,14 @@ struct mg_input {
  */
 bool mg_refuse_input(const char *cmd, const char *option, const char *out,
                      const struct mg_input *in, int n, const char *hint);
+/**
+ * The two outputs of a command that reads one scene (option_a a, option_b b;
+ * either NULL: none) checked as every writer does: neither is the scene
+ * (mg_refuse_input), nor are they one file ("maglev CMD: --csv and --json both
+ * name F; give each its own file").  True (said) if refused.
+ */
+bool mg_refuse_outputs(const char *cmd, const char *scene, const char *option_a, const char *a,
+                       const char *option_b, const char *b);
 
 /* Set (to the signal) by SIGINT, SIGTERM or SIGHUP once mg_catch_interrupts() ran. */
 extern volatile sig_atomic_t mg_interrupted;
