@@ -154,8 +154,8 @@ static void check_run(struct mg_scene sc, int cars)
 		for (int i = -1; i < count; i++, seen++)
 			check_value((enum mg_result_id)r, &sc, &sum, i, wc);
 	}
-	printf("%d cars, %d spans: %d values of %d results checked\n", cars, sc.guideway.n_spans,
-	       seen, MG_RES_COUNT);
+	mg_note("%d cars, %d spans: %d values of %d results checked\n", cars, sc.guideway.n_spans,
+	        seen, MG_RES_COUNT);
 }
 
 /* The default sweep key: one row of params.def flagged, run.speed, shown by its symbol v. */
