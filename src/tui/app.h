@@ -10,6 +10,7 @@
 #include "mg.h"
 #include "params.h"
 #include "results.h"
+#include "sweep_channels.h"
 #include "term.h"
 
 #include <stdbool.h>
@@ -84,17 +85,6 @@ struct undo_entry {
 	char what[200];
 };
 
-/* Sweep view channels: peaks of a whole run. */
-enum sweep_channel { SW_BODY, SW_FRAME, SW_SPAN_ACC, SW_GAP_MIN, SW_CURRENT, SW_WK, SW_COUNT };
-struct sweep_channel_info {
-	enum mg_result_id id; /* results.def: its symbol (the key), shown unit and scale */
-	const char *label;    /* what the view shows of it (the largest over the spans) */
-};
-extern const struct sweep_channel_info sweep_channel_info[SW_COUNT];
-/** The value of channel c for a finished sweep job, in its shown unit: the train's (the
- * extreme over its cars, the worst car's ride), for a span's result the largest |.| over
- * the spans. */
-double sweep_value(const struct mg_job *j, enum sweep_channel c);
 /** A sweep of two keys (view_heat.c): the heat map from row y of r down, and its cursor keys. */
 void sweep_heat_draw(struct tui *t, int y, struct rect r);
 bool sweep_heat_key(struct tui *t, int key);

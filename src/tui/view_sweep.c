@@ -13,27 +13,6 @@
 
 /* ---- the speed sweep ---- */
 
-const struct sweep_channel_info sweep_channel_info[SW_COUNT] = {
-    [SW_BODY] = {MG_RES_BODY_ACC, "car body acceleration"},
-    [SW_FRAME] = {MG_RES_FRAME_ACC, "frame acceleration"},
-    [SW_SPAN_ACC] = {MG_RES_DECK_ACC, "largest deck acceleration"},
-    [SW_GAP_MIN] = {MG_RES_GAP_MIN, "minimum gap"},
-    [SW_CURRENT] = {MG_RES_CURRENT_MAX, "largest current"},
-    [SW_WK] = {MG_RES_WK_MID, "ride comfort, W_k rms mid"},
-};
-
-double sweep_value(const struct mg_job *j, enum sweep_channel c)
-{
-	const struct mg_result *r = &mg_results[sweep_channel_info[c].id];
-	double v = mg_result_value(r->id, &j->scene, &j->sum, -1, NULL);
-	if (r->where == MG_IN_SPAN) { /* every span's, reached or not */
-		v = 0.0;
-		for (int k = 0; k < mg_result_count(r, &j->scene) && k < j->sum.peaks.n_spans; k++)
-			v = fmax(v, fabs(mg_result_value(r->id, &j->scene, &j->sum, k, NULL)));
-	}
-	return (r->take == MG_TAKE_ABS ? fabs(v) : v) * r->scale;
-}
-
 /* The swept key as the view names it (the default sweep key by its symbol, "v"), and its
  * shown unit. */
 static const char *sweep_name(const struct sweep *sw)
