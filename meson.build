@@ -177,6 +177,7 @@ if have_render
     gl_sources,
     'src/render/gfx.c',
     'src/render/world.c',
+    'src/render/world_line.c',
     'src/render/camera.c',
     'src/render/hud.c',
     'src/render/png_ring.c',

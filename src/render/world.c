@@ -200,17 +200,10 @@ static bool build_body(struct builder *b, double length)
 }
 
 /* The drawn extent of span j (0-based): from x0 over len, joints left open at girder ends. */
-static void span_extent(const struct mg_world *w, int j, double *x0, double *len)
-{
-	double a = w->joint[j] ? JOINT : 0.0, b = w->joint[j + 1] ? JOINT : 0.0;
-	*x0 = w->sx[j] + a;
-	*len = w->sx[j + 1] - w->sx[j] - a - b;
-}
-
 void mg_world_sample_x(const struct mg_world *w, int j, double *x)
 {
 	double x0, len;
-	span_extent(w, j, &x0, &len);
+	mg_world_span_extent(w, j, &x0, &len);
 	for (int i = 0; i <= NX; i++)
 		x[i] = x0 + len * i / NX;
 }
@@ -345,24 +338,6 @@ void mg_world_destroy(struct mg_world *w)
 	free(w);
 }
 
-/* From the static profiles (world_impl.h). */
-double mg_world_settlement_at(const struct mg_world *w, double x)
-{
-	if (x <= 0.0)
-		return w->settle[0];
-	if (x >= w->sx[w->n_spans])
-		return w->settle[w->n_spans];
-	int j = 0;
-	while (j + 1 < w->n_spans && x > w->sx[j + 1])
-		j++;
-	double x0, len;
-	span_extent(w, j, &x0, &len);
-	double f = fmin(fmax((x - x0) / len, 0.0), 1.0) * NX;
-	int i = (int)f < NX ? (int)f : NX - 1;
-	const float *p = w->static_profile + (size_t)j * PROFILE;
-	return p[2 * i] + (f - i) * (p[2 * i + 2] - p[2 * i]);
-}
-
 double mg_world_deck_y(const struct mg_world *w, double x)
 {
 	return -w->exag * mg_world_settlement_at(w, x);
@@ -481,7 +456,7 @@ static void draw_girders(struct mg_world *w, const struct mg_view_state *s, cons
 	w->gl->Uniform1i(w->prog->deflect, 1);
 	for (int j = 0; j < w->n_spans; j++) {
 		double x0, len;
-		span_extent(w, j, &x0, &len);
+		mg_world_span_extent(w, j, &x0, &len);
 		const float *p =
 		    (s->profile ? s->profile : w->static_profile) + (size_t)j * PROFILE;
 		draw_girder(w, x0, len, p);

@@ -73,7 +73,11 @@ struct camera {
 /** The camera of view at s. */
 void mg_world_camera(const struct mg_world *w, enum mg_view view, const struct mg_view_state *s,
                      struct camera *cam);
-/** Static line of the settled supports at x (m down); level s_0 / s_N off the route. */
+/** Static line of the settled supports at x (m down); level s_0 / s_N off the route
+ * (world_line.c). */
 double mg_world_settlement_at(const struct mg_world *w, double x);
+/** Span j's girder as drawn: from x0 (m), length len (m), short of the joints at its ends
+ * (world_line.c). */
+void mg_world_span_extent(const struct mg_world *w, int j, double *x0, double *len);
 
 #endif
