@@ -530,18 +530,18 @@ static void print_summary(const struct run_opts *o, const struct mg_scene *sc,
 		    m1);
 }
 
-int mg_cmd_run(int argc, char **argv)
+/* Parse: the options into o; MG_EXIT_OK or a usage error's status (said). */
+static int run_parse(int argc, char **argv, struct run_opts *o)
 {
-	struct run_opts o = {.every = 1};
 	const char *every = NULL;
-	const struct mg_opt opts[] = {{.name = "--csv", .what = "a file name", .value = &o.csv},
-	                              {.name = "--json", .what = "a file name", .value = &o.json},
+	const struct mg_opt opts[] = {{.name = "--csv", .what = "a file name", .value = &o->csv},
+	                              {.name = "--json", .what = "a file name", .value = &o->json},
 	                              {.name = "--every", .what = "a number", .value = &every},
-	                              {.name = "--quiet", .alias = "-q", .flag = &o.quiet},
+	                              {.name = "--quiet", .alias = "-q", .flag = &o->quiet},
 	                              MG_OPT_END};
-	if (mg_scan("run", argc, argv, &o.scene, opts, NULL, 0, NULL))
+	if (mg_scan("run", argc, argv, &o->scene, opts, NULL, 0, NULL))
 		return MG_EXIT_USAGE;
-	if (!o.scene.path) {
+	if (!o->scene.path) {
 		fprintf(stderr, "maglev run: which scene? e.g. maglev run scenes/default.scene\n");
 		return MG_EXIT_USAGE;
 	}
@@ -554,101 +554,146 @@ int mg_cmd_run(int argc, char **argv)
 			        every);
 			return MG_EXIT_USAGE;
 		}
-		if (!o.csv) {
+		if (!o->csv) {
 			fprintf(
 			    stderr,
 			    "maglev run: --every %s: thins the --csv rows, but there is no --csv\n",
 			    every);
 			return MG_EXIT_USAGE;
 		}
-		o.every = (int)n;
+		o->every = (int)n;
 	}
-	if ((o.csv && strcmp(o.csv, "-") == 0) || (o.json && strcmp(o.json, "-") == 0))
-		o.quiet = true; /* standard output holds the file: the summary stays out of it */
-	struct mg_scene sc;
-	int rc = mg_load_scene(&o.scene, &sc);
-	if (rc)
-		return rc;
+	if ((o->csv && strcmp(o->csv, "-") == 0) || (o->json && strcmp(o->json, "-") == 0))
+		o->quiet = true; /* standard output holds the file: the summary stays out of it */
+	return MG_EXIT_OK;
+}
 
-	/* an output that is the scene being read would destroy it: refused before the run */
-	if (mg_refuse_outputs("run", o.scene.path, "--csv", o.csv, "--json", o.json))
-		return MG_EXIT_USAGE;
-
-	/* both outputs are opened before the run, so that an unwritable path
-	 * fails at once, and after the handler, so that Ctrl-C removes them */
+/*
+ * Open: both outputs before the run, so that an unwritable path fails at
+ * once, and after the handler, so that Ctrl-C removes them.
+ */
+static int run_open(const struct run_opts *o, struct mg_out *csv, struct mg_out *js)
+{
 	char err[512];
-	struct mg_out csv = {0}, js = {0};
 	mg_catch_interrupts();
-	if (o.csv && !mg_out_open(&csv, o.csv, err, sizeof err)) {
+	if (o->csv && !mg_out_open(csv, o->csv, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		return MG_EXIT_IO;
 	}
-	if (o.json && !mg_out_open(&js, o.json, err, sizeof err)) {
+	if (o->json && !mg_out_open(js, o->json, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
-		mg_out_close(&csv, false, err, sizeof err);
+		mg_out_close(csv, false, err, sizeof err);
 		return MG_EXIT_IO;
 	}
-	struct csv_writer w = {.f = csv.f,
-	                       .scene = &sc,
-	                       .every = o.every,
-	                       .t_digits = mg_decimals(sc.run.dt),
-	                       .x_digits = mg_decimals(sc.run.speed * sc.run.dt)};
-	struct mg_summary sum;
+	return MG_EXIT_OK;
+}
+
+/* The outputs removed, the files as they were. */
+static void run_discard(struct mg_out *csv, struct mg_out *js)
+{
+	char err[512];
+	mg_out_close(csv, false, err, sizeof err);
+	mg_out_close(js, false, err, sizeof err);
+}
+
+/*
+ * Compute: the run, its rows into the CSV as they come; MG_EXIT_OK when it
+ * ended (completed or as a physical outcome), else the status, said, with
+ * the outputs removed.
+ */
+static int run_compute(const struct run_opts *o, const struct mg_scene *sc, struct mg_out *csv,
+                       struct mg_out *js, struct mg_summary *sum, double *wall)
+{
+	struct csv_writer w = {.f = csv->f,
+	                       .scene = sc,
+	                       .every = o->every,
+	                       .t_digits = mg_decimals(sc->run.dt),
+	                       .x_digits = mg_decimals(sc->run.speed * sc->run.dt)};
 	double t0 = mg_now_s();
 	struct mg_cancel on_interrupt = {interrupted, NULL};
-	enum mg_status st = mg_run_cancellable(&sc, NULL, write_row, &w, &on_interrupt, &sum);
-	double wall = mg_now_s() - t0;
+	enum mg_status st = mg_run_cancellable(sc, NULL, write_row, &w, &on_interrupt, sum);
+	*wall = mg_now_s() - t0;
 	if (w.failed) { /* the commit fails, removes the file and says why */
-		mg_out_close(&csv, true, err, sizeof err);
-		mg_out_close(&js, false, NULL, 0);
+		char err[512];
+		mg_out_close(csv, true, err, sizeof err);
+		mg_out_close(js, false, NULL, 0);
 		fprintf(stderr, "maglev run: %s; the run stopped at t = %.4f s\n", err,
-		        sum.event.t);
+		        sum->event.t);
 		return MG_EXIT_IO;
 	}
 	if (st == MG_CANCELLED) {
-		mg_out_close(&csv, false, err, sizeof err);
-		mg_out_close(&js, false, err, sizeof err);
-		fprintf(stderr, "maglev run: interrupted at t = %.4f s%s%s%s%s%s\n", sum.event.t,
-		        o.csv || o.json ? "; not written: " : "", o.csv ? o.csv : "",
-		        o.csv && o.json ? ", " : "", o.json ? o.json : "",
-		        o.csv || o.json ? " (left as they were)" : "");
+		run_discard(csv, js);
+		fprintf(stderr, "maglev run: interrupted at t = %.4f s%s%s%s%s%s\n", sum->event.t,
+		        o->csv || o->json ? "; not written: " : "", o->csv ? o->csv : "",
+		        o->csv && o->json ? ", " : "", o->json ? o->json : "",
+		        o->csv || o->json ? " (left as they were)" : "");
 		return MG_EXIT_INTERRUPTED;
 	}
 	if (st != MG_OK) {
 		fprintf(stderr, "maglev run: %s\n", mg_status_str(st));
-		mg_out_close(&csv, false, err, sizeof err);
-		mg_out_close(&js, false, err, sizeof err);
+		run_discard(csv, js);
 		return MG_EXIT_IO;
 	}
-	const struct mg_event *ev = &sum.event;
+	return MG_EXIT_OK;
+}
+
+/* Report and write: the summary, the CSV's footer, the JSON; the exit status of the run. */
+static int run_report(const struct run_opts *o, const struct mg_scene *sc,
+                      const struct mg_summary *sum, double wall, struct mg_out *csv,
+                      struct mg_out *js)
+{
+	const struct mg_event *ev = &sum->event;
 	struct mg_derived d;
-	mg_derive(&sc, &d);
-	struct mg_girder_band *band = mg_bands_of(&sc, "run");
+	mg_derive(sc, &d);
+	struct mg_girder_band *band = mg_bands_of(sc, "run");
 	if (!band) {
-		mg_out_close(&csv, false, err, sizeof err);
-		mg_out_close(&js, false, err, sizeof err);
+		run_discard(csv, js);
 		return MG_EXIT_IO;
 	}
-	int n_bands = mg_girder_count(&sc);
+	int n_bands = mg_girder_count(sc);
 	struct bands bd = {band, n_bands, mg_girder_band_lowest(band, n_bands)};
 	int exit_code = mg_outcome_exit(ev->status);
-	if (!o.quiet)
-		print_summary(&o, &sc, &d, &sum, wall, &bd);
+	char err[512];
+	if (!o->quiet)
+		print_summary(o, sc, &d, sum, wall, &bd);
 	else if (ev->status != MG_OK)
 		mg_print_outcome(stderr, ev); /* --quiet: stdout stays empty (or the files) */
-	if (o.csv)
-		csv_footer(csv.f, &o, &sc, ev, &bd);
-	if (o.csv && !mg_out_close(&csv, true, err, sizeof err)) {
+	if (o->csv)
+		csv_footer(csv->f, o, sc, ev, &bd);
+	if (o->csv && !mg_out_close(csv, true, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		exit_code = MG_EXIT_IO;
 	}
-	if (o.json) {
-		write_json(js.f, o.scene.path, &sc, &d, &sum, &bd);
-		if (!mg_out_close(&js, true, err, sizeof err)) {
+	if (o->json) {
+		write_json(js->f, o->scene.path, sc, &d, sum, &bd);
+		if (!mg_out_close(js, true, err, sizeof err)) {
 			fprintf(stderr, "maglev run: %s\n", err);
 			exit_code = MG_EXIT_IO;
 		}
 	}
 	free(band);
 	return exit_code;
+}
+
+int mg_cmd_run(int argc, char **argv)
+{
+	struct run_opts o = {.every = 1};
+	int rc = run_parse(argc, argv, &o);
+	struct mg_scene sc;
+	if (rc == MG_EXIT_OK)
+		rc = mg_load_scene(&o.scene, &sc);
+	/* an output that is the scene being read would destroy it: refused before the run */
+	if (rc == MG_EXIT_OK &&
+	    mg_refuse_outputs("run", o.scene.path, "--csv", o.csv, "--json", o.json))
+		rc = MG_EXIT_USAGE;
+	struct mg_out csv = {0}, js = {0};
+	if (rc == MG_EXIT_OK)
+		rc = run_open(&o, &csv, &js);
+	struct mg_summary sum;
+	double wall = 0.0;
+	if (rc == MG_EXIT_OK)
+		rc = run_compute(&o, &sc, &csv, &js, &sum, &wall);
+	if (rc != MG_EXIT_OK)
+		return rc;
+	return run_report(&o, &sc, &sum, wall, &csv, &js);
 }
