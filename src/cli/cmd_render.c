@@ -406,42 +406,49 @@ static int render_end(const struct request *rq, enum mg_movie_status st,
 	return mg_outcome_exit(res->event.status);
 }
 
-int mg_cmd_render(int argc, char **argv)
+/* What the checks found: a folder to make, and an earlier render's frames in it. */
+struct render_plan {
+	bool make_out;
+	int old;           /* frame_*.png of an earlier render there */
+	char ffmpeg[4096]; /* the encoder found for --video */
+};
+
+/* Check: the outputs (the folder, the encoder, an earlier render's frames), before the scene. */
+static int render_check_outputs(struct request *rq, struct render_plan *pl)
 {
-	struct request rq = {0};
-	int rc = read_request(argc, argv, &rq);
-	if (rc)
-		return rc;
-	struct mg_movie_config *cfg = &rq.cfg;
-	bool make_out = false;
-	char ffmpeg[4096] = "";
-	if (cfg->out_dir && !check_out(cfg->out_dir, &make_out))
+	struct mg_movie_config *cfg = &rq->cfg;
+	int rc;
+	if (cfg->out_dir && !check_out(cfg->out_dir, &pl->make_out))
 		return MG_EXIT_IO;
-	if (rq.video && (rc = check_video(&rq, ffmpeg, sizeof ffmpeg)))
+	if (rq->video && (rc = check_video(rq, pl->ffmpeg, sizeof pl->ffmpeg)))
 		return rc;
 	/* an earlier render's frames would be joined with these by the ffmpeg command */
-	int old = cfg->out_dir && !make_out ? old_frames(cfg->out_dir, false) : 0;
-	if (old > 0 && !rq.overwrite) {
+	pl->old = cfg->out_dir && !pl->make_out ? old_frames(cfg->out_dir, false) : 0;
+	if (pl->old > 0 && !rq->overwrite) {
 		fprintf(stderr,
 		        "maglev render: %s holds %d frame_*.png of an earlier render, which a "
 		        "video of these frames would take in too: render into an empty folder, or "
 		        "add --overwrite to remove them first\n",
-		        cfg->out_dir, old);
+		        cfg->out_dir, pl->old);
 		return MG_EXIT_USAGE;
 	}
-	struct mg_scene sc;
-	if ((rc = mg_load_scene(&rq.args, &sc)))
-		return rc;
-	if (scene_is_output(&rq))
+	return MG_EXIT_OK;
+}
+
+/* Check: the scene against the request (its outputs, --span, the frame count). */
+static int render_check_scene(struct request *rq, const struct mg_scene *sc)
+{
+	struct mg_movie_config *cfg = &rq->cfg;
+	if (scene_is_output(rq))
 		return MG_EXIT_USAGE;
-	if (rq.span > sc.guideway.n_spans) {
-		fprintf(stderr, "maglev render: --span %d: the scene has spans 1 to %d\n", rq.span,
-		        sc.guideway.n_spans);
+	if (rq->span > sc->guideway.n_spans) {
+		fprintf(stderr, "maglev render: --span %d: the scene has spans 1 to %d\n", rq->span,
+		        sc->guideway.n_spans);
 		return MG_EXIT_USAGE;
 	}
-	cfg->span = rq.span;
+	cfg->span = rq->span;
 	struct mg_derived d;
-	mg_derive(&sc, &d);
+	mg_derive(sc, &d);
 	double n_frames = floor(d.t_end * cfg->fps * cfg->slowmo) + 1.0;
 	if (n_frames > MAX_FRAMES) {
 		fprintf(stderr,
@@ -450,14 +457,18 @@ int mg_cmd_render(int argc, char **argv)
 		        n_frames, d.t_end, cfg->fps, cfg->slowmo, MAX_FRAMES);
 		return MG_EXIT_USAGE;
 	}
+	return MG_EXIT_OK;
+}
 
-	/* the scene is good: now, and only now, the folder changes */
-	if (make_out && mkdir(cfg->out_dir, 0777) != 0 && errno != EEXIST) {
+/* The scene is good: now, and only now, the folder changes (made, or emptied of old frames). */
+static int render_prepare_folder(const struct mg_movie_config *cfg, const struct render_plan *pl)
+{
+	if (pl->make_out && mkdir(cfg->out_dir, 0777) != 0 && errno != EEXIST) {
 		fprintf(stderr, "maglev render: %s: cannot make the folder: %s\n", cfg->out_dir,
 		        strerror(errno));
 		return MG_EXIT_IO;
 	}
-	if (old > 0) {
+	if (pl->old > 0) {
 		if (old_frames(cfg->out_dir, true) < 0) {
 			fprintf(stderr, "maglev render: %s: cannot remove the earlier frames: %s\n",
 			        cfg->out_dir, strerror(errno));
@@ -466,36 +477,61 @@ int mg_cmd_render(int argc, char **argv)
 		fprintf(stderr,
 		        "maglev render: removed the %d frame_*.png of an earlier render from %s "
 		        "(--overwrite)\n",
-		        old, cfg->out_dir);
+		        pl->old, cfg->out_dir);
 	}
+	return MG_EXIT_OK;
+}
+
+/* Compute: the frames (and the video through the encoder); the exit status, reported. */
+static int render_frames(struct request *rq, const struct mg_scene *sc, const char *ffmpeg)
+{
+	struct mg_movie_config *cfg = &rq->cfg;
 	cfg->png = cfg->out_dir != NULL;
-	struct mg_encoder enc = {.pid = -1, .fd = -1, .stall_s = rq.stall_s};
-	cfg->video_stall_s = rq.stall_s;
+	struct mg_encoder enc = {.pid = -1, .fd = -1, .stall_s = rq->stall_s};
+	cfg->video_stall_s = rq->stall_s;
 	char err[1024] = "";
-	if (rq.video) {
-		if (!mg_encoder_start(&enc, ffmpeg, rq.video, cfg->width, cfg->height, cfg->fps,
+	if (rq->video) {
+		if (!mg_encoder_start(&enc, ffmpeg, rq->video, cfg->width, cfg->height, cfg->fps,
 		                      err, sizeof err)) {
 			fprintf(stderr, "maglev render: %s\n", err);
 			return MG_EXIT_IO;
 		}
 		cfg->video_fd = enc.fd;
 	}
-
 	struct mg_cancel on_interrupt = {stop_asked, NULL};
 	cfg->cancel = &on_interrupt; /* Ctrl-C during the rail's set-up stops it too */
 	mg_catch_interrupts();       /* one handler for every command (output.c) */
 	struct progress pr = {isatty(STDERR_FILENO) != 0, 0};
 	struct mg_movie_result res;
-	enum mg_movie_status st = mg_movie_render(&sc, cfg, on_frame, &pr, &res, err, sizeof err);
+	enum mg_movie_status st = mg_movie_render(sc, cfg, on_frame, &pr, &res, err, sizeof err);
 	if (pr.last_len)
 		fputc('\n', stderr);
 	/* the video is kept if every frame was drawn and ffmpeg finishes it; on Ctrl-C ffmpeg
 	 * is ended and the unfinished video removed (README: render with --out to keep the
 	 * frames), so that the stop is within a second whatever ffmpeg is doing */
 	char verr[512] = "";
-	bool video_ok = !rq.video || mg_encoder_finish(&enc, st == MG_MOVIE_OK && !mg_interrupted,
-	                                               verr, sizeof verr);
-	if (st == MG_MOVIE_OK && rq.video && (enc.interrupted || mg_interrupted))
+	bool video_ok = !rq->video || mg_encoder_finish(&enc, st == MG_MOVIE_OK && !mg_interrupted,
+	                                                verr, sizeof verr);
+	if (st == MG_MOVIE_OK && rq->video && (enc.interrupted || mg_interrupted))
 		st = MG_MOVIE_CANCELLED; /* Ctrl-C after the last frame, or as ffmpeg finished */
-	return render_end(&rq, st, &res, video_ok, err, verr, &sc);
+	return render_end(rq, st, &res, video_ok, err, verr, sc);
+}
+
+int mg_cmd_render(int argc, char **argv)
+{
+	struct request rq = {0};
+	struct render_plan pl = {0};
+	struct mg_scene sc;
+	int rc = read_request(argc, argv, &rq);
+	if (rc == MG_EXIT_OK)
+		rc = render_check_outputs(&rq, &pl);
+	if (rc == MG_EXIT_OK)
+		rc = mg_load_scene(&rq.args, &sc);
+	if (rc == MG_EXIT_OK)
+		rc = render_check_scene(&rq, &sc);
+	if (rc == MG_EXIT_OK)
+		rc = render_prepare_folder(&rq.cfg, &pl);
+	if (rc != MG_EXIT_OK)
+		return rc;
+	return render_frames(&rq, &sc, pl.ffmpeg);
 }
