@@ -71,18 +71,24 @@ void sweep_reap(struct sweep *sw)
 	sw->n_retired = k;
 }
 
-void sweep_finish(struct sweep *sw)
+/* The view lets go of its pool and of what it pointed into (the pool itself is not freed). */
+static void detach(struct sweep *sw)
 {
-	for (int i = 0; i < sw->n_retired; i++)
-		pool_free(sw->retired[i]);
-	sw->n_retired = 0;
-	pool_free(sw->pool);
 	sw->pool = NULL;
 	sw->jobs = NULL;
 	sw->speed = NULL;
 	sw->value2 = NULL;
 	sw->cell = NULL;
 	sw->n = 0;
+}
+
+void sweep_finish(struct sweep *sw)
+{
+	for (int i = 0; i < sw->n_retired; i++)
+		pool_free(sw->retired[i]);
+	sw->n_retired = 0;
+	pool_free(sw->pool);
+	detach(sw);
 }
 
 double sweep_wall(const struct sweep *sw)
@@ -96,12 +102,7 @@ double sweep_wall(const struct sweep *sw)
 static void retire(struct sweep *sw)
 {
 	struct sweep_pool *p = sw->pool;
-	sw->pool = NULL;
-	sw->jobs = NULL;
-	sw->speed = NULL;
-	sw->value2 = NULL;
-	sw->cell = NULL;
-	sw->n = 0;
+	detach(sw);
 	if (!p)
 		return;
 	p->stop = 1;
