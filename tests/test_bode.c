@@ -91,23 +91,32 @@ static void sys_free(struct sys *s)
 	free(s->cl);
 }
 
+/* max |A_open + b c^T - A| over the entries, A the scene's closed loop (mg_linear_system);
+ * *scale its largest entry. */
+static double reclosed_error(const struct mg_scene *sc, const struct sys *s, double *scale)
+{
+	double *lin = malloc(sizeof(double) * (size_t)s->n * (size_t)s->n);
+	mg_linear_system(sc, lin);
+	double worst = 0.0;
+	*scale = 0.0;
+	for (int i = 0; i < s->n * s->n; i++) {
+		worst = fmax(worst, fabs(s->cl[i] - lin[i]));
+		*scale = fmax(*scale, fabs(lin[i]));
+	}
+	free(lin);
+	return worst;
+}
+
 /* The break opens the real loop: A_open + b c^T is the closed loop of sec. 8. */
 static void check_break(const struct mg_scene *sc, const char *what)
 {
 	for (int m = 1; m <= sc->vehicle.n_magnets; m += sc->vehicle.n_magnets - 1) {
 		struct sys s = sys_of(sc, (struct mg_loop){m, false, 1});
-		double *lin = malloc(sizeof(double) * (size_t)s.n * (size_t)s.n);
-		mg_linear_system(sc, lin);
-		double worst = 0.0, scale = 0.0;
-		for (int i = 0; i < s.n * s.n; i++) {
-			worst = fmax(worst, fabs(s.cl[i] - lin[i]));
-			scale = fmax(scale, fabs(lin[i]));
-		}
+		double scale, worst = reclosed_error(sc, &s, &scale);
 		mg_check(
 		    worst <= 1e-13 * scale,
 		    "%s, loop broken at magnet %d: A_open + b c^T = the closed loop (%.1e of %.1e)",
 		    what, m, worst, scale);
-		free(lin);
 		sys_free(&s);
 	}
 }
@@ -123,13 +132,7 @@ static void check_train_break(const struct mg_scene *sc, const char *what)
 	int ns = mg_linear_car_size(sc), K = sc->vehicle.n_magnets;
 	for (int m = 1; m <= K; m += K - 1) {
 		struct sys s = sys_of(sc, (struct mg_loop){m, false, 2});
-		double *lin = malloc(sizeof(double) * (size_t)s.n * (size_t)s.n);
-		mg_linear_system(sc, lin);
-		double worst = 0.0, scale = 0.0;
-		for (int i = 0; i < s.n * s.n; i++) {
-			worst = fmax(worst, fabs(s.cl[i] - lin[i]));
-			scale = fmax(scale, fabs(lin[i]));
-		}
+		double scale, worst = reclosed_error(sc, &s, &scale);
 		int outside = 0, inside = 0;
 		for (int i = 0; i < s.n; i++) {
 			bool in = i >= ns && i < 2 * ns;
@@ -143,7 +146,6 @@ static void check_train_break(const struct mg_scene *sc, const char *what)
 		    "(%d states, %.1e of %.1e), the break in car 2's states only (%d inside, %d "
 		    "outside)",
 		    what, m, s.n, worst, scale, inside, outside);
-		free(lin);
 		sys_free(&s);
 	}
 }
