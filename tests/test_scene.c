@@ -8,6 +8,7 @@
 #include "scene_io.h"
 #include "units.h"
 
+#include <ctype.h>
 #include <dirent.h>
 #include <inttypes.h>
 #include <locale.h>
@@ -122,6 +123,47 @@ static void test_units(void)
 	check_refused("1,5 m", "m", "m", "malformed unit ',5 m' (got '1,5 m')");
 	check_refused("", "m", "m", "missing value");
 	check_refused("3 furlong", "m", "m", "unknown unit 'furlong' (got '3 furlong')");
+	/* did you mean: the key's unit typed another way, an alias, a word one letter off */
+	check_refused("400kmh", "m/s", "km/h",
+	              "unknown unit 'kmh' (got '400kmh'); did you mean '400 km/h'?");
+	check_refused("400 KM/H", "m/s", "km/h",
+	              "unknown unit 'KM' (got '400 KM/H'); did you mean '400 km/h'?");
+	check_refused("400 kph", "m/s", "km/h",
+	              "unknown unit 'kph' (got '400 kph'); did you mean '400 km/h'?");
+	check_refused("400 m/sec", "m/s", "km/h",
+	              "unknown unit 'sec' (got '400 m/sec'); did you mean '400 m/s'?");
+	check_refused("15 MM", "m", "mm", "unknown unit 'MM' (got '15 MM'); did you mean '15 mm'?");
+	check_refused("2 tonnes/m", "kg/m", "t/m",
+	              "unknown unit 'tonnes' (got '2 tonnes/m'); did you mean '2 t/m'?");
+	check_refused("400 km/H", "m/s", "km/h",
+	              "must be in km/h or another unit of m/s (got '400 km/H'); did you mean "
+	              "'400 km/h'?");
+	/* no offer of a unit of another kind, nor of one far from what was typed */
+	check_refused("3 kg", "m", "mm", "must be in mm or another unit of m (got '3 kg')");
+	check_refused("3 kph", "m", "mm", "unknown unit 'kph' (got '3 kph')");
+	/* every key's shown unit, typed in capitals without its '/' '*' '^', is offered back */
+	for (int i = 0; i < mg_param_count; i++) {
+		const struct mg_param *p = &mg_params[i];
+		if (!p->show_unit || strcmp(p->show_unit, "1") == 0 || !p->si_unit ||
+		    strcmp(p->si_unit, "") == 0)
+			continue;
+		char typed[64] = "7 ", want[200];
+		size_t k = 2;
+		for (const char *c = p->show_unit; *c && k + 1 < sizeof typed; c++)
+			if (isalnum((unsigned char)*c))
+				typed[k++] = (char)toupper((unsigned char)*c);
+		typed[k] = '\0';
+		if (k == 2 || p->show_unit[0] == '1')
+			continue; /* "%" has no letters; "1/m" run together is no unit */
+		double v;
+		char why[200] = "";
+		snprintf(want, sizeof want, "did you mean '7 %s'?", p->show_unit);
+		bool exact = strcmp(typed + 2, p->show_unit) == 0;
+		mg_check(exact || (mg_quantity_parse(typed, p->si_unit, p->show_unit, &v, why,
+		                                     sizeof why) != 0 &&
+		                   strstr(why, want)),
+		         "%s: '%s' offers '%s' (\"%s\")", p->key, typed, p->show_unit, why);
+	}
 	check_refused("3 kN m", "N*m", "N*m",
 	              "use '*' between the symbols of unit 'kN m' (got '3 kN m')");
 	check_refused("3 m^", "m", "m", "malformed exponent in unit 'm^' (got '3 m^')");

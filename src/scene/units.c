@@ -380,6 +380,151 @@ static bool plain_spaces(const char *text, char *out, size_t len)
 	return true;
 }
 
+/* ---- "did you mean": a unit of the right kind that was typed another way ---- */
+
+/* text's letters, digits and UTF-8 bytes, lower case: "km/h" and "KMH" are both "kmh" */
+static void squash(const char *text, char *out, size_t len)
+{
+	size_t k = 0;
+	for (const unsigned char *p = (const unsigned char *)text; *p && k + 1 < len; p++)
+		if (isalnum(*p) || *p >= 0x80)
+			out[k++] = (char)tolower(*p);
+	out[k] = '\0';
+}
+
+/* Whether a and b differ by at most one insertion, deletion or substitution. */
+static bool one_edit(const char *a, const char *b)
+{
+	size_t na = strlen(a), nb = strlen(b);
+	if (na < nb)
+		return one_edit(b, a);
+	if (na - nb > 1)
+		return false;
+	size_t i = 0;
+	while (i < nb && a[i] == b[i])
+		i++;
+	if (i == na)
+		return true;
+	return strcmp(a + i + 1, na == nb ? b + i + 1 : b + i) == 0;
+}
+
+/* How near typed is to unit: 0 the same letters (case, '/', '*', '^' and blanks aside),
+ * 1 one letter off (units of three letters or more), 2 not near. */
+static int unit_nearness(const char *typed, const char *unit)
+{
+	char a[64], b[64];
+	squash(typed, a, sizeof a);
+	squash(unit, b, sizeof b);
+	if (a[0] == '\0' || b[0] == '\0')
+		return 2;
+	if (strcmp(a, b) == 0)
+		return 0;
+	return strlen(b) >= 3 && strlen(a) >= 3 && one_edit(a, b) ? 1 : 2;
+}
+
+/* Spellings people use for a unit that is not one of ours. */
+static const struct {
+	const char *typed, *unit;
+} unit_aliases[] = {
+    {"kph", "km/h"}, {"kmph", "km/h"}, {"mps", "m/s"},  {"hertz", "Hz"},
+    {"sec", "s"},    {"secs", "s"},    {"hr", "h"},     {"hrs", "h"},
+    {"tonne", "t"},  {"tonnes", "t"},  {"ohms", "Ohm"},
+};
+
+static bool is_symbol(const char *name, size_t n)
+{
+	for (size_t i = 0; i < sizeof unit_symbols / sizeof unit_symbols[0]; i++)
+		if (strlen(unit_symbols[i].name) == n &&
+		    strncmp(unit_symbols[i].name, name, n) == 0)
+			return true;
+	return false;
+}
+
+/* The symbol (or alias's unit) nearest to the word w of n bytes, NULL if none is near. */
+static const char *nearest_symbol(const char *w, size_t n)
+{
+	char word[64];
+	snprintf(word, sizeof word, "%.*s", (int)n, w);
+	for (size_t i = 0; i < sizeof unit_aliases / sizeof unit_aliases[0]; i++)
+		if (unit_nearness(word, unit_aliases[i].typed) == 0)
+			return unit_aliases[i].unit;
+	const char *best = NULL;
+	int near = 2;
+	for (size_t i = 0; i < sizeof unit_symbols / sizeof unit_symbols[0]; i++) {
+		int d = unit_nearness(word, unit_symbols[i].name);
+		if (d < near)
+			near = d, best = unit_symbols[i].name;
+	}
+	return best;
+}
+
+/* typed with each word that is not a symbol replaced by the nearest one, into out; false
+ * if a word has none near. */
+static bool respell(const char *typed, char *out, size_t len)
+{
+	size_t k = 0;
+	for (const char *p = typed; *p;) {
+		size_t n = 0;
+		while (isalpha((unsigned char)p[n]) || (unsigned char)p[n] >= 0x80)
+			n++;
+		const char *put = p;
+		size_t m = n ? n : 1;
+		if (n && !is_symbol(p, n)) {
+			put = nearest_symbol(p, n);
+			if (!put)
+				return false;
+			m = strlen(put);
+		}
+		if (k + m + 1 > len)
+			return false;
+		memcpy(out + k, put, m);
+		k += m;
+		p += n ? n : 1;
+	}
+	out[k] = '\0';
+	return true;
+}
+
+/* Offers in out a unit of want's kind that typed (an unknown unit) may have meant: the
+ * key's show or SI unit typed another way, or typed with its unknown words respelt as the
+ * nearest symbols; false if none is near or of the right kind. */
+static bool suggest_unit(const char *typed, const struct mg_unit *want, const char *si_unit,
+                         const char *show_unit, char *out, size_t len)
+{
+	const char *named[] = {show_unit, si_unit};
+	for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
+		if (strcmp(named[i], "1") != 0 && unit_nearness(typed, named[i]) == 0) {
+			snprintf(out, len, "%s", named[i]);
+			return true;
+		}
+	struct mg_unit u;
+	for (size_t i = 0; i < sizeof unit_aliases / sizeof unit_aliases[0]; i++)
+		if (unit_nearness(typed, unit_aliases[i].typed) == 0 &&
+		    mg_unit_parse(unit_aliases[i].unit, &u, NULL, 0) == 0 &&
+		    mg_unit_compatible(want, &u)) {
+			snprintf(out, len, "%s", unit_aliases[i].unit);
+			return true;
+		}
+	return respell(typed, out, len) && mg_unit_parse(out, &u, NULL, 0) == 0 &&
+	       mg_unit_compatible(want, &u);
+}
+
+/* Adds to the message in why, about the unit typed after the number b..end, the value
+ * written with a unit of want's kind near what was typed, if there is one. */
+static void offer_unit(const char *b, int n, const char *end, const struct mg_unit *want,
+                       const char *si_unit, const char *show_unit, char *why, size_t whylen)
+{
+	char unit[64], typed[64];
+	snprintf(typed, sizeof typed, "%.*s", (int)(n - (end - b)), end);
+	int digits = (int)(end - b);
+	while (digits > 0 && isspace((unsigned char)b[digits - 1]))
+		digits--;
+	size_t k = why ? strlen(why) : 0;
+	if (why && suggest_unit(typed, want, si_unit, show_unit, unit, sizeof unit) &&
+	    strcmp(unit, typed) != 0)
+		mg_say(why + k, whylen - k, "; did you mean '%.*s %s'?", digits, b, unit);
+}
+
 static int quantity_parse_raw(const char *text, const char *si_unit, const char *show_unit,
                               double *si, char *why, size_t whylen)
 {
@@ -426,6 +571,8 @@ static int quantity_parse_raw(const char *text, const char *si_unit, const char 
 		char reason[96];
 		if (mg_unit_parse(end, &got, reason, sizeof reason) != 0) {
 			mg_say(why, whylen, "%s (got '%.*s')", reason, n, b);
+			if (strncmp(reason, "unknown unit", 12) == 0)
+				offer_unit(b, n, end, &want, si_unit, show_unit, why, whylen);
 			return -1;
 		}
 		if (!mg_unit_compatible(&want, &got)) {
@@ -440,6 +587,7 @@ static int quantity_parse_raw(const char *text, const char *si_unit, const char 
 				mg_say(why, whylen,
 				       "must be in %s or another unit of %s (got '%.*s')",
 				       show_unit, si_unit, n, b);
+			offer_unit(b, n, end, &want, si_unit, show_unit, why, whylen);
 			return -1;
 		}
 	}
