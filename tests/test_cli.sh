@@ -208,4 +208,16 @@ check "check: a train that stops before the route is refused on run.acceleration
 check "sweep with run.acceleration: the reference speeds are those the runs pass through" bash -c \
 	"'$maglev' sweep scenes/default.scene --speed 300:320:20 --csv '$tmp/swa0.csv' -q && ! grep -q '^# reference,' '$tmp/swa0.csv' && '$maglev' sweep scenes/default.scene --speed 300:320:20 --set run.acceleration=15 --csv '$tmp/swa1.csv' -q && grep -q '^# reference,span passing = frame heave (v = f L/i),1,4.96484,124.121,446.835,' '$tmp/swa1.csv'"
 
+# maglev scenes: each scene's whole first sentence, wrapped, never cut (issue 25)
+mkdir -p "$tmp/data/scenes"
+printf '%s\n' '; Sec. 6.1 of a paper: a long first sentence that runs over three lines of' \
+	'; the comment, so that the listing has to wrap it, with Eq. 27 and e.g. an' \
+	'; abbreviation inside, up to its very end here.  A second sentence not shown.' \
+	'' '[run]' >"$tmp/data/scenes/a-very-long-scene-name.scene"
+MAGLEV_DATA="$tmp/data" "$maglev" scenes >"$tmp/scenes.txt"
+check "scenes: no line wider than 79 columns" awk 'length > 79 { bad = 1 } END { exit bad }' "$tmp/scenes.txt"
+check "scenes: the whole first sentence, wrapped under its start, and not the second" bash -c \
+	"awk '/a-very-long-scene-name/ { on = 1 } on && (/^  [^ ]/ || !/^ /) && !/a-very-long/ { on = 0 } on' '$tmp/scenes.txt' | sed 's/^  a-very-long-scene-name //; s/^ *//' | tr '\\n' ' ' | grep -qx 'Sec. 6.1 of a paper: a long first sentence that runs over three lines of the comment, so that the listing has to wrap it, with Eq. 27 and e.g. an abbreviation inside, up to its very end here. '"
+check "scenes: the default scene's sentence ends with its speed" grep -q '5), at 400 km/h\.$' "$tmp/scenes.txt"
+
 finish

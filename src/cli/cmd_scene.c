@@ -3,10 +3,12 @@
 #include "output.h"
 #include "scene_io.h"
 
+#include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,25 +25,88 @@ static int is_scene_entry(const struct dirent *e)
 	return n > 6 && strcmp(e->d_name + n - 6, ".scene") == 0;
 }
 
-/* The first line of the scene's leading comment, without its ';' or '#'; "" if none. */
+/* The leading comment's first paragraph, its lines joined, without ';' or '#'. */
+static void scene_comment(FILE *f, char *text, size_t len)
+{
+	size_t k = 0;
+	text[0] = '\0';
+	char line[512];
+	bool begun = false;
+	while (fgets(line, sizeof line, f)) {
+		const char *p = line + strspn(line, " \t");
+		if (!begun && (*p == '\n' || *p == '\r'))
+			continue; /* blank lines before the comment */
+		if (*p != ';' && *p != '#')
+			break;
+		p += strspn(p, ";# \t");
+		int n = (int)strcspn(p, "\r\n");
+		if (n == 0 && begun)
+			break; /* the paragraph's end */
+		int w = snprintf(text + k, len - k, "%s%.*s", k ? " " : "", n, p);
+		if (w < 0 || (size_t)w >= len - k)
+			break;
+		k += (size_t)w;
+		begun = true;
+	}
+}
+
+/* Whether the '.' at text + i ends a sentence: a blank or the end after it, not after an
+ * abbreviation ("Sec. 6.1", "Eq. 27", "e.g. a") nor before a digit or a small letter. */
+static bool sentence_end(const char *text, size_t i)
+{
+	static const char *abbrev[] = {"Sec", "sec", "Eq",  "Eqs", "Fig", "Figs",
+	                               "Ref", "No",  "e.g", "i.e", "cf",  "vs"};
+	if (text[i + 1] == '\0')
+		return true;
+	if (text[i + 1] != ' ' || isdigit((unsigned char)text[i + 2]) ||
+	    islower((unsigned char)text[i + 2]))
+		return false;
+	size_t w = i;
+	while (w > 0 && text[w - 1] != ' ' && text[w - 1] != '(')
+		w--;
+	for (size_t a = 0; a < sizeof abbrev / sizeof abbrev[0]; a++)
+		if (strlen(abbrev[a]) == i - w && strncmp(text + w, abbrev[a], i - w) == 0)
+			return false;
+	return true;
+}
+
+/* The first sentence of the scene's leading comment; "" if none. */
 static void scene_title(const char *path, char *title, size_t len)
 {
 	title[0] = '\0';
 	FILE *f = fopen(path, "r");
 	if (!f)
 		return;
-	char line[256];
-	while (fgets(line, sizeof line, f)) {
-		const char *p = line + strspn(line, " \t");
-		if (*p == '\n' || *p == '\r')
-			continue; /* blank lines before the comment */
-		if (*p == ';' || *p == '#') {
-			p += strspn(p, ";# \t");
-			snprintf(title, len, "%.*s", (int)strcspn(p, "\r\n"), p);
-		}
-		break;
-	}
+	scene_comment(f, title, len);
 	fclose(f);
+	for (size_t i = 0; title[i]; i++)
+		if (title[i] == '.' && sentence_end(title, i)) {
+			title[i + 1] = '\0';
+			break;
+		}
+}
+
+/* Writes text from column col on, wrapped at width columns, its next lines from col. */
+static void print_wrapped(const char *text, int col, int width)
+{
+	int at = col;
+	for (const char *p = text; *p;) {
+		p += strspn(p, " ");
+		int n = (int)strcspn(p, " ");
+		if (n == 0)
+			break;
+		if (at > col && at + 1 + n > width) {
+			printf("\n%*s", col, "");
+			at = col;
+		} else if (at > col) {
+			putchar(' ');
+			at++;
+		}
+		printf("%.*s", n, p);
+		at += n;
+		p += n;
+	}
+	putchar('\n');
 }
 
 int mg_cmd_scenes(int argc, char **argv)
@@ -60,12 +125,14 @@ int mg_cmd_scenes(int argc, char **argv)
 			continue;
 		printf("%s%s:\n", listed ? "\n" : "", dirs[d]);
 		for (int i = 0; i < n; i++) {
-			char path[8192], title[256] = "";
+			char path[8192], title[1024] = "";
 			int w = snprintf(path, sizeof path, "%s/%s", dirs[d], names[i]->d_name);
 			if (w > 0 && (size_t)w < sizeof path)
 				scene_title(path, title, sizeof title);
 			int len = (int)strlen(names[i]->d_name) - 6;
-			printf("  %-*.*s %s\n", len > 16 ? len : 16, len, names[i]->d_name, title);
+			int col = 2 + (len > 16 ? len : 16) + 1;
+			printf("  %-*.*s ", len > 16 ? len : 16, len, names[i]->d_name);
+			print_wrapped(title, col, col > 60 ? col + 20 : 79);
 			free(names[i]);
 		}
 		free(names);

@@ -485,7 +485,7 @@ static const struct mg_help commands[] = {
 
     {"scenes",
      "",
-     "the installed scenes, each with the first line of its comment",
+     "the installed scenes, each with the first sentence of its comment, wrapped",
      "Lists the scenes a bare SCENE name finds, folder by folder in the order they are looked "
      "in: $MAGLEV_DATA/scenes if MAGLEV_DATA is set, then the scenes installed with maglev, "
      "then, for a maglev run from its build folder, the source tree's scenes/. A "
