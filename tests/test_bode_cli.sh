@@ -23,6 +23,10 @@ check "every loop's gain margin x a_p = tune's K_cr ($gm x 10 against $kcr, 4 di
 check "a loop with a finite margin says where it oscillates" \
 	grep -Eq "gain margin   x6\.51[0-9]* \(\+16\.2[0-9] dB\) at 5\.20[0-9]* Hz" "$tmp/ad0.txt"
 check "--csv: exit 0" exit_code 0 "$maglev" bode default --magnet 8 --csv "$tmp/b.csv" --points 50
+check "--csv: says what it wrote" bash -c \
+	"'$maglev' bode default --magnet 8 --csv '$tmp/b.csv' --points 50 | grep -qx 'csv: $tmp/b.csv (50 frequencies: f, gain, phase, re and im of L)'"
+check "--csv -: the CSV alone on stdout, no csv: line in it" bash -c \
+	"'$maglev' bode default --csv - --points 5 | grep -c '^csv: ' | grep -qx 0"
 check "--csv: the header" test "$(head -1 "$tmp/b.csv")" = "f [Hz],log10_f [1],magnitude [1],gain_db [dB],phase [deg],re [1],im [1]"
 check "--csv: 50 rows from 0.01 to 1000 Hz" \
 	bash -c "[ \$(wc -l <'$tmp/b.csv') -eq 51 ] && sed -n 2p '$tmp/b.csv' | grep -q '^0.01,' && tail -1 '$tmp/b.csv' | grep -q '^1000,'"

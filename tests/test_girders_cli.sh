@@ -53,6 +53,9 @@ check "a mechanism in a scene file: file, line and key" \
 "$maglev" modes default --set guideway.continuous=2 --set guideway.modes=2 --csv "$tmp/modes.csv" \
 	>"$tmp/modes.txt" 2>"$tmp/err"
 check "modes: exit 0" test $? -eq 0
+check "modes --csv: says what it wrote" grep -qx "csv: $tmp/modes.csv (the mode shapes of 6 girders)" "$tmp/modes.txt"
+check "modes --csv -: the CSV alone on stdout" bash -c \
+	"'$maglev' modes default --set guideway.continuous=2 --set guideway.modes=2 --csv - | grep -c '^csv: ' | grep -qx 0"
 check "modes: girders alike listed once" grep -q "^girders 1-6 (spans 1-2 of each, 50 m" "$tmp/modes.txt"
 check "modes: f1 = 6.481 Hz, antisymmetric" grep -qE "^ +1 +6\.4806.* girder 1, mode 1, antisymmetric" "$tmp/modes.txt"
 check "modes: f2 = 10.124 Hz, symmetric" grep -qE "^ +2 +10\.124 .* girder 1, mode 2, symmetric" "$tmp/modes.txt"

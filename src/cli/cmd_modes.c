@@ -344,6 +344,8 @@ static int write_csv(const char *csv, const struct mg_scene *sc, struct mg_girde
 		fprintf(stderr, "maglev modes: %s\n", err);
 		return MG_EXIT_IO;
 	}
+	if (strcmp(csv, "-") != 0)
+		printf("csv: %s (the mode shapes of %d girder%s)\n", csv, ng, ng == 1 ? "" : "s");
 	return MG_EXIT_OK;
 }
 
