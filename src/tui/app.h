@@ -50,6 +50,7 @@ struct view_ops {
 	bool (*poll)(struct tui *t); /* takes in its job's work: true while it runs; may be NULL */
 	void (*finish)(struct tui *t); /* lets go of what its state holds; may be NULL */
 	bool params_beside;            /* the parameter panel shares the screen */
+	const char *keys;              /* its own keys, for the help view: "K what; K what" */
 };
 
 enum view_id {

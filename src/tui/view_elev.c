@@ -232,6 +232,7 @@ static bool elev_key(struct tui *t, int key)
 
 const struct view_ops view_elev = {
     .name = "elevation",
+    .keys = "+ - magnify the motion; W the window following the car or the whole route",
     .state_size = sizeof(struct elev_state),
     .draw = elev_draw,
     .key = elev_key,

@@ -273,6 +273,7 @@ static void loop_finish(struct tui *t)
 
 const struct view_ops view_loop = {
     .name = "loop",
+    .keys = "k the locus's gain (every loop, Kp, Ki, a_p, a_d); g rigid or flexible guideway",
     .state_size = sizeof(struct loop_state),
     .draw = loop_draw,
     .key = loop_key,

@@ -240,6 +240,7 @@ static bool peaks_key(struct tui *t, int key)
 
 const struct view_ops view_peaks = {
     .name = "peaks",
+    .keys = "j k Up Down scroll; PgUp PgDn a page",
     .state_size = sizeof(struct peaks_state),
     .draw = peaks_draw,
     .key = peaks_key,

@@ -377,6 +377,7 @@ static bool run_key(struct tui *t, int key)
 
 const struct view_ops view_run = {
     .name = "run",
+    .keys = ", . move the cursor along the run",
     .state_size = sizeof(struct run_view),
     .draw = run_draw,
     .key = run_key,

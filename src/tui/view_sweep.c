@@ -345,6 +345,7 @@ static bool sweep_key(struct tui *t, int key)
 
 const struct view_ops view_sweep = {
     .name = "sweep",
+    .keys = ", . < > move the heat map's cursor (two keys swept)",
     .draw = sweep_draw,
     .key = sweep_key,
     .enter = sweep_enter,
