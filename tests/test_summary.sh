@@ -212,4 +212,13 @@ for mode in range(1, 7):
 assert len(rows) == 6 * 121"
 check "help modes: 40 uniform points on each span" bash -c \
 	"'$maglev' help modes | tr -s ' \n' ' ' | grep -q '40 uniform points on each span (its own length / 40 apart), each support once'"
+# the peak table's columns at each peak's instant are named under it, each symbol of its header once
+sed -n "/^  at each peak's instant:/,/^\$/p" "$tmp/paper.txt" | tr -s ' \n' ' ' >"$tmp/legend.txt"
+check "run: the legend under the peak table names every column at the peak's instant" grep -qxF \
+	" at each peak's instant: a_v car body acceleration; a_b frame acceleration; h_min minimum gap; i_max largest coil current; |V|max coil voltage, max |V| " \
+	"$tmp/legend.txt"
+check "run: the sprung model's legend names only its own columns (a_v, a_b)" bash -c \
+	"'$maglev' run default --set vehicle.model=sprung | grep -qx \"  at each peak's instant: a_v car body acceleration; a_b frame acceleration\""
+check "run: the force model has no peak table and no legend" bash -c \
+	"! '$maglev' run default --set vehicle.model=force | grep -q \"at each peak's instant\""
 finish

@@ -416,6 +416,27 @@ static void print_end(const struct mg_scene *sc, const struct mg_derived *d,
 }
 
 /* The peak table of the worst car (MG_IN_CAR, MG_RES_TABLE), and a train's per-car table. */
+/* What the peak table's columns at each peak's instant are (their symbols), wrapped. */
+static void print_snap_legend(const struct mg_scene *sc)
+{
+	int at = printf("  at each peak's instant:");
+	for (int r = 0, n = 0; r < MG_RES_COUNT; r++) {
+		if (!snap_column(&mg_results[r], sc))
+			continue;
+		char item[128];
+		int w = snprintf(item, sizeof item, " %s %s", mg_results[r].symbol,
+		                 mg_results[r].label);
+		if (n++) {
+			putchar(';');
+			at++;
+		}
+		if (at + w > 90)
+			at = printf("\n   ") - 1;
+		at += printf("%s", item);
+	}
+	printf("\n");
+}
+
 static void print_peaks(const struct mg_scene *sc, const struct mg_summary *sum)
 {
 	const struct mg_peaks *pk = &sum->peaks;
@@ -438,6 +459,7 @@ static void print_peaks(const struct mg_scene *sc, const struct mg_summary *sum)
 		mg_result_value(mg_results[r].id, sc, sum, worst, &p);
 		print_peak(&mg_results[r], p, sc);
 	}
+	print_snap_legend(sc);
 	if (pk->n_cars > 1)
 		print_cars(sc, sum);
 }
