@@ -75,6 +75,9 @@ test('bode_cli', bash, protocol : 'tap', args : [files('test_bode_cli.sh'), magl
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('sweep_dist', bash, protocol : 'tap', args : [files('test_sweep_dist.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+# a real one-node Slurm (slurm-wlm, munge) running assets/slurm/sweep.sbatch: skipped without them
+test('slurm', bash, protocol : 'tap', args : [files('test_slurm.sh'), maglev],
+  suite : 'slow', workdir : meson.project_source_root(), timeout : 600)
 test('sweep_gains', bash, protocol : 'tap', args : [files('test_sweep_gains.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('study', bash, protocol : 'tap', args : [files('test_study.sh'), maglev],
