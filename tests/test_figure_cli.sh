@@ -29,7 +29,13 @@ check "  no axis labelled 'value'" bash -c "! grep -q 'value' '$tmp/mixed.txt'"
 # the title follows --x
 "$maglev" plot "$tmp/run.csv" --x x_front --y body_acc --out "$tmp/x.png" >"$tmp/x.txt"
 check "--x x_front: the title says against the position, not time history" \
-	grep -q "title: run.csv: against train front position" "$tmp/x.txt"
+	grep -q "title: default: against train front position" "$tmp/x.txt"
+# the default title names the scene the CSV says it ran and the keys set, not the file
+"$maglev" run scenes/default.scene --set run.speed=300km/h --set vehicle.gap=20mm --csv "$tmp/set.csv" -q
+check "default title: the scene and the --set keys of the run" bash -c \
+	"'$maglev' plot '$tmp/set.csv' --y body_acc --out '$tmp/set.png' | grep -qx '  title: default, run.speed=300km/h, vehicle.gap=20mm: time history'"
+check "default title of a CSV that names no scene: its file name" bash -c \
+	"grep -v '^#' '$tmp/set.csv' >'$tmp/bare.csv' && '$maglev' plot '$tmp/bare.csv' --y body_acc --out '$tmp/bare.png' | grep -qx '  title: bare.csv: time history'"
 check "--x x_front: x labelled with its quantity and unit" grep -q "x: train front position \[m\]" "$tmp/x.txt"
 
 # SVG: parses as XML; one path per curve, whose points are the CSV's rows
@@ -55,6 +61,29 @@ print(n if len(colours) == n else -1)
 PY
 )
 	check "SVG: valid XML with one path per curve (2 curves of $rows points: $curves)" test "$curves" = 2
+	# a dense time history: its curves solid, told apart by colour, no markers; a sweep of
+	# few points: markers, solid lines while the colours last
+	style_of() { # SVG ROWS: "DASHED MARKERS": curves dashed, short closed paths (markers)
+		"$py" - "$1" "$2" <<'PY'
+import sys, xml.etree.ElementTree as ET
+rows, dashed, marks = int(sys.argv[2]), 0, 0
+for e in ET.parse(sys.argv[1]).getroot().iter():
+    if e.tag.endswith('path'):
+        d, st = e.get('d', ''), e.get('style', '')
+        if d.count('M') == 1 and rows // 2 <= d.count('L') <= rows - 1 and 'fill:none' in st:
+            dashed += 'stroke-dasharray' in st
+        elif 'fill:rgb(100%,100%,100%);fill-opacity:1;' in st:  # white inside: a marker
+            marks += 1
+print(dashed, marks)
+PY
+	}
+	check "SVG: a dense time history (2 curves of $rows points) is solid, no markers" \
+		test "$(style_of "$tmp/f.svg" "$rows")" = "0 0"
+	"$maglev" plot "$tmp/sweep.csv" --y body_acc,frame_acc --out "$tmp/sw.svg" >/dev/null
+	srows=$(($(grep -cv '^#' "$tmp/sweep.csv") - 1))
+	read -r sd sm <<<"$(style_of "$tmp/sw.svg" "$srows")"
+	check "SVG: a sweep of $srows points has solid curves and markers ($sd dashed, $sm marker paths)" \
+		test "$sd" = 0 -a "${sm:-0}" -gt 0
 else
 	skip "SVG read as XML (no python3)"
 fi

@@ -40,7 +40,7 @@ struct build {
 	char ylabels[MG_FIG_MAX_PANELS][480], units[MG_FIG_MAX_PANELS][32];
 	struct mg_fig_vline vl[MAX_REFS];
 	char vl_text[MAX_REFS][16], subtitle[600];
-	char title[300], xlabel[200], colorbar[200], note[200];
+	char title[400], xlabel[200], colorbar[200], note[200];
 };
 
 /* A value an axis can hold: finite and not absurd (a range over +-1e308 overflows). */
@@ -429,17 +429,25 @@ static void titles(struct build *b)
 	const struct table *t = &b->t;
 	const char *base = strrchr(rq->csv, '/');
 	base = base ? base + 1 : rq->csv;
+	char named[200]; /* the scene and what was set, when the file says: "default, run.speed=..."
+	                  */
+	if (t->scene[0]) {
+		snprintf(named, sizeof named, "%.60s%s%.130s", t->scene, t->sets[0] ? ", " : "",
+		         t->sets);
+		base = named;
+	}
 	if (rq->title) {
 		snprintf(b->title, sizeof b->title, "%s", rq->title);
 		for (char *c = b->title; *c; c++)
 			if ((unsigned char)*c < 0x20)
 				*c = ' '; /* a newline is not a glyph */
 	} else if (t->sweep)
-		snprintf(b->title, sizeof b->title, "%s: peaks against %s", base, b->xi.quantity);
+		snprintf(b->title, sizeof b->title, "%.200s: peaks against %s", base,
+		         b->xi.quantity);
 	else if (strcmp(b->xi.name, "t") == 0)
-		snprintf(b->title, sizeof b->title, "%s: time history", base);
+		snprintf(b->title, sizeof b->title, "%.200s: time history", base);
 	else
-		snprintf(b->title, sizeof b->title, "%s: against %s", base, b->xi.quantity);
+		snprintf(b->title, sizeof b->title, "%.200s: against %s", base, b->xi.quantity);
 	if (b->xi.unit[0])
 		snprintf(b->xlabel, sizeof b->xlabel, "%s [%s]", b->xi.quantity, b->xi.unit);
 	else

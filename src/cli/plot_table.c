@@ -73,6 +73,30 @@ static void reference_line(struct table *t, char *line)
 	t->ref_ms[r] = strtod(f[4], NULL);
 }
 
+/* "# maglev VERSION run scene=PATH set=K=V set=K=V" (a sweep's: "... scene=PATH" last): the
+ * scene's name and the overrides, for the figure's title. */
+static void origin_line(struct table *t, const char *line)
+{
+	for (const char *p = line; *p;) {
+		p += strspn(p, " ");
+		size_t n = strcspn(p, " ");
+		if (n > 6 && strncmp(p, "scene=", 6) == 0) {
+			const char *name = p + 6, *end = p + n;
+			for (const char *c = name; c < end; c++)
+				if (*c == '/')
+					name = c + 1;
+			if (end - name > 6 && strncmp(end - 6, ".scene", 6) == 0)
+				end -= 6;
+			snprintf(t->scene, sizeof t->scene, "%.*s", (int)(end - name), name);
+		} else if (n > 4 && strncmp(p, "set=", 4) == 0) {
+			size_t k = strlen(t->sets);
+			snprintf(t->sets + k, sizeof t->sets - k, "%s%.*s", k ? ", " : "",
+			         (int)(n - 4), p + 4);
+		}
+		p += n;
+	}
+}
+
 /* "# outcome: CONTACT: magnet 1 touched the rail at t = 0.3854 s, ...": kept unless the
  * run completed */
 static void outcome_line(struct table *t, const char *text)
@@ -103,6 +127,8 @@ bool table_read(const char *path, struct table *t)
 				reference_line(t, line + 2);
 			else if (strncmp(line, "# outcome: ", 11) == 0)
 				outcome_line(t, line + 11);
+			else if (strncmp(line, "# maglev ", 9) == 0)
+				origin_line(t, line + 9);
 			continue;
 		}
 		if (!len)

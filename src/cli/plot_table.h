@@ -27,6 +27,9 @@ struct table {
 	int ref_order[MAX_REFS];     /* i */
 	double ref_hz[MAX_REFS], ref_ms[MAX_REFS];
 	int n_refs;
+	char scene[128];   /* the scene's name from "# maglev ... scene=PATH" (no folder, no
+	                      .scene), "" if the file has none */
+	char sets[256];    /* its run's --set overrides, "run.speed=300km/h, ...", or "" */
 	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
 	double outcome_t;  /* its "at t = T s", NAN if none */
 };

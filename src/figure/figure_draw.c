@@ -75,6 +75,31 @@ static int rank_in_panel(const struct mg_fig *fg, int s)
 	return r;
 }
 
+/* Series of more points than this are dense (a time history): their markers would be a
+ * smear, so they have none and are told apart by colour alone. */
+enum { MARKED_MAX_POINTS = 120 };
+
+/* The dash of series s of rank r: solid while the colours last, dashed in their second
+ * round, and one step more for a series that repeats an earlier one (both must show). */
+static int dash_of(const struct frame *fr, int s, int r)
+{
+	return r / 10 + (fr->same[s] ? 1 : 0);
+}
+
+/* Whether series s of its panel's in_panel gets markers: it is one of several and sparse. */
+static bool marked(const struct mg_fig *fg, int s, int in_panel)
+{
+	return !fg->colorbar && in_panel > 1 && fg->series[s].n <= MARKED_MAX_POINTS;
+}
+
+static int series_in_panel(const struct mg_fig *fg, int p)
+{
+	int n = 0;
+	for (int i = 0; i < fg->n_series; i++)
+		n += fg->series[i].panel == p;
+	return n;
+}
+
 static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame *fr, int s,
                         double vlo, double vhi)
 {
@@ -92,7 +117,7 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 	fig_set_rgb(cr, rgb);
 	cairo_set_line_width(cr, fr->lw);
 	cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-	fig_set_dash(cr, fg->colorbar ? 0 : fr->same[s] ? 1 + r : r, fr->lw);
+	fig_set_dash(cr, fg->colorbar ? 0 : dash_of(fr, s, r), fr->lw);
 	bool pen = false;
 	for (int i = 0; i < se->n; i++) {
 		if (!isfinite(se->y[i]) || !isfinite(se->x[i]) || (fr->xlog && !(se->x[i] > 0))) {
@@ -107,11 +132,10 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 		pen = true;
 	}
 	cairo_stroke(cr);
-	/* markers about 12 a curve, each series offset so that coinciding curves show both */
-	int in_panel = 0;
-	for (int i = 0; i < fg->n_series; i++)
-		in_panel += fg->series[i].panel == p;
-	if (!fg->colorbar && in_panel > 1) { /* a lone curve needs no marker to be told apart */
+	/* markers about 12 a curve, each series offset so that coinciding curves show both; a
+	 * lone curve needs none to be told apart, nor a dense one */
+	int in_panel = series_in_panel(fg, p);
+	if (marked(fg, s, in_panel)) {
 		cairo_set_dash(cr, NULL, 0, 0);
 		int every = se->n > 12 ? se->n / 12 : 1;
 		int offset = every > 1 ? r * every / (in_panel > 0 ? in_panel : 1) % every : 0;
@@ -152,17 +176,19 @@ static void draw_legend(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 		mg_fig_color(r, rgb);
 		fig_set_rgb(cr, rgb);
 		cairo_set_line_width(cr, fr->lw);
-		fig_set_dash(cr, fr->same[s] ? 1 + r : r, fr->lw);
+		fig_set_dash(cr, dash_of(fr, s, r), fr->lw);
 		cairo_move_to(cr, x, y);
 		cairo_line_to(cr, x + 22, y);
 		cairo_stroke(cr);
 		cairo_set_dash(cr, NULL, 0, 0);
-		fig_marker(cr, r, x + 11, y, 1.2 + 1.4 * fr->lw);
-		cairo_set_source_rgb(cr, 1, 1, 1);
-		cairo_fill_preserve(cr);
-		fig_set_rgb(cr, rgb);
-		cairo_set_line_width(cr, 0.8 * fr->lw);
-		cairo_stroke(cr);
+		if (marked(fg, s, series_in_panel(fg, p))) {
+			fig_marker(cr, r, x + 11, y, 1.2 + 1.4 * fr->lw);
+			cairo_set_source_rgb(cr, 1, 1, 1);
+			cairo_fill_preserve(cr);
+			fig_set_rgb(cr, rgb);
+			cairo_set_line_width(cr, 0.8 * fr->lw);
+			cairo_stroke(cr);
+		}
 		char buf[400], cut[400];
 		fig_legend_label(fg, fr, s, buf, sizeof buf);
 		text_fit(cr, buf, lg->w - 34, cut, sizeof cut);
