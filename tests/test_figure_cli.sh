@@ -104,7 +104,7 @@ check "--signed: the deck's peaks with their signs, said on the axis" \
 check "sweep: names a reader knows, no CSV names, no stray |" \
 	bash -c "grep -q 'deck acceleration, largest span (EN 1990 band)' '$tmp/s.txt' && ! grep -q '|' '$tmp/s.txt'"
 check "sweep: every reference line labelled, none over another" \
-	grep -Eq "reference lines: ([0-9]+) \(\1 labelled, none over another\); reference speeds: S span f1 6.48 Hz, FH frame heave 4.96 Hz, FP frame pitch 5.19 Hz" "$tmp/s.txt"
+	grep -Eq "reference lines: ([0-9]+) \(\1 labelled, none over another\); reference speeds: S span f1 6.48 Hz, D magnets f3 \(deck\) 58.3 Hz, FH frame heave 4.96 Hz, FP frame pitch 5.19 Hz" "$tmp/s.txt"
 "$maglev" plot "$tmp/run.csv" --y body_acc --abs --out "$tmp/abs.png" >"$tmp/abs.txt"
 check "--abs on a run: the magnitudes, said on the axis" \
 	grep -q "panel 1: car body acceleration, magnitude \[m/s^2\]" "$tmp/abs.txt"

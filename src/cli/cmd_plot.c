@@ -488,7 +488,7 @@ static void reference_lines(struct build *b)
 		return;
 	}
 	const struct mg_param *xp = mg_param_find(b->xi.name); /* the default sweep key's */
-	if (!t->sweep || !xp || !(xp->flags & MG_P_SWEEP) || t->n_refs == 0)
+	if (!xp || !(xp->flags & MG_P_SWEEP) || t->n_refs == 0) /* a sweep's, or the study's */
 		return;
 	int n = snprintf(b->subtitle, sizeof b->subtitle, "reference speeds:");
 	for (int i = 0; i < t->n_refs; i++) {

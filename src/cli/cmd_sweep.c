@@ -175,23 +175,6 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 	}
 }
 
-/* The analytic resonance speeds inside the range as "# reference" lines (sec. 9.2). */
-static void reference_speeds(FILE *f, const struct mg_scene *s, double lo, double hi)
-{
-	struct mg_resonance r[64];
-	int n = mg_resonance_speeds(s, lo, hi, r, 64);
-	fputs("# reference speeds inside the swept range: kind,i,frequency [Hz],speed [m/s],speed "
-	      "[km/h],layout leaves (M-9.2b; span families)\n",
-	      f);
-	for (int i = 0; i < n; i++) {
-		fprintf(f, "# reference,%s (v = %s),%d,%.6g,%.6g,%.6g,", r[i].kind, r[i].rule,
-		        r[i].order, r[i].freq, r[i].speed, r[i].speed * 3.6);
-		if (isfinite(r[i].layout))
-			fprintf(f, "%.4f", r[i].layout);
-		fputc('\n', f);
-	}
-}
-
 /* A long sweep says up front how long (the cost model of docs/model.md sec. 12). */
 static void say_estimate(double seconds, int n_runs, int jobs)
 {
@@ -406,7 +389,7 @@ static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene
 	fprintf(f, MG_SWEEP_END "%d\n", rows);
 	const struct mg_param *speed = mg_param_sweep_key();
 	if (a->ax[0].p == speed || (a->n_axes > 1 && a->ax[1].p == speed))
-		reference_speeds(f, base, g->speed_lo, g->speed_hi);
+		mg_sweep_reference_lines(f, base, g->speed_lo, g->speed_hi);
 	if (a->hold)
 		write_held(f, base);
 	for (int k = 0; k < n_notes; k++) {

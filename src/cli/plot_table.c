@@ -54,11 +54,15 @@ static void reference_line(struct table *t, char *line)
 	while (n > 0 && k[n - 1] == ' ')
 		n--;
 	snprintf(kind, sizeof kind, "%.*s", (int)n, k);
-	if (strncmp(f[1], "magnet passing", 14) == 0)
-		snprintf(kind, sizeof kind, "magnets f1"); /* not the span-passing family */
+	bool third = strncmp(f[1], "magnet passing = span f3", 24) == 0;
+	if (strncmp(f[1], "magnet passing", 14) == 0) /* not the span-passing family */
+		snprintf(kind, sizeof kind, "%s", third ? "magnets f3 (deck)" : "magnets f1");
 	int r = t->n_refs++;
-	/* a code that is the family's in every figure: M magnets, S span, FH frame heave... */
-	if (strcmp(kind, "magnets f1") == 0 || strcmp(kind, "span f1") == 0) {
+	/* a code that is the family's in every figure: M magnets, D magnets at the deck's f3,
+	 * S span, FH frame heave... */
+	if (third) {
+		snprintf(t->ref_code[r], sizeof t->ref_code[r], "D");
+	} else if (strcmp(kind, "magnets f1") == 0 || strcmp(kind, "span f1") == 0) {
 		snprintf(t->ref_code[r], sizeof t->ref_code[r], "%c", kind[0] == 'm' ? 'M' : 'S');
 	} else {
 		int c = 0;

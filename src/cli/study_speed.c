@@ -4,6 +4,7 @@
 
 #include "params.h"
 #include "results.h"
+#include "sweep.h"
 
 #include <math.h>
 #include <string.h>
@@ -108,6 +109,10 @@ static bool compare(struct study *st, const char *name, const char *what,
 			}
 		fputc('\n', f);
 	}
+	/* the reference speeds of MG-1's scene, which plot draws as in a sweep's figure */
+	mg_sweep_reference_lines(f, &job(st, 0, GAP, FLAT, 0)->scene,
+	                         job(st, 0, GAP, FLAT, 0)->scene.run.speed,
+	                         job(st, 0, GAP, FLAT, N_SPEEDS - 1)->scene.run.speed);
 	return mg_study_written(st, f);
 }
 

@@ -36,6 +36,10 @@ bool mg_axis_set(struct mg_scene *s, const struct mg_axis *ax, double v, char *w
 /** The spec as the '#' line writes it: "run.speed=100:700:10_km/h". */
 void mg_axis_spec(const struct mg_axis *ax, char *buf, size_t len);
 
+/** The analytic resonance speeds of scene s inside [lo, hi] m/s as "# reference" lines
+ * (docs/model.md sec. 9.2), which plot draws: a sweep's after its rows, the study's too. */
+void mg_sweep_reference_lines(FILE *f, const struct mg_scene *s, double lo, double hi);
+
 /** FNV-1a 64 of n bytes, continuing from h (start: MG_FNV_START). */
 #define MG_FNV_START 0xcbf29ce484222325ull
 uint64_t mg_fnv1a(uint64_t h, const void *data, size_t n);

@@ -6,6 +6,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -139,4 +140,21 @@ uint64_t mg_sweep_id(const struct mg_scene *base, const struct mg_axis *ax, int 
 uint64_t mg_sweep_params(const struct mg_scene *base)
 {
 	return mg_sweep_id(base, NULL, 0);
+}
+
+/* The analytic resonance speeds inside the range as "# reference" lines (sec. 9.2). */
+void mg_sweep_reference_lines(FILE *f, const struct mg_scene *s, double lo, double hi)
+{
+	struct mg_resonance r[64];
+	int n = mg_resonance_speeds(s, lo, hi, r, 64);
+	fputs("# reference speeds inside the swept range: kind,i,frequency [Hz],speed [m/s],speed "
+	      "[km/h],layout leaves (M-9.2b; span families)\n",
+	      f);
+	for (int i = 0; i < n; i++) {
+		fprintf(f, "# reference,%s (v = %s),%d,%.6g,%.6g,%.6g,", r[i].kind, r[i].rule,
+		        r[i].order, r[i].freq, r[i].speed, r[i].speed * 3.6);
+		if (isfinite(r[i].layout))
+			fprintf(f, "%.4f", r[i].layout);
+		fputc('\n', f);
+	}
 }

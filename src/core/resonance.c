@@ -35,13 +35,18 @@ double mg_layout_factor(const struct mg_scene *s, double v)
 
 /* The guideway's f1 as the run's summary gives it: the lowest girder's (M-9.4), NAN if its modes
  * could not be found. */
-static double guideway_f1(const struct mg_scene *s)
+static double guideway_f1(const struct mg_scene *s, double *f3)
 {
 	int n = mg_girder_count(s);
 	struct mg_girder_band *b = calloc((size_t)n, sizeof *b);
 	double f1 = NAN;
-	if (b && mg_girder_bands(s, b) == MG_OK)
-		f1 = b[mg_girder_band_lowest(b, n)].f1;
+	*f3 = NAN;
+	if (b && mg_girder_bands(s, b) == MG_OK) {
+		const struct mg_girder_band *low = &b[mg_girder_band_lowest(b, n)];
+		f1 = low->f1;
+		if (low->modes >= 3) /* the third mode kept: the deck band's (M-9.4) */
+			*f3 = low->f3;
+	}
 	free(b);
 	return f1;
 }
@@ -53,10 +58,10 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 		const char *kind, *rule;
 		double length, freq; /* m, Hz */
 		bool layout;         /* a span f1 family: M-9.2b's factor applies */
-	} rules[8];
+	} rules[9];
 	struct mg_derived d;
 	mg_derive(s, &d);
-	double L = s->guideway.span_length, f1 = guideway_f1(s);
+	double f3, L = s->guideway.span_length, f1 = guideway_f1(s, &f3);
 	int n = 0;
 	/* the magnets pass a point every d/v; the car meets a new span every L/v */
 	if (isfinite(f1)) {
@@ -64,12 +69,15 @@ int mg_resonance_speeds(const struct mg_scene *s, double lo, double hi, struct m
 		    (struct rule){"magnet passing = span f1", "f1 d/i", d.spacing, f1, true};
 		rules[n++] = (struct rule){"span passing = span f1", "f1 L/i", L, f1, true};
 	}
+	if (isfinite(f3)) /* the deck acceleration's: its band reaches f3 (M-9.4) */
+		rules[n++] =
+		    (struct rule){"magnet passing = span f3", "f3 d/i", d.spacing, f3, false};
 	struct mg_pole poles[MG_MAX_POLES];
 	char names[MG_POLE_COUPLER + 1][40];
 	bool seen[MG_POLE_COUPLER + 1] = {false};
 	int np = mg_linear_size(s);
 	if (mg_poles(s, poles) == MG_OK)
-		for (int i = 0; i < np && n < 8; i++) {
+		for (int i = 0; i < np && n < 9; i++) {
 			enum mg_pole_kind k = poles[i].kind;
 			if (poles[i].im <= 0.0 || k == MG_POLE_FLUX || seen[k])
 				continue;

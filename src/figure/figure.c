@@ -124,7 +124,7 @@ static void measure_legends(cairo_t *cr, const struct fonts *fo, const struct mg
 				lg->w = fmax(lg->w, text_w(cr, buf));
 				lg->entry[lg->n++] = s;
 			}
-		lg->w = fmin(lg->w, 0.42 * fr->W - 34) + 34; /* longer labels are cut */
+		lg->w = fmin(lg->w, 0.6 * fr->W - 34) + 34; /* longer labels are cut */
 		lg->h = lg->n * (FS_SMALL + 4) + 6;
 		const char *yl = fg->panels[p].ylabel;
 		if (lg->n == 1 && (fg->n_panels > 1 ||
@@ -324,8 +324,8 @@ static void fit_ylabels(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 	}
 }
 
-/* the title on one line, or two broken at the space nearest its middle when one would have
- * to shrink below 85 % */
+/* the title on one line with a margin to spare, or two broken at the space nearest its
+ * middle: a title drawn from edge to edge reads as cramped */
 static void fit_title(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
                       struct frame *fr)
 {
@@ -341,7 +341,7 @@ static void fit_title(cairo_t *cr, const struct fonts *fo, const struct mg_fig *
 	snprintf(fr->title1, sizeof fr->title1, "%s", fg->title);
 	fr->title2[0] = '\0';
 	double room = fr->W - 2 * PAD;
-	if (text_w(cr, fg->title) <= room / 0.85)
+	if (text_w(cr, fg->title) <= 0.9 * room)
 		return;
 	size_t len = strlen(fg->title), best = 0;
 	for (size_t i = 1; i < len; i++)

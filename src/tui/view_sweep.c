@@ -130,7 +130,7 @@ static const char *family_short(const char *kind)
 	if (strncmp(kind, "span passing = ", 15) == 0)
 		return kind + 15;
 	if (strncmp(kind, "magnet passing = span ", 22) == 0)
-		return "magnets f1";
+		return strcmp(kind + 22, "f3") == 0 ? "magnets f3" : "magnets f1";
 	return kind;
 }
 
