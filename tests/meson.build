@@ -77,6 +77,9 @@ test('sweep_dist', bash, protocol : 'tap', args : [files('test_sweep_dist.sh'), 
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('sweep_gains', bash, protocol : 'tap', args : [files('test_sweep_gains.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+# the table on a terminal (a pseudo-terminal of script(1)) against the CSV of the same sweep
+test('sweep_table', bash, protocol : 'tap', args : [files('test_sweep_table.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('study', bash, protocol : 'tap', args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the ladder study (seconds): Fryba's factors, the files, refusals, Ctrl-C

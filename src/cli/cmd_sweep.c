@@ -12,6 +12,7 @@
 #include "sweep.h"
 #include "sweep_file.h"
 #include "sweep_resume.h"
+#include "sweep_table.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -82,10 +83,11 @@ struct row_writer {
 	 * disk, a size limit): nothing more is written, the sweep stops, that many are kept */
 	long long good;
 	bool failed;
-	int error;                  /* the failed write's errno */
-	const struct mg_file *file; /* the output (NULL: standard output), for that errno */
-	int kept_written;           /* of the rows kept from an earlier file */
-	struct mg_sweep_note *note; /* the rows' watched results (sweep_note.c), or NULL */
+	int error;                    /* the failed write's errno */
+	const struct mg_file *file;   /* the output (NULL: standard output), for that errno */
+	int kept_written;             /* of the rows kept from an earlier file */
+	struct mg_sweep_note *note;   /* the rows' watched results (sweep_note.c), or NULL */
+	struct mg_sweep_table *table; /* a terminal's table instead of the CSV (sweep_table.c) */
 	/* the bar over every batch: runs to do, done before this batch, since when */
 	int to_run, ran_before;
 	double t0;
@@ -99,7 +101,7 @@ static void put_row(struct row_writer *w, const char *text, size_t len)
 		return;
 	/* whole rows reach the file as they finish */
 	errno = 0;
-	if (fwrite(text, 1, len, w->f) != len || fflush(w->f) != 0 || ferror(w->f)) {
+	if (!w->table && (fwrite(text, 1, len, w->f) != len || fflush(w->f) != 0 || ferror(w->f))) {
 		w->failed = true;
 		w->error = w->file && mg_file_error(w->file) ? mg_file_error(w->file) : errno;
 		mg_interrupted = -1; /* not a signal: stops the pool as Ctrl-C does */
@@ -165,6 +167,8 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 		free(text);
 		if (!put)
 			break; /* out of memory: the row stays for the next tick */
+		if (w->table)
+			mg_sweep_table_row(w->table, w->todo[w->next], &r->scene, &r->sum);
 		w->contacts += r->sum.event.status == MG_ERR_CONTACT;
 	}
 	if (w->bar && progress) {
@@ -676,7 +680,12 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	/* the header is the first line (numpy's genfromtxt takes it for the names); the rows
 	 * follow as their runs finish, in order, each flushed whole (a second Ctrl-C keeps
 	 * them: mg_file_keep_on_signal) */
-	long long good = write_top(f, a, base, g);
+	struct mg_sweep_table table;
+	bool tabled = mg_sweep_table_wanted(a->csv_path);
+	if (tabled)
+		mg_sweep_table_start(&table, f, a->ax, a->n_axes, base, a->scene.path, g->n_runs,
+		                     !a->quiet && isatty(STDERR_FILENO));
+	long long good = tabled ? 0 : write_top(f, a, base, g);
 	if (a->csv_path)
 		mg_file_keep_on_signal(&out.file);
 	struct row_writer rw = {.f = f,
@@ -695,6 +704,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	                        .error = good < 0 ? errno : 0,
 	                        .bar = !a->quiet && isatty(STDERR_FILENO),
 	                        .to_run = to_run,
+	                        .table = tabled ? &table : NULL,
 	                        .t0 = mg_now_s()};
 	if (rw.failed)
 		mg_interrupted = -1; /* the header did not reach the file: nothing is run */
@@ -702,12 +712,15 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	char *header = header_text(a, base, g->cars);
 	if (note && mg_sweep_note_init(note, header, g->n_runs))
 		rw.note = note;
+	int columns = header ? mg_sweep_fields(header) : 0;
 	free(header);
 	int used = run_batches(a, base, g, &rw, batch, cap);
 	double wall = mg_now_s() - rw.t0;
 	struct mg_note_line notes[2];
 	int n_notes = find_notes(a, base, &rw, notes);
-	if (!rw.failed)
+	if (tabled)
+		mg_sweep_table_end(&table, columns);
+	else if (!rw.failed)
 		write_end(f, a, base, g, rw.written, notes, n_notes);
 	int rc = finish_sweep(a, &out, &rw, g, kept, used, wall);
 	for (int k = 0; k < n_notes && rc == MG_EXIT_OK; k++) { /* even with --quiet */

@@ -196,7 +196,13 @@ static const struct mg_help commands[] = {
       {"--jobs N", "threads, 1 to 1024 (default: every online core)"},
       {"--shard K/N", "run only every Nth run from the Kth (1 <= K <= N), e.g. for a cluster's "
                       "job array; maglev merge joins the shards"},
-      {"--csv FILE", "write the rows to FILE (default: standard output)"},
+      {"--csv FILE", "write the rows to FILE; - is standard output. Without --csv the CSV goes "
+                     "to standard output when it is a pipe or a file; on a terminal a table "
+                     "is printed instead, a line per run as it finishes, in 80 columns: the "
+                     "swept values in their units, the outcome, the train's deck and car-body "
+                     "accelerations [m/s^2], smallest gap [mm] and Sperling W_z (those the "
+                     "model has) and the governing criterion's use in % (docs/model.md "
+                     "M-9.7; over 100 fails)"},
       {"--resume", "continue the sweep whose CSV is --csv FILE (interrupted, killed, a full "
                    "disk, or a task run again): keep its finished rows, run only the missing "
                    "ones, and write the file an uninterrupted sweep writes. Every kept row is "

@@ -1,0 +1,176 @@
+/*
+ * maglev sweep's table on a terminal (sweep_table.h): per run the swept values in the
+ * axes' units, how the run ended, the governing criterion's use (mg_criteria_judge,
+ * docs/model.md sec. 9.7) and the train's main peaks in their display units
+ * (results.def's show_unit and scale: the CSV's SI values times scale).
+ */
+#include "sweep_table.h"
+
+#include "output.h"
+#include "params.h"
+#include "units.h"
+
+#include <math.h>
+#include <string.h>
+#include <unistd.h>
+
+#define AXIS_WIDTH 9
+#define OUTCOME_WIDTH 11 /* "interrupted" */
+#define USE_WIDTH 6
+
+/* The peaks a reader looks at first, in the order shown: those the scene's model has,
+ * as many as fit. */
+static const enum mg_result_id wanted[] = {
+    MG_RES_DECK_ACC,     MG_RES_BODY_ACC,    MG_RES_SPRUNG_ACC, MG_RES_GAP_MIN,
+    MG_RES_SPERLING_MID, MG_RES_CONTACT_MAX, MG_RES_FRAME_ACC,
+};
+
+bool mg_sweep_table_wanted(const char *csv_path)
+{
+	return !csv_path && isatty(STDOUT_FILENO);
+}
+
+/* A criterion's short name: its key after "criteria." */
+static const char *crit_name(const struct mg_criterion *c)
+{
+	const char *dot = strchr(c->key, '.');
+	return dot ? dot + 1 : c->key;
+}
+
+/* The axis's key after its section ("speed" of run.speed). */
+static const char *axis_name(const struct mg_axis *ax)
+{
+	const char *dot = strchr(ax->p->name, '.');
+	return dot ? dot + 1 : ax->p->name;
+}
+
+/* A value of the axis's key (SI) in the axis's unit. */
+static double in_axis_unit(const struct mg_axis *ax, double si)
+{
+	struct mg_unit u;
+	if (strcmp(ax->unit, "1") == 0 || mg_unit_parse(ax->unit, &u, NULL, 0) != 0)
+		return si;
+	return si * u.den / u.num;
+}
+
+/* The widest name of a criterion with a limit in the base scene (at least the header's). */
+static int governing_width(const struct mg_scene *base)
+{
+	int w = (int)strlen("governing");
+	for (int k = 0; k < MG_CRIT_COUNT; k++) {
+		const struct mg_criterion *c = &mg_criteria[k];
+		const struct mg_param *p = mg_param_find(c->key);
+		if (!p || isnan(mg_param_number(base, p)) || !mg_result_id_present(c->result, base))
+			continue;
+		int n = (int)strlen(crit_name(c));
+		w = n > w ? n : w;
+	}
+	return w;
+}
+
+/* The peak columns that fit beside the fixed ones. */
+static void choose_peaks(struct mg_sweep_table *t, const struct mg_scene *base)
+{
+	int used = t->n_axes * (AXIS_WIDTH + 1) + OUTCOME_WIDTH + 1 + USE_WIDTH + 1 +
+	           t->crit_width + (int)strlen(" FAIL");
+	t->n_peaks = 0;
+	for (size_t k = 0; k < sizeof wanted / sizeof wanted[0]; k++) {
+		const struct mg_result *r = &mg_results[wanted[k]];
+		if (!mg_result_present(r, base) || t->n_peaks == MG_TABLE_MAX_PEAKS)
+			continue;
+		int w = 8; /* "-12.3456" */
+		int n = (int)strlen(r->symbol), u = (int)strlen(r->show_unit);
+		w = n > w ? n : w;
+		w = u > w ? u : w;
+		if (used + w + 1 > MG_TABLE_WIDTH)
+			break;
+		used += w + 1;
+		t->peak[t->n_peaks] = wanted[k];
+		t->width[t->n_peaks++] = w;
+	}
+}
+
+void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axis *ax, int n_axes,
+                          const struct mg_scene *base, const char *scene_path, int n_runs, bool bar)
+{
+	memset(t, 0, sizeof *t);
+	t->f = f;
+	t->ax = ax;
+	t->n_axes = n_axes;
+	t->bar = bar;
+	t->crit_width = governing_width(base);
+	choose_peaks(t, base);
+	fprintf(f, "maglev sweep %s: %d runs over ", scene_path, n_runs);
+	for (int a = 0; a < n_axes; a++)
+		fprintf(f, "%s%s", a ? " x " : "", ax[a].p->name);
+	fputs("; the train's peaks\n", f);
+	/* the names, then their units (the governing criterion's use: value / limit, %) */
+	for (int a = 0; a < n_axes; a++)
+		fprintf(f, "%*.*s ", AXIS_WIDTH, AXIS_WIDTH, axis_name(&ax[a]));
+	fprintf(f, "%-*s", OUTCOME_WIDTH, "outcome");
+	for (int k = 0; k < t->n_peaks; k++)
+		fprintf(f, " %*s", t->width[k], mg_results[t->peak[k]].symbol);
+	fprintf(f, " %*s %s\n", USE_WIDTH, "use", "governing");
+	for (int a = 0; a < n_axes; a++)
+		fprintf(f, "%*.*s ", AXIS_WIDTH, AXIS_WIDTH, ax[a].unit);
+	fprintf(f, "%-*s", OUTCOME_WIDTH, "");
+	for (int k = 0; k < t->n_peaks; k++)
+		fprintf(f, " %*s", t->width[k], mg_results[t->peak[k]].show_unit);
+	fprintf(f, " %*s\n", USE_WIDTH, "%");
+	fflush(f);
+}
+
+/* The governing criterion's use and name, "-" if the run was not judged. */
+static void governing_cells(const struct mg_sweep_table *t, const struct mg_scene *sc,
+                            const struct mg_summary *s)
+{
+	struct mg_judgement j;
+	mg_criteria_judge(sc, s, &j);
+	if (!j.judged) {
+		fprintf(t->f, " %*s -", USE_WIDTH, "-");
+		return;
+	}
+	if (j.governing < 0) {
+		fprintf(t->f, " %*s none (no limit set)", USE_WIDTH, "-");
+		return;
+	}
+	const struct mg_verdict *v = &j.v[j.governing];
+	if (isinf(v->use))
+		fprintf(t->f, " %*s", USE_WIDTH, ">1e6");
+	else
+		fprintf(t->f, " %*.1f", USE_WIDTH, 100.0 * v->use);
+	fprintf(t->f, " %s%s", crit_name(v->c), v->pass ? "" : " FAIL");
+}
+
+void mg_sweep_table_row(struct mg_sweep_table *t, int index, const struct mg_scene *sc,
+                        const struct mg_summary *s)
+{
+	(void)index; /* the rows come in the grid's order: the swept values say which */
+	if (t->bar)  /* the bar's line, cleared: it is drawn again on the next tick */
+		fprintf(stderr, "\r%*s\r", MG_TABLE_WIDTH - 1, "");
+	for (int a = 0; a < t->n_axes; a++)
+		fprintf(t->f, "%*.6g ", AXIS_WIDTH,
+		        in_axis_unit(&t->ax[a], mg_param_number(sc, t->ax[a].p)));
+	fprintf(t->f, "%-*s", OUTCOME_WIDTH, mg_outcome_name(s->event.status));
+	for (int k = 0; k < t->n_peaks; k++) {
+		const struct mg_result *r = &mg_results[t->peak[k]];
+		double v = mg_result_present(r, sc) ? mg_result_value(r->id, sc, s, -1, NULL) : NAN;
+		if (isfinite(v))
+			fprintf(t->f, " %*.*f", t->width[k], r->digits, v * r->scale);
+		else /* absent, or none taken */
+			fprintf(t->f, " %*s", t->width[k], "-");
+	}
+	governing_cells(t, sc, s);
+	fputc('\n', t->f);
+	fflush(t->f);
+	t->rows++;
+}
+
+void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns)
+{
+	fprintf(t->f,
+	        "%d rows; use: the governing criterion's value against its limit (M-9.7),\n"
+	        "over 100 %% fails. The CSV (%d columns, SI): --csv FILE, or --csv - or a pipe.\n",
+	        t->rows, csv_columns);
+	fflush(t->f);
+}
