@@ -46,6 +46,14 @@ bad_file "unsorted" "rail.csv:51: x = 3 m is not after the previous x = 3.8 m \(
 bad_file "NaN" "rail.csv:21: x and r must be finite numbers \(got '2,nan'\)"
 { profile 0.1 -1 400 | head -20; echo "2,1e999"; } >"$tmp/rail.csv"
 bad_file "overflow" "rail.csv:21: x and r must be finite numbers"
+# found by tests/fuzz/fuzz_rail.c: a blank x was read as 0, a hexadecimal one taken, and a
+# secant that overflows made the rail NaN (the fuzz regressions replay them too)
+{ profile 0.1 -1 400 | head -20; echo " ,0.1"; } >"$tmp/rail.csv"
+bad_file "blank x" "rail.csv:21: x and r must be finite numbers \(got ' ,0.1'\)"
+{ profile 0.1 -1 400 | head -20; echo "0x10,0.1"; } >"$tmp/rail.csv"
+bad_file "hexadecimal x" "rail.csv:21: x and r must be finite numbers \(got '0x10,0.1'\)"
+{ profile 0.1 -1 400 | head -20; echo "0.95,2000"; profile 0.1 1 400 | tail -n +2; } >"$tmp/rail.csv"
+bad_file "steeper than 1" "rail.csv:21: r changes by 1.9998[0-9]* m over 0.15 m from x = 0.8 m: a slope above 1 is no rail irregularity \(M-4.6\)"
 profile 0.1 -1 400 | tail -n +2 >"$tmp/rail.csv"
 bad_file "no header" "rail.csv:1: header must be 'x \[m\],r \[mm\]'"
 { echo "x [m],r [s]"; profile 0.1 -1 400 | tail -n +2; } >"$tmp/rail.csv"

@@ -7,8 +7,8 @@
  *     0.0625,0.013
  *
  * Every line after the header is one sample "x,r": numbers parsed strictly,
- * finite, x rising strictly.  No blank or comment lines, so sample i is on
- * line i + 2.  Lines are at most RAIL_LINE_MAX bytes, the file at most
+ * finite, x rising strictly, no secant steeper than 1 (M-4.6).  No blank or comment lines, so
+ * sample i is on line i + 2.  Lines are at most RAIL_LINE_MAX bytes, the file at most
  * MG_RAIL_FILE_MAX_BYTES (README "Limits"): /dev/zero and binaries stop at
  * once.  The samples are kept for the life of the process (one per path and
  * content) and shared by every copy of a scene; the spacing and the extent
@@ -25,7 +25,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-enum { RAIL_LINE_MAX = 200, RAIL_ERRORS_MAX = 8 };
+enum { RAIL_LINE_MAX = 200, RAIL_ERRORS_MAX = 8, RAIL_SLOPE_MAX = 1 };
 
 struct cached {
 	struct cached *next;
@@ -123,14 +123,18 @@ static bool parse_header(struct parse *p, const char *line)
 	return true;
 }
 
+/* A field [s, stop) holding one strict decimal number (mg_number_parse: no hex, no nan or
+ * inf, no overflow or underflow), blanks around it allowed; a blank field is no number. */
 static bool number(const char *s, const char *stop, double *v)
 {
-	char *end;
-	errno = 0;
-	*v = strtod(s, &end);
+	while (s < stop && (*s == ' ' || *s == '\t'))
+		s++;
+	const char *end;
+	if (s == stop || mg_number_parse(s, &end, v) != 0 || end > stop)
+		return false;
 	while (end < stop && (*end == ' ' || *end == '\t'))
 		end++;
-	return end != s && end == stop && errno != ERANGE && isfinite(*v);
+	return end == stop && isfinite(*v);
 }
 
 /* One sample line "x,r"; false after saying what is wrong. */
@@ -151,6 +155,17 @@ static bool parse_sample(struct parse *p, const char *line)
 		file_error(p, p->lineno,
 		           "x = %g m is not after the previous x = %g m (x must rise)", x,
 		           p->x[p->n - 1]);
+		return false;
+	}
+	/* M-4.6: a secant steeper than RAIL_SLOPE_MAX is no irregularity, and one that
+	 * overflows (a huge step over a tiny spacing) would make the rail NaN */
+	double rise = p->n > 0 ? fabs(r - p->r[p->n - 1]) / (x - p->x[p->n - 1]) : 0.0;
+	if (!(rise <= RAIL_SLOPE_MAX)) {
+		file_error(p, p->lineno,
+		           "r changes by %g m over %g m from x = %g m: a slope above %g is no "
+		           "rail irregularity (M-4.6)",
+		           fabs(r - p->r[p->n - 1]), x - p->x[p->n - 1], p->x[p->n - 1],
+		           (double)RAIL_SLOPE_MAX);
 		return false;
 	}
 	if (p->n == p->cap) {

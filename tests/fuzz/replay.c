@@ -1,7 +1,9 @@
 /*
  * Runs the fuzz target on files, without libFuzzer: the normal test suite
  * replays the seed corpus and every input that once failed (regressions/).
- * Arguments are files or folders (every regular file inside, sorted).
+ * Arguments are files or folders (every regular file inside, sorted): the
+ * scene target's (fuzz_scene.c), then after --rail the rail file reader's
+ * (fuzz_rail.c, built in as mg_fuzz_rail_one with MG_FUZZ_REPLAY).
  */
 #include <dirent.h>
 #include <stdint.h>
@@ -11,6 +13,12 @@
 #include <sys/stat.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+#ifdef MG_FUZZ_REPLAY
+int mg_fuzz_rail_one(const uint8_t *data, size_t size);
+#endif
+
+/* The target the next inputs go to. */
+static int (*target)(const uint8_t *data, size_t size) = LLVMFuzzerTestOneInput;
 
 static int replay_file(const char *path)
 {
@@ -39,7 +47,7 @@ static int replay_file(const char *path)
 		}
 	}
 	fclose(f);
-	LLVMFuzzerTestOneInput(buf, n); /* a failed property aborts */
+	target(buf, n); /* a failed property aborts */
 	free(buf);
 	return 0;
 }
@@ -90,6 +98,12 @@ int main(int argc, char **argv)
 {
 	int rc = 0, count = 0;
 	for (int i = 1; i < argc; i++) {
+#ifdef MG_FUZZ_REPLAY
+		if (strcmp(argv[i], "--rail") == 0) {
+			target = mg_fuzz_rail_one;
+			continue;
+		}
+#endif
 		struct stat st;
 		if (stat(argv[i], &st) != 0) {
 			perror(argv[i]);
