@@ -42,7 +42,7 @@ pngs=$(grep -o '([a-z0-9_]*\.png)' "$tmp/study/report.md" | tr -d '()')
 if grep -q "built without the figures" "$tmp/study/report.md"; then
 	skip "the study's figures (this maglev was built without the figures, cairo)"
 else
-	check "the report names the four figures" test "$(echo "$pngs" | wc -w)" -eq 4
+	check "the report names the five figures" test "$(echo "$pngs" | wc -w)" -eq 5
 	for png in $pngs; do
 		check "figure $png drawn" test -s "$tmp/study/$png"
 		csv=$(grep -A2 "($png)" "$tmp/study/report.md" | grep -o 'its data: \[[a-z0-9_.-]*\.csv\]' |
@@ -56,4 +56,63 @@ else
 		grep -q "^run.speed \[m/s\],MG-1_flat_av_max \[m/s^2\],MG-2_flat_av_max \[m/s^2\],MG-1_settled_av_max \[m/s^2\],MG-2_settled_av_max \[m/s^2\]$" \
 		"$tmp/study/fig12_16_av_max.csv"
 fi
+
+# ---- MG-1 against MG-2, auto gains and held gains (src/cli/study_gains.c, M-5.3) ----
+g=$tmp/study/mg1_mg2_gains.csv
+check "wrote mg1_mg2_gains.csv: 61 speeds and the held gains' '#' line" \
+	bash -c "[ \$(grep -vc '^#' '$g') -eq 62 ] && grep -q '^# held: MG-1.s auto gains' '$g'"
+check "the report has its section" grep -q "^## MG-1 against MG-2, auto gains and held gains" \
+	"$tmp/study/report.md"
+# the held gains as the '#' line gives them (%.17g: they read back to the same doubles)
+held_sets=$(grep '^# held:' "$g" | grep -oE 'controller\.[a-z_]+=[-0-9.e+]+' | sed 's/^/--set /')
+flux=(--set controller.law=flux-gap --set controller.kp=auto --set controller.ki=auto)
+# PEAKS SCENE SETS...: |a_v| |a_b| h_min of maglev run's JSON
+peaks() {
+	"$maglev" run "$@" --json - 2>/dev/null | /usr/bin/python3 -c '
+import json, sys
+p = json.load(sys.stdin)["peaks"]
+print(abs(p["body_acc"]["value"]), abs(p["frame_acc"]["value"]), p["gap_min"]["value"])'
+}
+# COLUMNS of the CSV's row at SPEED km/h (the tag before _av_max, _ab_max, _gap_min, _gap_share)
+row() { # TAG SPEED
+	awk -F, -v tag="$1" -v v="$2" 'NR == 1 { for (i = 1; i <= NF; i++) { n = $i; sub(/ \[.*/, "", n); c[n] = i }; next }
+		/^#/ { next }
+		{ d = $1 * 3.6 - v; if (d < 1e-6 && d > -1e-6) print $c[tag "_av_max"], $c[tag "_ab_max"],
+			$c[tag "_gap_min"], $c[tag "_gap_share"] }' "$g"
+}
+# GOT WANT H0: the CSV's four (%.9g) against maglev run's three and h_min / h0, to 2e-8
+same() {
+	echo "$1 $2 $3" | awk '{ n = split($0, a, " ")
+		w[1] = a[5]; w[2] = a[6]; w[3] = a[7]; w[4] = a[7] / a[8]
+		for (k = 1; k <= 4; k++) { d = a[k] - w[k]; if (d < 0) d = -d
+			if (d > 2e-8 * (w[k] < 0 ? -w[k] : w[k])) exit 1 } }'
+}
+bowl=(--set settlement.profile=bowl --set settlement.max=0.1m)
+level=(--set settlement.profile=none)
+for v in 400 600; do
+	for set in flat settled; do
+		if [ $set = flat ]; then s=("${level[@]}"); else s=("${bowl[@]}"); fi
+		one=$(peaks scenes/yau2009-mg1.scene "${flux[@]}" "${s[@]}" --set run.speed=${v}km/h)
+		two=$(peaks scenes/yau2009-mg2.scene "${flux[@]}" "${s[@]}" --set run.speed=${v}km/h)
+		# shellcheck disable=SC2086
+		held=$(peaks scenes/yau2009-mg1.scene "${flux[@]}" $held_sets --set vehicle.gap=30mm \
+			"${s[@]}" --set run.speed=${v}km/h)
+		echo "$set $v km/h: run MG-1 $one | MG-2 $two | MG-2 held $held"
+		echo "$set $v km/h: csv MG-1 $(row MG-1_$set $v) | MG-2 $(row MG-2_auto_$set $v) | held $(row MG-2_held_$set $v)"
+		check "$set, $v km/h: MG-1's |a_v|, |a_b|, h_min, h_min/h0 are maglev run's" \
+			same "$(row MG-1_$set $v)" "$one" 0.015
+		check "$set, $v km/h: MG-2's with its auto gains are maglev run's (mg2 scene)" \
+			same "$(row MG-2_auto_$set $v)" "$two" 0.030
+		check "$set, $v km/h: MG-2's with MG-1's gains held are maglev run's (mg1, gap 30 mm, the '#' gains)" \
+			same "$(row MG-2_held_$set $v)" "$held" 0.030
+	done
+done
+# the gap trap both ways: the auto gains make MG-2 move as MG-1 (a_v within 0.1 % on average),
+# held they do not (more than 5 %), and MG-2 keeps a larger share of its gap either way
+ratios=$(grep -E '^- no settlement: mean a_v MG-2 / MG-1' "$tmp/study/report.md" |
+	sed -E 's/.*speeds ([0-9.]+) with auto gains, ([0-9.]+) held.*/\1 \2/')
+echo "mean a_v MG-2 / MG-1, no settlement: auto, held = $ratios"
+check "auto gains: mean a_v MG-2 / MG-1 within 1e-3 of 1; held: more than 5 % apart" \
+	awk -v r="$ratios" 'BEGIN { split(r, a, " "); d = a[1] - 1; if (d < 0) d = -d
+		e = a[2] - 1; if (e < 0) e = -e; exit !(d < 1e-3 && e > 0.05) }'
 finish

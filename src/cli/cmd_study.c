@@ -86,7 +86,9 @@ static bool outputs_refused(const struct study *st)
 	                                    "fig12_16_av_max.png",
 	                                    "fig13_15_a_max.png",
 	                                    "fig06_tr06_deflection.png",
-	                                    "fig07_tr06_body_acc.png"};
+	                                    "fig07_tr06_body_acc.png",
+	                                    "mg1_mg2_gains.csv",
+	                                    "mg1_mg2_gains.png"};
 	char path[4096];
 	for (size_t k = 0; k < sizeof fixed / sizeof fixed[0] + N_LAW; k++) {
 		if (k < sizeof fixed / sizeof fixed[0])
@@ -328,6 +330,14 @@ static bool figures(const struct study *st, FILE *rep)
 	     compared, "departure span peak deck acceleration a_max [m/s^2]",
 	     "Figs. 13 and 15: departure-span peak deck acceleration a_max (EN band), with and "
 	     "without settlement"},
+	    {"mg1_mg2_gains.png", "mg1_mg2_gains.csv", NULL,
+	     "MG-1_flat_av_max,MG-2_auto_flat_av_max,MG-2_held_flat_av_max,MG-1_settled_av_max,"
+	     "MG-2_auto_settled_av_max,MG-2_held_settled_av_max",
+	     "MG-1, no settlement;MG-2 auto gains, no settlement;MG-2 MG-1's gains held, no "
+	     "settlement;MG-1, 0.1 m bowl;MG-2 auto gains, 0.1 m bowl;MG-2 MG-1's gains held, "
+	     "0.1 m bowl",
+	     "car body peak acceleration a_v,max [m/s^2]",
+	     "MG-1 against MG-2 (flux-gap): auto gains and MG-1's gains held"},
 	};
 	fprintf(rep, "## Figures\n\n");
 	for (size_t i = 0; i < sizeof fig / sizeof fig[0] && !mg_interrupted; i++) {
@@ -467,10 +477,12 @@ static bool study_compute(struct study *st, FILE *r, int jobs, int n)
 	     mg_study_speed_csv(st, SETTLED, "sec64_settlement.csv") &&
 	     mg_study_compare_csv(st, "fig12_16_av_max.csv", false) &&
 	     mg_study_compare_csv(st, "fig13_15_a_max.csv", true);
+	ok = ok && mg_study_gains_run(st, jobs) && mg_study_gains_csv(st, "mg1_mg2_gains.csv");
 	if (ok) {
 		mg_study_speed_section(st, r, FLAT);
 		mg_study_speed_section(st, r, SETTLED);
 		mg_study_conclusions(st, r);
+		mg_study_gains_section(st, r, "mg1_mg2_gains.csv");
 	}
 	return ok;
 }
@@ -542,5 +554,6 @@ int mg_cmd_study(int argc, char **argv)
 	if (created && code != MG_EXIT_OK)
 		rmdir(o.dir); /* ours, and empty */
 	free(st.jobs);
+	free(st.held);
 	return code;
 }

@@ -35,12 +35,13 @@ struct law {
 };
 extern const struct law mg_study_laws[N_LAW];
 
-enum { MAX_FILES = 8 };
+enum { MAX_FILES = 12 };
 
 struct study {
 	const char *dir;
 	struct mg_scene veh[N_VEH];
 	struct mg_job *jobs; /* [veh][law][set][speed] */
+	struct mg_job *held; /* [set][speed]: MG-1 with MG-2's gap, its auto gains held */
 	double wall;
 	int threads;
 	struct mg_out files[MAX_FILES]; /* the CSV files, committed together (commit_files) */
@@ -71,6 +72,15 @@ bool mg_study_compare_csv(struct study *st, const char *name, bool departure);
 void mg_study_speed_section(struct study *st, FILE *rep, int set);
 /** The paper's conclusions (1)-(5), each beside what the two controllers' runs give. */
 void mg_study_conclusions(struct study *st, FILE *rep);
+
+/* MG-1 against MG-2 with flux-gap's auto gains and with MG-1's held (study_gains.c, M-5.3). */
+/** Runs MG-1's scene with MG-2's gap and MG-1's auto gains held, each set and speed, into
+ * st->held (allocated; freed by the caller) on jobs threads; false if stopped or no memory. */
+bool mg_study_gains_run(struct study *st, int jobs);
+/** Its CSV: per speed, MG-1, MG-2 auto, MG-2 held: |a_v|, |a_b|, h_min, h_min / h0. */
+bool mg_study_gains_csv(struct study *st, const char *name);
+/** The report's section: the table at 100, 200, ... km/h and the means; csv its file. */
+void mg_study_gains_section(struct study *st, FILE *rep, const char *csv);
 
 /** maglev study vbi --out DIR (study_vbi.c): the textbook ladder against alpha, its CSV files,
  * figures and report.md in dir, on jobs threads (0: every core); an exit status. Its files go
