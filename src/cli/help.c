@@ -196,7 +196,13 @@ static const struct mg_help commands[] = {
       {"--jobs N", "threads, 1 to 1024 (default: every online core)"},
       {"--shard K/N", "run only every Nth run from the Kth (1 <= K <= N), e.g. for a cluster's "
                       "job array; maglev merge joins the shards"},
-      {"--csv FILE", "write the rows to FILE (default: standard output)"},
+      {"--csv FILE", "write the rows to FILE; - is standard output. Without --csv the CSV goes "
+                     "to standard output when it is a pipe or a file; on a terminal a table "
+                     "is printed instead, a line per run as it finishes, in 80 columns: the "
+                     "swept values in their units, the outcome, the train's deck and car-body "
+                     "accelerations [m/s^2], smallest gap [mm] and Sperling W_z (those the "
+                     "model has) and the governing criterion's use in % (docs/model.md "
+                     "M-9.7; over 100 fails)"},
       {"--resume", "continue the sweep whose CSV is --csv FILE (interrupted, killed, a full "
                    "disk, or a task run again): keep its finished rows, run only the missing "
                    "ones, and write the file an uninterrupted sweep writes. Every kept row is "
@@ -341,7 +347,10 @@ static const struct mg_help commands[] = {
      "settlement, for the published controller (with the physical gap sign and as printed) and "
      "for flux-gap (732 runs); writes the CSV of every curve, the figures (when the figures are "
      "built) and report.md, which sets each of the paper's conclusions beside what this program "
-     "finds. vbi runs the textbook ladder (vehicle.model = force, mass, sprung, ems) over alpha "
+     "finds, and shows MG-1 against MG-2 with flux-gap's auto gains (which retune with the gap) "
+     "and with MG-1's gains held on MG-2's gap, as sweep --hold-gains holds them "
+     "(mg1_mg2_gains.csv: a_v, a_b and h_min / h0). vbi runs the textbook ladder (vehicle.model = "
+     "force, mass, sprung, ems) over alpha "
      "= v/(2 f1 L) = 0.025 to 0.9 on the default span and on a 2-span continuous girder, level "
      "and smooth, beside Fryba's single force on the undamped span (the program's runs and his "
      "series), and the force model accelerating (run.acceleration) from 0.6 to 1.4 times the "
