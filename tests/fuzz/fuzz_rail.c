@@ -25,6 +25,7 @@
  * Built as fuzz_scene.c is (tests/fuzz/meson.build): for libFuzzer, and with replay.c for
  * the test suite, which replays corpus_rail/ and regressions_rail/.
  */
+#include "fuzz_util.h"
 #include "harness.h"
 #include "mg.h"
 #include "scene_io.h"
@@ -72,26 +73,6 @@ static void make_dir(void)
 	require(mkdtemp(dir) != NULL);
 	snprintf(path, sizeof path, "%s/rail.csv", dir);
 	atexit(cleanup);
-}
-
-/* No control bytes, and every byte above 0x7f in a well-formed UTF-8 sequence. */
-static bool printable_utf8(const char *text)
-{
-	const unsigned char *p = (const unsigned char *)text;
-	while (*p) {
-		int n = *p < 0x80             ? 1
-		        : (*p & 0xe0) == 0xc0 ? 2
-		        : (*p & 0xf0) == 0xe0 ? 3
-		        : (*p & 0xf8) == 0xf0 ? 4
-		                              : 0;
-		if (n == 0 || (n == 1 && (*p < 0x20 || *p == 0x7f)))
-			return false;
-		for (int i = 1; i < n; i++)
-			if ((p[i] & 0xc0) != 0x80)
-				return false;
-		p += n;
-	}
-	return true;
 }
 
 /* The input's lines: its newlines, and one more if the last byte is not one. */

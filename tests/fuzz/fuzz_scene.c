@@ -18,6 +18,7 @@
  * libFuzzer, and with replay.c's main() for the normal test suite, which
  * runs the seed corpus and every input that ever crashed it.
  */
+#include "fuzz_util.h"
 #include "harness.h"
 #include "mg.h"
 #include "params.h"
@@ -77,26 +78,6 @@ static void check_ranges(const struct mg_scene *s)
 		}
 		}
 	}
-}
-
-/* No control bytes, and every byte above 0x7f in a well-formed UTF-8 sequence. */
-static bool printable_utf8(const char *text)
-{
-	const unsigned char *p = (const unsigned char *)text;
-	while (*p) {
-		int n = *p < 0x80             ? 1
-		        : (*p & 0xe0) == 0xc0 ? 2
-		        : (*p & 0xf0) == 0xe0 ? 3
-		        : (*p & 0xf8) == 0xf0 ? 4
-		                              : 0;
-		if (n == 0 || (n == 1 && (*p < 0x20 || *p == 0x7f)))
-			return false;
-		for (int i = 1; i < n; i++)
-			if ((p[i] & 0xc0) != 0x80)
-				return false;
-		p += n;
-	}
-	return true;
 }
 
 /* Whether a message names the scene ("fuzz...") or an override ("--set"). */
