@@ -116,7 +116,7 @@ if have_render
   # the renderer's tests read its private headers too (hud.h, png_ring.h)
   render_util = static_library('render_util', 'render_util.c',
     include_directories : render_private_inc, dependencies : [scene_dep, render_dep])
-  foreach name : ['render', 'frames', 'egl']
+  foreach name : ['render', 'frames', 'frames_look', 'egl']
     exe = executable('test_' + name, 'test_' + name + '.c',
       include_directories : render_private_inc,
       link_with : [harness, render_util], dependencies : [scene_dep, render_dep])

@@ -640,21 +640,23 @@ static void test_overview(void)
 	         "the route from x = 0 to %.0f m is in the frame: columns %.0f "
 	         "to %.0f of %d",
 	         route, c0, cN, im.w);
-	/* half a span in from each end and at mid-route, clear of piers */
-	double xs[3] = {0.5 * sc.guideway.span_length, 0.5 * route,
+	/* half a span in from each end and from mid-route, clear of piers and joints (seen
+	 * from above, a joint's dark top shows where a girder's pale deck does not) */
+	double xs[3] = {0.5 * sc.guideway.span_length, 0.5 * route - 0.5 * sc.guideway.span_length,
 	                route - 0.5 * sc.guideway.span_length};
 	int rows[3];
 	double want[3];
 	for (int i = 0; i < 3; i++) {
 		want[i] = row_of(w, MG_VIEW_OVERVIEW, &vs, xs[i], mg_world_deck_y(w, xs[i]), 0.0);
-		/* from 30 px above: far off, the haze greys the ground out of is_ground() */
+		/* from 8 px above, over the ground behind the deck (the ground's far edge, where
+		 * sky and ground blend, is above the deck by the car's height: 16 px here) */
 		rows[i] = first_solid(&im, (int)lround(col_of(w, MG_VIEW_OVERVIEW, &vs, xs[i])),
-		                      (int)want[i] - 30);
+		                      (int)want[i] - 8);
 	}
 	double dip = rows[1] - 0.5 * (rows[0] + rows[2]),
 	       dip_want = want[1] - 0.5 * (want[0] + want[2]);
 	mg_check(dip_want > 10 && fabs(dip - dip_want) <= 2.0,
-	         "the deck at mid-route is drawn %.1f px below its ends (the bowl's x50 %.0f mm: "
+	         "the deck by mid-route is drawn %.1f px below its ends (the bowl's x50 %.0f mm: "
 	         "want %.1f +- 2)",
 	         dip, 1e3 * sc.settlement.max, dip_want);
 	mg_world_destroy(w);

@@ -66,6 +66,15 @@ check "unknown view: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/out
 check "unknown view: names the views" grep -q "unknown view 'top' (side, follow, span or overview)" "$tmp/err"
 check "overview view: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/ov" "${small[@]}" --view overview --frames 3:3
 check "overview view: said in the summary" grep -q "^1 frames (3 to 3) of 160x90, overview view" "$tmp/out"
+# the overview's magnification is chosen for the run's largest displacement (the 100 mm
+# bowl, 108.1 mm with the car's heave on it: 0.15 x 90 px at 0.96 x 160 px per 350 m is
+# 30.8 m drawn, x285, rounded down to x250), said; --exaggerate overrides it
+check "overview view: the magnification chosen and said" grep -q "^1 frames (3 to 3) of 160x90, overview view, x250, .*" "$tmp/out"
+check "overview view: what it was chosen for" grep -q "^vertical x250 chosen: the run's largest vertical displacement, 108.1 mm (settlement or heave), drawn as 15 % of the frame's height (--exaggerate N sets it)" "$tmp/out"
+check "overview --exaggerate 40: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/ov40" "${small[@]}" --view overview --frames 3:3 --exaggerate 40
+check "overview --exaggerate 40: drawn at x40, nothing chosen" bash -c "grep -q '^1 frames (3 to 3) of 160x90, overview view, x40, ' '$tmp/out' && ! grep -q chosen '$tmp/out'"
+check "side view: x50 unless asked" exit_code 0 "$maglev" render $scene --out "$tmp/side50" "${small[@]}" --frames 3:3
+check "side view: x50 unless asked: said" grep -q '^1 frames (3 to 3) of 160x90, side view, x50, ' "$tmp/out"
 check "span 4: exit 0" exit_code 0 "$maglev" render $scene --out "$tmp/sp" "${small[@]}" --span 4 --frames 3:3
 check "span 4: the span view" grep -q "span view" "$tmp/out"
 check "span 13 of 12: exit 2" exit_code 2 "$maglev" render $scene --out "$tmp/sp" "${small[@]}" --span 13 --overwrite

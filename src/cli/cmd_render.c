@@ -25,7 +25,7 @@ static bool stop_asked(void *user, double done)
 static const char usage_text[] =
     "usage: maglev render SCENE (--out DIR | --video FILE.mp4) [--set section.key=value ...]\n"
     "       [--fps 30] [--size 1280x720] [--view side|follow|span|overview] [--span K]\n"
-    "       [--exaggerate 50] [--slowmo 1] [--frames A:B] [--backend osmesa|egl] [--overwrite]\n"
+    "       [--exaggerate N] [--slowmo 1] [--frames A:B] [--backend osmesa|egl] [--overwrite]\n"
     "       [--encoder-timeout 30]\n"
     "  --overwrite           remove the frame_*.png of an earlier render in DIR first\n";
 
@@ -377,8 +377,13 @@ static void summary(const struct request *rq, const struct mg_movie_result *res,
 	double rate = res->elapsed > 0 ? res->written / res->elapsed : 0.0;
 	printf("%d frames (%d to %d) of %dx%d, %s view, x%g, in %.2f s (%.1f frames/s) on %s, %s\n",
 	       res->written, res->first, res->last, cfg->width, cfg->height,
-	       mg_view_name(cfg->view), cfg->exaggerate, res->elapsed, rate,
+	       mg_view_name(cfg->view), res->exaggerate, res->elapsed, rate,
 	       mg_backend_name(cfg->backend), res->gl_renderer);
+	if (res->exag_chosen) /* docs/model.md sec. 10: the overview's magnification */
+		printf("vertical x%g chosen: the run's largest vertical displacement, %.1f mm "
+		       "(settlement or heave), drawn as %.0f %% of the frame's height "
+		       "(--exaggerate N sets it)\n",
+		       res->exaggerate, 1e3 * res->displacement, 100 * MG_WORLD_OVERVIEW_SHARE);
 	/* the chart is the first car's, as maglev run's peak is for one car */
 	printf("each frame is %.4g s of the run (%g fps, slow motion x%g); the acceleration "
 	       "chart spans +-%g m/s^2 in every frame (%s peak %.3g)\n",

@@ -117,6 +117,8 @@ static void fit(const struct mg_world *w, const struct framing *f, struct camera
 	glm_mat4_mul(proj, look, cam->viewproj);
 	glm_vec3_copy(eye, cam->eye);
 	cam->ortho = false;
+	cam->elevation = false;
+	cam->ground_back = -3000.0f;
 	cam->haze = (float)fmax(700.0, 5.0 * D); /* what is framed stays clear of it */
 }
 
@@ -152,8 +154,57 @@ static void span_camera(const struct mg_world *w, const struct mg_view_state *s,
 	fit(w, &f, cam);
 }
 
+/* The orthographic camera that holds the box f in its part of the frame, seen along
+ * f->dir: the box's corners across and up the picture give its half-extents. */
+static void fit_ortho(const struct mg_world *w, const struct framing *f, struct camera *cam)
+{
+	double aspect = (double)mg_gfx_width(w->g) / (double)mg_gfx_height(w->g);
+	vec3 at = {(float)(0.5 * (f->x0 + f->x1)), (float)(0.5 * (f->y0 + f->y1)), 0.0f};
+	vec3 d = {(float)f->dir[0], (float)f->dir[1], (float)f->dir[2]}, fwd, right, upv;
+	vec3 up = {0, 1, 0};
+	glm_vec3_normalize(d);
+	glm_vec3_negate_to(d, fwd);
+	glm_vec3_crossn(fwd, up, right);
+	glm_vec3_cross(right, fwd, upv);
+	double across = 0.0, upward = 0.0, reach = 0.0;
+	for (int c = 0; c < 8; c++) {
+		vec3 q = {(float)((c & 1 ? f->x1 : f->x0) - at[0]),
+		          (float)((c & 2 ? f->y1 : f->y0) - at[1]), (float)(c & 4 ? f->z : -f->z)};
+		across = fmax(across, fabs(glm_vec3_dot(q, right)));
+		upward = fmax(upward, fabs(glm_vec3_dot(q, upv)));
+		reach = fmax(reach, glm_vec3_norm(q));
+	}
+	double hh = fmax(upward / f->ky, across / (f->kx * aspect)), hw = hh * aspect;
+	double D = reach + 50.0; /* the eye outside the box: all of it between near and far */
+	vec3 eye;
+	glm_vec3_scale(d, (float)D, eye);
+	glm_vec3_add(at, eye, eye);
+	mat4 look, proj, lens;
+	glm_lookat(eye, at, up, look);
+	/* near behind the eye: the ground reaches past it towards the viewer */
+	glm_ortho((float)-hw, (float)hw, (float)-hh, (float)hh, (float)(-D - 6000.0),
+	          (float)(D + 6000.0), proj);
+	glm_mat4_identity(lens); /* shift the picture up: y_clip += shift (w_clip is 1) */
+	lens[3][1] = (float)f->shift;
+	glm_mat4_mul(lens, proj, proj);
+	glm_mat4_mul(proj, look, cam->viewproj);
+	/* the shading's eye (mesh.frag): far along the view, so that every point is seen
+	 * along the same direction, as in the picture (no highlight on the ground) */
+	glm_vec3_scale(d, 1e4f, eye);
+	glm_vec3_add(at, eye, cam->eye);
+	cam->ortho = true;
+	cam->elevation = false;
+	cam->haze = 0.0f;
+	/* the ground's far edge where it meets the top of the box in the picture, so that
+	 * sky shows above the roof: a point (x, y, z) is up the picture by y upv_y + z upv_z */
+	double top = (f->y1 - at[1]) * upv[1]; /* the box's top edge, m up the picture */
+	cam->ground_back =
+	    upv[2] < 0.0f ? (float)((top - (w->ground_y - at[1]) * upv[1]) / upv[2]) : -3000.0f;
+}
+
 /* The overview: the whole route and a car's length before and after it, ground to roof,
- * from high enough in front that the deck's bowl over settled supports reads. */
+ * orthographic from a little above in front, so that a level deck is a level line and
+ * every pier is upright in the picture: the dip that shows is the bowl. */
 static void overview_camera(const struct mg_world *w, struct camera *cam)
 {
 	double route = w->sx[w->n_spans];
@@ -163,12 +214,32 @@ static void overview_camera(const struct mg_world *w, struct camera *cam)
 	(void)lo;
 	f.y1 = hi + BODY_BOTTOM + BODY_HEIGHT + 1.0;
 	f.y0 = w->ground_y;
-	/* square on to the route: a level deck is then a straight level line in the picture
-	 * (a line parallel to the image plane stays one), so the dip that shows is the bowl */
 	f.dir[0] = 0.0, f.dir[1] = 0.30, f.dir[2] = 1.0;
-	f.fovy = glm_rad(30.0f);
 	f.kx = 0.96, f.ky = 0.36, f.shift = 0.10;
-	fit(w, &f, cam);
+	fit_ortho(w, &f, cam);
+}
+
+/* 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 x 10^n, at most v (> 0) */
+static double round_down(double v)
+{
+	static const double steps[] = {8, 6, 5, 4, 3, 2.5, 2, 1.5, 1};
+	double decade = pow(10.0, floor(log10(v)));
+	for (size_t i = 0; i < sizeof steps / sizeof steps[0]; i++)
+		if (steps[i] * decade <= v * (1.0 + 1e-12))
+			return steps[i] * decade;
+	return decade;
+}
+
+double mg_world_overview_exag(const struct mg_scene *scene, double disp, int width, int height)
+{
+	if (!(disp > 1e-9) || !isfinite(disp) || width < 1 || height < 1)
+		return MG_WORLD_EXAG;
+	/* overview_camera's scale: the route and a car's length each side across kx of the
+	 * frame's width (the frame's height holds the rest at these magnifications) */
+	double framed = mg_route_length(scene) + 2.0 * scene->vehicle.length;
+	double px_per_m = 0.96 * width / framed;
+	double want = MG_WORLD_OVERVIEW_SHARE * height / px_per_m; /* m, drawn */
+	return fmin(fmax(round_down(want / disp), 1.0), 1e5);
 }
 
 /* The side view: an elevation tracking the train, ground to roof in the lower 72 %. */
@@ -196,6 +267,8 @@ static void side_camera(const struct mg_world *w, const struct mg_view_state *s,
 	glm_mat4_mul(proj, look, cam->viewproj);
 	glm_vec3_copy(eye, cam->eye);
 	cam->ortho = true;
+	cam->elevation = true;
+	cam->ground_back = -2900.0f;
 	cam->haze = 0.0f;
 }
 
@@ -221,6 +294,8 @@ static void follow_camera(const struct mg_world *w, const struct mg_view_state *
 	glm_mat4_mul(proj, look, cam->viewproj);
 	glm_vec3_copy(eye, cam->eye);
 	cam->ortho = false;
+	cam->elevation = false;
+	cam->ground_back = -3000.0f;
 	cam->haze = 700.0f;
 }
 
@@ -265,9 +340,8 @@ double mg_world_scale(const struct mg_world *w, enum mg_view view, const struct 
 		x = 0.5 * (a + b);
 		*where = "at the span";
 		break;
-	case MG_VIEW_OVERVIEW:
+	case MG_VIEW_OVERVIEW: /* orthographic: one scale along the whole route */
 		x = 0.5 * w->sx[w->n_spans];
-		*where = "at mid-route";
 		break;
 	case MG_VIEW_SIDE: break;
 	}

@@ -126,8 +126,12 @@ static struct mg_hud_box info_panel(struct pass *p, const struct mg_hud *d, floa
 		snprintf(s[1][0], 128, "front x = %.1f m (%s)", x, where);
 		snprintf(s[1][1], 128, "x = %.1f m, %s", x, where);
 		snprintf(s[1][2], 128, "%s", where);
-		snprintf(s[2][0], 128, "vertical \u00d7%g (settlement, deflection, pitch, gap)",
-		         d->exag);
+		if (d->exag_for > 0) /* chosen: for what */
+			snprintf(s[2][0], 128, "vertical \u00d7%g, chosen for the run's %.0f mm",
+			         d->exag, 1e3 * d->exag_for);
+		else
+			snprintf(s[2][0], 128,
+			         "vertical \u00d7%g (settlement, deflection, pitch, gap)", d->exag);
 		snprintf(s[2][1], 128, "vertical \u00d7%g", d->exag);
 		snprintf(s[2][2], 128, "\u00d7%g", d->exag);
 	}

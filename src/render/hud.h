@@ -15,6 +15,8 @@ struct mg_hud {
 	double x_first;           /* m, the least (negative on an approach, run.approach) */
 	const char *where;        /* what the car front is on: mg_span_name() of mg_span_at() */
 	double exag;              /* magnification of the drawing */
+	double exag_for;          /* m, > 0: exag was chosen to draw this displacement (the
+	                             run's largest, said); 0: asked for */
 	double h0;                /* m */
 	const char *view;         /* "side"... */
 	const char *status;       /* NULL, or e.g. "CONTACT: magnet 3" */

@@ -26,7 +26,7 @@ struct mg_movie_config mg_movie_config_default(void)
 	                                .samples = 4,
 	                                .fps = 30.0,
 	                                .slowmo = 1.0,
-	                                .exaggerate = 50.0,
+	                                .exaggerate = 0.0,
 	                                .view = MG_VIEW_SIDE,
 	                                .span = 0,
 	                                .backend = mg_backend_default(),
@@ -52,6 +52,7 @@ struct history {
 	double acc_peak; /* m/s^2, the largest |acc| */
 	double x_last;   /* m, the furthest x_front */
 	double x_first;  /* m, the least x_front (0, or -run.approach at the start) */
+	double heave;    /* m, the largest |heave| of any car's frame or body */
 };
 
 /* The train's least gap now: the least of its cars' (channels.def h_min), m. */
@@ -74,6 +75,8 @@ static void record(struct history *h, const struct mg_sim *sim, int cars)
 	h->acc_peak = fmax(h->acc_peak, fabs(h->acc[h->n]));
 	h->x_last = fmax(h->x_last, f->x_front);
 	h->x_first = fmin(h->x_first, f->x_front);
+	for (int c = 0; c < cars; c++)
+		h->heave = fmax(h->heave, fmax(fabs(f->car[c].frame[0]), fabs(f->car[c].body[0])));
 	h->n++;
 }
 
@@ -281,7 +284,10 @@ struct movie {
 	float *profiles, *p_draw; /* prev's, cur's and the drawn one, np each */
 	int cars, loads;
 	double t_end, acc_range;
-	bool early; /* the run ends before its t_end: t_end is when, and a frame shows it */
+	double exag, disp; /* the drawing's magnification; the run's largest vertical
+	                      displacement (settlement or heave), m */
+	bool exag_chosen;  /* exag is the overview's, chosen for disp */
+	bool early;        /* the run ends before its t_end: t_end is when, and a frame shows it */
 };
 
 /* Draws the frame at tf; *x_front is where the train's front is then. */
@@ -319,7 +325,8 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	    .x_last = m->h.x_last,
 	    .x_first = m->h.x_first,
 	    .where = mg_span_name(m->scene, mg_span_at(m->scene, vs.x_front), where, sizeof where),
-	    .exag = cfg->exaggerate,
+	    .exag = m->exag,
+	    .exag_for = m->exag_chosen ? m->disp : 0.0,
 	    .h0 = m->scene->vehicle.gap,
 	    .view = mg_view_name(cfg->view),
 	    .status = status[0] ? status : NULL,
@@ -338,15 +345,47 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	*x_front = vs.x_front;
 }
 
-/* Sets up what the frames are drawn with; a message in err if not MG_MOVIE_OK. */
+/* The magnification: asked, or chosen from the whole run (the overview's: the supports'
+ * settlement or a car's heave on it, whichever is larger). */
+static void choose_exag(struct movie *m)
+{
+	const struct mg_movie_config *cfg = m->cfg;
+	m->disp = m->h.heave;
+	for (int j = 0; j <= m->scene->guideway.n_spans; j++)
+		m->disp = fmax(m->disp, fabs(mg_support_settlement(m->scene, j)));
+	m->exag_chosen = cfg->exaggerate == 0.0 && cfg->view == MG_VIEW_OVERVIEW;
+	m->exag = cfg->exaggerate > 0 ? cfg->exaggerate : MG_WORLD_EXAG;
+	if (m->exag_chosen)
+		m->exag = mg_world_overview_exag(m->scene, m->disp, cfg->width, cfg->height);
+}
+
+/* The world at that magnification, and the stepper's profiles of it. */
+static enum mg_movie_status movie_world(struct movie *m, char *err, size_t errlen)
+{
+	if (!(m->w = mg_world_create(m->g, m->scene, m->exag, err, errlen)))
+		return MG_MOVIE_ERR_GL;
+	m->st.w = m->w;
+	m->st.np = mg_world_profile_size(m->w);
+	m->st.dt = m->scene->run.dt;
+	float *profiles = m->profiles = malloc(3 * m->st.np * sizeof *profiles);
+	if (!profiles) {
+		snprintf(err, errlen, "out of memory");
+		return MG_MOVIE_ERR_NOMEM;
+	}
+	m->st.prev.profile = profiles;
+	m->st.cur.profile = profiles + m->st.np;
+	m->p_draw = profiles + 2 * m->st.np;
+	return MG_MOVIE_OK;
+}
+
+/* Sets up what the frames are drawn with: the context, the rail and the drawing pass's
+ * sim, the whole run's history, then the world; a message in err if not MG_MOVIE_OK. */
 static enum mg_movie_status movie_open(struct movie *m, struct mg_rail **rail, char *err,
                                        size_t errlen)
 {
 	const struct mg_movie_config *cfg = m->cfg;
 	struct mg_gfx_config gc = {cfg->backend, cfg->width, cfg->height, cfg->samples, NULL};
 	if (!(m->g = mg_gfx_create(&gc, err, errlen)))
-		return MG_MOVIE_ERR_GL;
-	if (!(m->w = mg_world_create(m->g, m->scene, cfg->exaggerate, err, errlen)))
 		return MG_MOVIE_ERR_GL;
 	/* one rail for both passes: its synthesis is the slow part of a rich one's set-up */
 	enum mg_status st;
@@ -361,30 +400,26 @@ static enum mg_movie_status movie_open(struct movie *m, struct mg_rail **rail, c
 	m->cars = d->cars;
 	m->loads = d->loads;
 	m->t_end = d->t_end;
-	m->st.w = m->w;
-	m->st.np = mg_world_profile_size(m->w);
-	m->st.dt = m->scene->run.dt;
 	m->h.cap = (size_t)d->n_steps + 2;
 	m->h.t = malloc(3 * m->h.cap * sizeof *m->h.t);
-	float *profiles = m->profiles = malloc(3 * m->st.np * sizeof *profiles);
-	if (!m->h.t || !profiles) {
+	if (!m->h.t) {
 		snprintf(err, errlen, "out of memory");
 		return MG_MOVIE_ERR_NOMEM;
 	}
 	m->h.acc = m->h.t + m->h.cap;
 	m->h.gap = m->h.acc + m->h.cap;
-	m->st.prev.profile = profiles;
-	m->st.cur.profile = profiles + m->st.np;
-	m->p_draw = profiles + 2 * m->st.np;
 	enum mg_movie_status ms = run_history(m->scene, *rail, cfg->cancel, &m->h, err, errlen);
+	if (ms != MG_MOVIE_OK)
+		return ms;
 	m->acc_range = mg_hud_acc_range(m->h.acc_peak);
 	/* a run that ends early (contact, lost, diverged): the charts span what it lasted, and
 	 * one last frame shows its end */
-	if (ms == MG_MOVIE_OK && m->h.n > 0 && m->h.t[m->h.n - 1] < d->t_end - 0.5 * m->st.dt) {
+	if (m->h.n > 0 && m->h.t[m->h.n - 1] < d->t_end - 0.5 * m->scene->run.dt) {
 		m->t_end = m->h.t[m->h.n - 1];
 		m->early = true;
 	}
-	return ms;
+	choose_exag(m);
+	return movie_world(m, err, errlen);
 }
 
 static enum mg_movie_status outputs_open(struct movie *m, char *err, size_t errlen)
@@ -417,12 +452,13 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene,
 	memset(out, 0, sizeof *out);
 	if (!(cfg->fps > 0.0 && cfg->fps <= 1000.0) ||
 	    !(cfg->slowmo >= 1e-3 && cfg->slowmo <= 1e6) ||
-	    !(cfg->exaggerate >= 1.0 && cfg->exaggerate <= 1e5) || cfg->workers < 1 ||
-	    cfg->span < 0 || cfg->span > scene->guideway.n_spans || !(cfg->video_stall_s > 0.0) ||
-	    (!cfg->png && cfg->video_fd < 0)) {
+	    !(cfg->exaggerate == 0.0 || (cfg->exaggerate >= 1.0 && cfg->exaggerate <= 1e5)) ||
+	    cfg->workers < 1 || cfg->span < 0 || cfg->span > scene->guideway.n_spans ||
+	    !(cfg->video_stall_s > 0.0) || (!cfg->png && cfg->video_fd < 0)) {
 		snprintf(
 		    err, errlen,
-		    "fps must be in (0, 1000], slowmo in [0.001, 1e6], exaggerate in [1, 1e5], "
+		    "fps must be in (0, 1000], slowmo in [0.001, 1e6], exaggerate 0 (chosen) or "
+		    "in [1, 1e5], "
 		    "span in [0, %d], and there must be PNG frames or a video to write",
 		    scene->guideway.n_spans);
 		return MG_MOVIE_ERR_INPUT;
@@ -439,6 +475,9 @@ enum mg_movie_status mg_movie_render(const struct mg_scene *scene,
 		goto done;
 	out->acc_range = m.acc_range;
 	out->acc_peak = m.h.acc_peak;
+	out->exaggerate = m.exag;
+	out->exag_chosen = m.exag_chosen;
+	out->displacement = m.disp;
 	int total = mg_movie_frame_count(cfg, m.t_end);
 	if (m.early && (total - 1) / (cfg->fps * cfg->slowmo) < m.t_end - 1e-9)
 		total++; /* its last frame at the end itself */

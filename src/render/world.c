@@ -561,8 +561,10 @@ static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
 	}
 }
 
-static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, bool elevation)
+static void draw_guideway(struct mg_world *w, const struct mg_view_state *s,
+                          const struct camera *cam)
 {
+	bool elevation = cam->elevation;
 	/* the train's length beyond each end, and the approach it starts on (run.approach) */
 	double reach = (w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len;
 	int n_app[2] = {(int)ceil((w->approach + reach) / w->span_len),
@@ -577,7 +579,8 @@ static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, boo
 	const float ground_tint[3] = {0.56f, 0.66f, 0.42f};
 	float gx = (float)(0.5 * (w->x_min + w->x_max)),
 	      gw = (float)(w->x_max - w->x_min) + 4000.0f;
-	float gz = elevation ? -1400.0f : 0.0f, gd = elevation ? 3000.0f : 6000.0f;
+	float front = elevation ? 100.0f : 3000.0f, back = cam->ground_back;
+	float gz = 0.5f * (front + back), gd = front - back;
 	float gc[3] = {gx, (float)w->ground_y - 30.0f, gz}, gs[3] = {gw, 60.0f, gd};
 	draw_box(w, id, gc, gs, ground_tint);
 	if (!elevation) {
@@ -668,7 +671,7 @@ void mg_world_draw(struct mg_world *w, enum mg_view view, const struct mg_view_s
 	gl->Uniform3f(pr->haze_color, horizon.r, horizon.g, horizon.b);
 	gl->Uniform1f(pr->haze_dist, cam.haze);
 	gl->Uniform1i(pr->deflect, 0);
-	draw_guideway(w, s, cam.ortho);
+	draw_guideway(w, s, &cam);
 	for (int c = 0; c < (s->cars > 0 ? s->cars : 1) && c < w->cars; c++)
 		draw_car(w, s, c);
 	gl->BindVertexArray(0);

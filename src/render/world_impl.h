@@ -69,7 +69,9 @@ struct camera {
 	mat4 viewproj;
 	vec3 eye;
 	bool ortho;
-	float haze; /* m, the haze's distance; 0: none */
+	bool elevation;    /* the side view: square on, the ground a slab whose face shows */
+	float ground_back; /* m, z of the ground's far edge (it reaches past the camera) */
+	float haze;        /* m, the haze's distance; 0: none */
 };
 
 /** The camera of view at s. */

@@ -28,7 +28,8 @@ struct mg_movie_config {
 	int samples;          /* multisampling, 4 */
 	double fps;           /* frames per second of the video */
 	double slowmo;        /* the video runs this many times slower than the run, >= 1e-3 */
-	double exaggerate;    /* vertical magnification, >= 1 */
+	double exaggerate;    /* vertical magnification, >= 1; 0: chosen (the overview's
+	                         mg_world_overview_exag(), the other views' MG_WORLD_EXAG) */
 	enum mg_view view;
 	int span; /* span view: the 1-based span to frame; 0: the one under the car */
 	enum mg_backend backend;
@@ -38,7 +39,8 @@ struct mg_movie_config {
 	    *cancel; /* stops the set-up (a rich rail takes seconds); NULL: never */
 };
 
-/** The defaults: PNG frames in ".", 1280x720, 4x MSAA, 30 fps, real time, x50, side view,
+/** The defaults: PNG frames in ".", 1280x720, 4x MSAA, 30 fps, real time, magnification
+ * chosen, side view,
  * OSMesa, every frame. */
 struct mg_movie_config mg_movie_config_default(void);
 
@@ -72,6 +74,10 @@ struct mg_movie_result {
 	struct mg_event event; /* how the run ended (contact...) */
 	double acc_peak;       /* m/s^2, the run's largest |body acceleration| (first car) */
 	double acc_range;      /* m/s^2, the acceleration chart's half-height in every frame */
+	double exaggerate;     /* the vertical magnification drawn (asked or chosen) */
+	bool exag_chosen;      /* it is the overview's, chosen for displacement */
+	double displacement;   /* m, the run's largest vertical displacement: settlement or a
+	                          car's |heave|, what the overview's is chosen for */
 	double elapsed;        /* s of wall time */
 	char gl_version[128], gl_renderer[128];
 };

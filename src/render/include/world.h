@@ -20,14 +20,17 @@
 
 #include <stdbool.h>
 
-#define MG_WORLD_NX 64 /* segments of a drawn span: its profile has NX + 1 samples */
+#define MG_WORLD_NX 64     /* segments of a drawn span: its profile has NX + 1 samples */
+#define MG_WORLD_EXAG 50.0 /* the magnification of the views but the overview's, unless asked */
+#define MG_WORLD_OVERVIEW_SHARE 0.15 /* of the frame's height: the overview's drawn bowl */
 
 enum mg_view {
 	MG_VIEW_SIDE,   /* orthographic elevation (the paper's Fig. 2), tracking along the route */
 	MG_VIEW_FOLLOW, /* three-quarter perspective that tracks the vehicle */
 	MG_VIEW_SPAN,   /* perspective on one span at a time: the one under the first car's
 	                   middle (cutting to the next as it crosses), or mg_view_state.span */
-	MG_VIEW_OVERVIEW, /* perspective on the whole route, the settled supports' bowl in it */
+	MG_VIEW_OVERVIEW, /* orthographic on the whole route from a little above, the settled
+	                     supports' bowl in it */
 };
 
 /** "side", "follow", "span", "overview", static storage. */
@@ -105,6 +108,16 @@ size_t mg_world_profile_size(const struct mg_world *w);
 void mg_world_sample_x(const struct mg_world *w, int j, double *x);
 /** The guideway of sim now as a profile (mg_world_profile_size() floats). */
 void mg_world_profile(const struct mg_world *w, const struct mg_sim *sim, float *profile);
+
+/**
+ * The overview's magnification for a run whose largest vertical displacement (the
+ * supports' settlement, or a car's heave on it) is disp (m), in a frame of width x
+ * height px: the one that draws disp as MG_WORLD_OVERVIEW_SHARE of the frame's height
+ * at the overview's scale along the route, rounded down to 1, 1.5, 2, 2.5, 3, 4, 5, 6
+ * or 8 x 10^n (as the display rounds its chart's scale), within [1, 1e5];
+ * MG_WORLD_EXAG for a run that does not move.
+ */
+double mg_world_overview_exag(const struct mg_scene *scene, double disp, int width, int height);
 
 /** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond. */
 struct mg_rgba mg_gap_color(double h_over_h0);

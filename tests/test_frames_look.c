@@ -1,0 +1,181 @@
+/*
+ * What a frame shows, asserted on its pixels (issue 25's Frames): the side and
+ * overview views are orthographic, so a pier's edges are upright pixel columns;
+ * the overview's magnification is chosen for the run's bowl, which it then draws
+ * deep enough to read.
+ */
+#include "harness.h"
+#include "render_util.h"
+#include "world.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define err render_err
+
+static double project_x(const struct mg_world *w, enum mg_view view, const struct mg_view_state *vs,
+                        double x, double y, double z, double *row)
+{
+	double p[3] = {x, y, z}, q[2];
+	mg_world_project(w, view, vs, p, q);
+	*row = q[1];
+	return q[0];
+}
+
+static double dist3(const unsigned char *a, const unsigned char *b)
+{
+	return sqrt(pow(a[0] - b[0], 2) + pow(a[1] - b[1], 2) + pow(a[2] - b[2], 2));
+}
+
+/*
+ * The left edge (px from the frame's left, fractional) of the object whose middle is at
+ * column c of row y, against what is k px to the left of where it ends: the last column
+ * unlike the middle, read as its share of the object's colour (multisampling's coverage).
+ * NAN if there is no edge within reach px.
+ */
+static double left_edge(const struct image *im, int c, int y, int reach)
+{
+	const unsigned char *inside = at(im, c, y);
+	int e = c;
+	while (e > c - reach && dist3(at(im, e - 1, y), inside) < 12.0)
+		e--;
+	if (e <= c - reach)
+		return NAN;
+	const unsigned char *outside = at(im, e - 3, y), *mixed = at(im, e - 1, y);
+	double whole = dist3(inside, outside);
+	if (whole < 30.0)
+		return NAN; /* no contrast to read an edge by */
+	double share = fmin(fmax(dist3(mixed, outside) / whole, 0.0), 1.0);
+	return e - share;
+}
+
+/* The piers' left edges in view at a row near the top of their column and one near its
+ * foot: upright edges are the same column at both. */
+static void piers_upright(struct mg_gfx *g, struct image *im, struct mg_world *w,
+                          const struct mg_scene *sc, enum mg_view view,
+                          const struct mg_view_state *vs)
+{
+	draw(g, w, view, vs, im);
+	double L = sc->guideway.span_length, gy = mg_world_ground_y(w), worst = 0.0, tall = 0.0;
+	int seen = 0, upright = 0;
+	for (int j = 0; j <= sc->guideway.n_spans; j++) {
+		double x = j * L, cap_bottom = mg_world_girder_bottom(w, x) - 0.15 - 0.80;
+		double r_top, r_bot;
+		double c_top = project_x(w, view, vs, x, cap_bottom - 0.6, 0.9, &r_top);
+		double c_bot = project_x(w, view, vs, x, gy + 0.6, 0.9, &r_bot);
+		if (c_top < 8 || c_top > im->w - 8 || c_bot < 8 || c_bot > im->w - 8 ||
+		    r_bot - r_top < 8 || r_top < 0 || r_bot >= im->h)
+			continue;
+		double e_top = left_edge(im, (int)c_top, (int)lround(r_top), 40);
+		double e_bot = left_edge(im, (int)c_bot, (int)lround(r_bot), 40);
+		if (!isfinite(e_top) || !isfinite(e_bot))
+			continue;
+		seen++;
+		tall = r_bot - r_top;
+		upright += fabs(e_top - e_bot) <= 0.35;
+		worst = fmax(worst, fabs(e_top - e_bot));
+		if (j == 0 || j == sc->guideway.n_spans)
+			printf("#  %s view, pier %d: left edge at column %.2f (row %.0f) and %.2f "
+			       "(row "
+			       "%.0f)\n",
+			       mg_view_name(view), j, e_top, r_top, e_bot, r_bot);
+	}
+	mg_check(seen >= 2 && upright == seen,
+	         "%s view: %d of %d piers in sight have upright edges, the same column at rows "
+	         "%.0f px apart (worst lean %.2f px, want <= 0.35)",
+	         mg_view_name(view), upright, seen, tall, worst);
+}
+
+/* The side view and the overview are orthographic: a pier's edge is one pixel column from
+ * its cap to its foot, at the route's ends as at its middle (in perspective, the outer piers
+ * lean outward by some 3 px over their 25 px in the overview at 1280x720). */
+static void test_piers_upright(void)
+{
+	struct mg_scene sc = mg_test_scene("scenes/default.scene");
+	struct image im;
+	struct mg_gfx *g = gfx(1280, 720, &im);
+	if (!g)
+		return;
+	struct mg_world *w = mg_world_create(g, &sc, 250.0, err, sizeof err);
+	struct mg_view_state vs = {.x_front = -200.0};
+	for (int k = 0; k < MG_MAX_MAGNETS; k++)
+		vs.gap[k] = sc.vehicle.gap;
+	piers_upright(g, &im, w, &sc, MG_VIEW_OVERVIEW, &vs);
+	/* the side view at the route's start and end, where the piers are off its middle */
+	vs.fix_look = true;
+	for (int end = 0; end < 2; end++) {
+		vs.look_x = end ? mg_route_length(&sc) : 0.0;
+		piers_upright(g, &im, w, &sc, MG_VIEW_SIDE, &vs);
+	}
+	mg_world_destroy(w);
+	free(im.px);
+	mg_gfx_destroy(g);
+}
+
+/* The first row from y down in column x that is neither sky nor ground. */
+static int first_solid(const struct image *im, int x, int y)
+{
+	while (y < im->h - 1 && (is_sky(at(im, x, y)) || is_ground(at(im, x, y))))
+		y++;
+	return y;
+}
+
+/* The overview's magnification for the default run's 100 mm bowl at 1280x720 draws it
+ * 10 to 15 % of the frame's height deep (MG_WORLD_OVERVIEW_SHARE rounded down to a short
+ * number): measured on the pixels, the deck half a span from the middle against half a
+ * span from the ends.  At the old fixed x50 it was 15 px, 2 % of the height. */
+static void test_overview_magnification(void)
+{
+	struct mg_scene sc = mg_test_scene("scenes/default.scene");
+	int W = 1280, H = 720;
+	double s_max = sc.settlement.max, exag = mg_world_overview_exag(&sc, s_max, W, H);
+	/* the rounding: 1, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 x 10^n */
+	double mant = exag / pow(10.0, floor(log10(exag)));
+	bool short_number = false;
+	const double steps[] = {1, 1.5, 2, 2.5, 3, 4, 5, 6, 8};
+	for (int i = 0; i < 9; i++)
+		short_number |= fabs(mant - steps[i]) < 1e-9;
+	mg_check(short_number && mg_world_overview_exag(&sc, 0.0, W, H) == 50.0,
+	         "the overview's magnification for a %.0f mm bowl is x%g (a short number); "
+	         "for a run that does not move x%g",
+	         1e3 * s_max, exag, mg_world_overview_exag(&sc, 0.0, W, H));
+	struct image im;
+	struct mg_gfx *g = gfx(W, H, &im);
+	if (!g)
+		return;
+	struct mg_world *w = mg_world_create(g, &sc, exag, err, sizeof err);
+	struct mg_view_state vs = {.x_front = -200.0};
+	for (int k = 0; k < MG_MAX_MAGNETS; k++)
+		vs.gap[k] = sc.vehicle.gap;
+	draw(g, w, MG_VIEW_OVERVIEW, &vs, &im);
+	double L = sc.guideway.span_length, route = mg_route_length(&sc);
+	double xs[3] = {0.5 * L, 0.5 * route - 0.5 * L, route - 0.5 * L};
+	int rows[3];
+	for (int i = 0; i < 3; i++) {
+		double r, c = project_x(w, MG_VIEW_OVERVIEW, &vs, xs[i], mg_world_deck_y(w, xs[i]),
+		                        0.0, &r);
+		rows[i] = first_solid(&im, (int)lround(c), (int)r - 8);
+	}
+	double dip = rows[1] - 0.5 * (rows[0] + rows[2]);
+	/* the bowl's static line at 0.5 route - 0.5 L against the ends' (world_line.c's, the
+	 * supports' line): the share of s_max that the measured deck points differ by */
+	double share = (mg_world_deck_y(w, xs[0]) - mg_world_deck_y(w, xs[1])) / (exag * s_max);
+	printf("#  x%g: the deck dips %.0f px (%.1f %% of %d px), %.2f of the bowl's depth\n", exag,
+	       dip, 100.0 * dip / H, H, share);
+	mg_check(dip >= 0.10 * H * share && dip <= 0.15 * H,
+	         "the overview at x%g draws the %.0f mm bowl %.0f px deep there: want %.0f to "
+	         "%.0f px (10 to 15 %% of the height, %.2f of the bowl between those points)",
+	         exag, 1e3 * s_max, dip, 0.10 * H * share, 0.15 * H, share);
+	mg_world_destroy(w);
+	free(im.px);
+	mg_gfx_destroy(g);
+}
+
+int main(void)
+{
+	test_piers_upright();
+	test_overview_magnification();
+	return mg_check_done();
+}
