@@ -210,8 +210,8 @@ static void test_layout(void)
 	}
 	const int sizes[3][2] = {{1280, 720}, {640, 360}, {320, 180}};
 	const float min_fs[3] = {16, 11, 8}; /* px: 11 reads at 640x360 */
-	for (int s = 0; s < 3; s++) {
-		int W = sizes[s][0], H = sizes[s][1];
+	for (int run = 0; run < 6; run++) {  /* each size without and with a gap limit */
+		int s = run % 3, W = sizes[s][0], H = sizes[s][1];
 		struct image im;
 		struct mg_gfx *g = gfx(W, H, &im);
 		if (!g)
@@ -224,6 +224,7 @@ static void test_layout(void)
 		                   .where = "departure",
 		                   .exag = 50,
 		                   .h0 = 0.015,
+		                   .gap_limit = run < 3 ? 0.0 : 0.0075,
 		                   .status = "CONTACT: magnet 16 (car 2) touched the rail at t = "
 		                             "0.1234 s",
 		                   .status_short = "CONTACT: magnet 16, 0.1234 s",
@@ -256,8 +257,8 @@ static void test_layout(void)
 		         "%dx%d: %d of %d panels drawn, inside the frame and apart", W, H, drawn,
 		         MG_HUD_PANELS);
 		mg_check(lo.n_text == 15 && texts_in == lo.n_text && off_plots == lo.n_text,
-		         "%dx%d: all %d texts drawn, %d inside their panels, %d off the plots", W,
-		         H, lo.n_text, texts_in, off_plots);
+		         "%dx%d%s: all %d texts drawn, %d inside their panels, %d off the plots", W,
+		         H, run < 3 ? "" : " (gap limit)", lo.n_text, texts_in, off_plots);
 		mg_check(lo.fs >= min_fs[s], "%dx%d: text of %g px (at least %g)", W, H, lo.fs,
 		         min_fs[s]);
 		/* the curve pixels of the charts' panel are all on the plots */

@@ -2,9 +2,11 @@
  * What a frame shows, asserted on its pixels (issue 25's Frames): the side and
  * overview views are orthographic, so a pier's edges are upright pixel columns;
  * the overview's magnification is chosen for the run's bowl, which it then draws
- * deep enough to read.
+ * deep enough to read; the magnets are coloured by the gap criterion's use, the
+ * display's colour bar giving the scale.
  */
 #include "harness.h"
+#include "hud.h"
 #include "render_util.h"
 #include "world.h"
 
@@ -173,9 +175,132 @@ static void test_overview_magnification(void)
 	mg_gfx_destroy(g);
 }
 
+/* The default run at t (s), drawn from the side into im. */
+static struct mg_world *default_at(struct mg_scene *sc, double t, struct mg_gfx *g,
+                                   struct image *im, struct mg_view_state *vs)
+{
+	struct mg_world *w = mg_world_create(g, sc, 50.0, err, sizeof err);
+	enum mg_status st;
+	struct mg_sim *sim = mg_sim_create(sc, &st);
+	while (mg_sim_frame(sim)->t < t - 1e-9 && mg_sim_step(sim) == MG_OK)
+		;
+	state_of(w, sim, vs);
+	mg_sim_destroy(sim);
+	draw(g, w, MG_VIEW_SIDE, vs, im);
+	return w;
+}
+
+/* Magnet k's pixel (its face towards the side camera), into c. */
+static void magnet_pixel(const struct mg_world *w, const struct mg_view_state *vs,
+                         const struct image *im, int k, unsigned char c[3])
+{
+	double p[3], q[2];
+	mg_world_magnet_point(w, vs, k, p);
+	mg_world_project(w, MG_VIEW_SIDE, vs, p, q);
+	memcpy(c, at(im, (int)q[0], (int)q[1]), 3);
+}
+
+/*
+ * At the default run's smallest gap (magnet 1, 9.308 mm at t = 2.609 s: maglev run), the
+ * gap criterion's use is 7.5 / 9.308 = 80.6 %: magnet 1 is orange (red well over green, no
+ * blue), where by h / h0 = 0.62 it was a yellow hardly apart from green; a magnet at or
+ * above h0 (use <= 50 %) is green or blue; and the magnets' warmth goes with their use.
+ * The display's bar has that colour at 80.6 % of its length, and four texts (its title,
+ * 0, h0's 50 % and 100 %).  Without a limit (criteria.gap_min = none) the magnets are
+ * coloured by h / h0 as before: magnet 1 yellow.
+ */
+static void test_magnet_colours(void)
+{
+	struct mg_scene sc = mg_test_scene("scenes/default.scene");
+	struct image im;
+	struct mg_gfx *g = gfx(1280, 720, &im);
+	if (!g)
+		return;
+	struct mg_view_state vs;
+	struct mg_world *w = default_at(&sc, 2.609, g, &im, &vs);
+	double lim = sc.criteria.gap_min * sc.vehicle.gap, use0 = lim / vs.gap[0];
+	int K = sc.vehicle.n_magnets, order_ok = 0, pairs = 0, cool = 0, cool_ok = 0;
+	unsigned char c[MG_MAX_MAGNETS][3];
+	for (int k = 0; k < K; k++) {
+		magnet_pixel(w, &vs, &im, k, c[k]);
+		double use = lim / vs.gap[k];
+		printf("#  magnet %d: gap %.3f mm, use %.1f %%, pixel (%d, %d, %d)\n", k + 1,
+		       1e3 * vs.gap[k], 100 * use, c[k][0], c[k][1], c[k][2]);
+		if (use <= 0.5) {
+			cool++;
+			cool_ok += c[k][1] > c[k][0] + 40 || c[k][2] > c[k][0] + 40;
+		}
+	}
+	/* warmth r - b rises with the use (blue, green, yellow, orange, red), for magnets whose
+	 * uses differ by 5 % or more */
+	for (int a = 0; a < K; a++)
+		for (int b = 0; b < K; b++) {
+			double ua = lim / vs.gap[a], ub = lim / vs.gap[b];
+			if (ua < ub + 0.05)
+				continue;
+			pairs++;
+			order_ok += c[a][0] - c[a][2] > c[b][0] - c[b][2];
+		}
+	mg_check(fabs(1e3 * vs.gap[0] - 9.308) < 0.01 && use0 > 0.80,
+	         "t = 2.609 s: magnet 1's gap is %.3f mm, the criterion's use %.1f %%",
+	         1e3 * vs.gap[0], 100 * use0);
+	mg_check(c[0][0] > 150 && c[0][0] > c[0][1] + 60 && c[0][1] > c[0][2] + 40,
+	         "magnet 1 at %.1f %% of the gap limit is orange: (%d, %d, %d)", 100 * use0,
+	         c[0][0], c[0][1], c[0][2]);
+	mg_check(cool > 0 && cool_ok == cool,
+	         "%d of %d magnets at or above h0 (use <= 50 %%) are green or blue", cool_ok, cool);
+	mg_check(pairs > 0 && order_ok == pairs,
+	         "warmth (red less blue) goes with the use: %d of %d pairs of magnets in order",
+	         order_ok, pairs);
+
+	/* the display's bar: at 80.6 % of its length the colour of 80.6 %, unlit */
+	struct mg_hud h = {.t = 2.609,
+	                   .t_end = 3,
+	                   .where = "span 12",
+	                   .exag = 50,
+	                   .h0 = sc.vehicle.gap,
+	                   .gap_limit = lim,
+	                   .acc_range = 0.6};
+	mg_gfx_begin(g, (const float[3]){0.8f, 0.87f, 0.93f});
+	mg_world_draw(w, MG_VIEW_SIDE, &vs);
+	struct mg_hud_layout lo;
+	mg_hud_draw(g, &h, &lo);
+	mg_gfx_read(g, im.px, err, sizeof err);
+	struct mg_hud_box bar = lo.gap_bar;
+	double along = (use0 - lo.gap_bar_lo) / (lo.gap_bar_hi - lo.gap_bar_lo);
+	const unsigned char *bp =
+	    at(&im, (int)(bar.x + along * bar.w), (int)(bar.y + 0.5f * bar.h));
+	struct mg_rgba want = mg_gap_use_color(use0);
+	double off = fmax(fabs(bp[0] - 255 * want.r),
+	                  fmax(fabs(bp[1] - 255 * want.g), fabs(bp[2] - 255 * want.b)));
+	int texts = 0;
+	for (int i = 0; i < lo.n_text; i++)
+		texts += lo.text_panel[i] == MG_HUD_GAP_BAR;
+	mg_check(bar.w > 0 && lo.gap_bar_lo == 0.0 && lo.gap_bar_hi == 1.0 && off <= 8 &&
+	             texts == 4,
+	         "the display's bar spans use %g to %g; at %.1f %% it is (%d, %d, %d), the "
+	         "magnets' colour there %.0f off; %d texts on it (want 4)",
+	         lo.gap_bar_lo, lo.gap_bar_hi, 100 * use0, bp[0], bp[1], bp[2], off, texts);
+	mg_world_destroy(w);
+
+	/* no limit: by h / h0, magnet 1 at 0.62 h0 a yellow (red and green alike) */
+	sc.criteria.gap_min = NAN;
+	w = default_at(&sc, 2.609, g, &im, &vs);
+	unsigned char y[3];
+	magnet_pixel(w, &vs, &im, 0, y);
+	mg_check(abs(y[0] - y[1]) < 40 && y[1] > y[2] + 60,
+	         "criteria.gap_min none: magnet 1 at %.2f h0 is coloured by h / h0, yellow: (%d, "
+	         "%d, %d)",
+	         vs.gap[0] / sc.vehicle.gap, y[0], y[1], y[2]);
+	mg_world_destroy(w);
+	free(im.px);
+	mg_gfx_destroy(g);
+}
+
 int main(void)
 {
 	test_piers_upright();
 	test_overview_magnification();
+	test_magnet_colours();
 	return mg_check_done();
 }

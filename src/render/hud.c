@@ -156,12 +156,59 @@ static struct mg_hud_box info_panel(struct pass *p, const struct mg_hud *d, floa
 	return b;
 }
 
-/* Top right: the colours of the magnets' gaps, 0 to 2 h0. */
+/* The bar's colours and labels: by the gap criterion's use h_lim / h from 0 to 100 %
+ * (M-9.7), or by the gap from 0 to 2 h0 without a limit; titles and middle labels in
+ * three widths, longest first. */
+struct gap_scale {
+	double lo, hi;                           /* the bar's ends, in what it colours by */
+	char title[3][128], left[32], right[32]; /* the end labels */
+	char mid[3][128];
+	double mid_at; /* where the middle label goes, 0 to 1 along the bar */
+	bool use;      /* by the criterion's use (else by h / h0) */
+};
+
+static void gap_scale_of(const struct mg_hud *d, struct gap_scale *gs)
+{
+	const struct mg_param *gap = mg_param_find("vehicle.gap"); /* h0, in mm */
+	double h0 = mg_param_shown(gap, d->h0);
+	gs->use = d->gap_limit > 0;
+	if (!gs->use) {
+		gs->lo = 0.0, gs->hi = 2.0, gs->mid_at = 0.5;
+		snprintf(gs->title[0], 128, "magnet gap");
+		snprintf(gs->title[1], 128, "magnet gap");
+		snprintf(gs->title[2], 128, "gap");
+		snprintf(gs->left, sizeof gs->left, "0");
+		snprintf(gs->right, sizeof gs->right, "%.0f", 2 * h0);
+		snprintf(gs->mid[0], 128, "h0 %.0f %s", h0, gap->show_unit);
+		snprintf(gs->mid[1], 128, "%.0f %s", h0, gap->show_unit);
+		snprintf(gs->mid[2], 128, "%.0f", h0);
+		return;
+	}
+	double lim = mg_param_shown(gap, d->gap_limit), use_h0 = d->gap_limit / d->h0;
+	gs->lo = 0.0, gs->hi = 1.0, gs->mid_at = use_h0;
+	snprintf(gs->title[0], 128, "gap use = %g %s limit / gap", lim, gap->show_unit);
+	snprintf(gs->title[1], 128, "gap use (%g %s / gap)", lim, gap->show_unit);
+	snprintf(gs->title[2], 128, "gap use");
+	snprintf(gs->left, sizeof gs->left, "0");
+	snprintf(gs->right, sizeof gs->right, "100 %%");
+	snprintf(gs->mid[0], 128, "h0 %.0f %%", 100 * use_h0);
+	snprintf(gs->mid[1], 128, "%.0f %%", 100 * use_h0);
+	snprintf(gs->mid[2], 128, "h0");
+}
+
+static struct mg_rgba gap_scale_color(const struct gap_scale *gs, double v)
+{
+	return gs->use ? mg_gap_use_color(v) : mg_gap_color(v);
+}
+
+/* Top right: the colours of the magnets' gaps, a bar with its values. */
 static struct mg_hud_box gap_bar_panel(struct pass *p, const struct mg_hud *d)
 {
 	float fs = p->fs, pad = p->pad, tfs = roundf(fs * 0.85f), lfs = roundf(fs * 0.75f);
 	if (d->lacks & MG_HAS_MAGNETS) /* no magnets, no gaps to colour: no legend */
 		return box_of(p->W - pad, pad, 0, 0);
+	struct gap_scale gs;
+	gap_scale_of(d, &gs);
 	float bw = roundf(fminf(fmaxf(fs * 11.0f, 40.0f), p->W * 0.25f));
 	float bh = fmaxf(4.0f, roundf(fs * 0.8f));
 	struct mg_hud_box b;
@@ -174,27 +221,26 @@ static struct mg_hud_box gap_bar_panel(struct pass *p, const struct mg_hud *d)
 	panel(p, MG_HUD_GAP_BAR, b, panel_bg);
 	float bx = b.x + pad;
 	text(p, MG_HUD_GAP_BAR, bx, title, tfs, MG_ALIGN_LEFT, ink,
-	     text_w(p, tfs, "magnet gap") <= bw ? "magnet gap" : "gap");
+	     gs.title[fit(p, tfs, bw, 3, gs.title)]);
 	int nseg = 24;
 	for (int i = 0; i < nseg; i++) {
-		struct mg_rgba c0 = mg_gap_color(2.0 * i / nseg),
-		               c1 = mg_gap_color(2.0 * (i + 1) / nseg);
-		mg_ui_gradient(p->g, bx + bw * i / nseg, by, bw / nseg + 0.5f, bh, c0, c1, true);
+		double v0 = gs.lo + (gs.hi - gs.lo) * i / nseg,
+		       v1 = gs.lo + (gs.hi - gs.lo) * (i + 1) / nseg;
+		mg_ui_gradient(p->g, bx + bw * i / nseg, by, bw / nseg + 0.5f, bh,
+		               gap_scale_color(&gs, v0), gap_scale_color(&gs, v1), true);
 	}
-	char hi[32], mid[3][128];
-	const struct mg_param *gap = mg_param_find("vehicle.gap"); /* h0, in mm */
-	double h0 = mg_param_shown(gap, d->h0);
-	snprintf(hi, sizeof hi, "%.0f", 2 * h0);
-	snprintf(mid[0], 128, "h0 %.0f %s", h0, gap->show_unit);
-	snprintf(mid[1], 128, "%.0f %s", h0, gap->show_unit);
-	snprintf(mid[2], 128, "%.0f", h0);
-	text(p, MG_HUD_GAP_BAR, bx, labels, lfs, MG_ALIGN_LEFT, ink, "0");
-	text(p, MG_HUD_GAP_BAR, bx + bw, labels, lfs, MG_ALIGN_RIGHT, ink, hi);
-	/* the middle label, if it clears the end labels by a space */
-	float room = bw - 2.0f * fmaxf(text_w(p, lfs, "0"), text_w(p, lfs, hi)) - 2.0f * lfs;
-	int k = fit(p, lfs, room, 3, mid);
-	if (text_w(p, lfs, mid[k]) <= room)
-		text(p, MG_HUD_GAP_BAR, bx + bw / 2, labels, lfs, MG_ALIGN_CENTER, ink, mid[k]);
+	p->lo->gap_bar = box_of(bx, by, bw, bh);
+	p->lo->gap_bar_lo = gs.lo;
+	p->lo->gap_bar_hi = gs.hi;
+	text(p, MG_HUD_GAP_BAR, bx, labels, lfs, MG_ALIGN_LEFT, ink, gs.left);
+	text(p, MG_HUD_GAP_BAR, bx + bw, labels, lfs, MG_ALIGN_RIGHT, ink, gs.right);
+	/* the middle label at its place, if it clears the end labels by a space */
+	float xm = bx + bw * (float)gs.mid_at, gap_px = 0.5f * lfs;
+	float room = 2.0f * fminf(xm - bx - text_w(p, lfs, gs.left) - gap_px,
+	                          bx + bw - xm - text_w(p, lfs, gs.right) - gap_px);
+	int k = fit(p, lfs, room, 3, gs.mid);
+	if (text_w(p, lfs, gs.mid[k]) <= room)
+		text(p, MG_HUD_GAP_BAR, xm, labels, lfs, MG_ALIGN_CENTER, ink, gs.mid[k]);
 	return b;
 }
 

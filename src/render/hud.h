@@ -18,6 +18,8 @@ struct mg_hud {
 	double exag_for;          /* m, > 0: exag was chosen to draw this displacement (the
 	                             run's largest, said); 0: asked for */
 	double h0;                /* m */
+	double gap_limit;         /* m, > 0: the gap criterion's limit (mg_gap_limit), the
+	                             magnets coloured by its use; 0: by the gap, 0 to 2 h0 */
 	const char *view;         /* "side"... */
 	const char *status;       /* NULL, or e.g. "CONTACT: magnet 3" */
 	const char *status_short; /* the same in fewer words, for a narrow frame; NULL: status */
@@ -57,6 +59,9 @@ struct mg_hud_layout {
 	struct mg_hud_box acc_labels;           /* the acceleration scale's labels, a box that
 	                                           does not depend on the values */
 	struct mg_hud_box bar;                  /* the scale bar itself (w = 0: none) */
+	struct mg_hud_box gap_bar;              /* the colour bar of the magnets (w = 0: none) */
+	double gap_bar_lo, gap_bar_hi;          /* what its ends stand for: the gap criterion's
+	                                           use, or h / h0 */
 	double bar_m;                           /* its length, m */
 	int n_text;
 	struct mg_hud_box text[MG_HUD_MAX_TEXTS];       /* each text's extent: advance by the font's

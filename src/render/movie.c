@@ -328,6 +328,7 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	    .exag = m->exag,
 	    .exag_for = m->exag_chosen ? m->disp : 0.0,
 	    .h0 = m->scene->vehicle.gap,
+	    .gap_limit = isfinite(mg_gap_limit(m->scene)) ? mg_gap_limit(m->scene) : 0.0,
 	    .view = mg_view_name(cfg->view),
 	    .status = status[0] ? status : NULL,
 	    .status_short = status_short[0] ? status_short : NULL,

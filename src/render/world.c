@@ -26,6 +26,46 @@ struct mg_rgba mg_gap_color(double r)
 	return c;
 }
 
+struct mg_rgba mg_gap_use_color(double use)
+{
+	/* the criterion's use (M-9.7): 25 % and below (a gap of 2 h0 on the default's 0.5 h0
+	 * limit), 50 % (h0 there), 60 %, 80 %, and 100 %, the limit, and over: the colour
+	 * changes most between h0 and the limit, where a run uses its margin */
+	static const double at[5] = {0.25, 0.50, 0.60, 0.80, 1.00};
+	static const float stops[5][3] = {{0.18f, 0.30f, 0.92f},
+	                                  {0.20f, 0.78f, 0.32f},
+	                                  {0.93f, 0.84f, 0.12f},
+	                                  {0.97f, 0.52f, 0.08f},
+	                                  {0.86f, 0.08f, 0.08f}};
+	double u = isnan(use) ? 1.0 : fmin(fmax(use, at[0]), at[4]);
+	int i = 0;
+	while (i < 3 && u > at[i + 1])
+		i++;
+	float f = (float)((u - at[i]) / (at[i + 1] - at[i]));
+	struct mg_rgba c;
+	c.r = stops[i][0] + f * (stops[i + 1][0] - stops[i][0]);
+	c.g = stops[i][1] + f * (stops[i + 1][1] - stops[i][1]);
+	c.b = stops[i][2] + f * (stops[i + 1][2] - stops[i][2]);
+	c.a = 1.0f;
+	return c;
+}
+
+double mg_gap_limit(const struct mg_scene *scene)
+{
+	double share = scene->criteria.gap_min; /* of h0; NAN: none (params.def) */
+	return share > 0.0 && isfinite(share) ? share * scene->vehicle.gap : NAN;
+}
+
+/* Magnet k's colour at gap h (m): by the gap criterion's use, or by h / h0 without one. */
+static struct mg_rgba magnet_color(const struct mg_world *w, double h)
+{
+	if (!w->magnets)
+		return (struct mg_rgba){0.55f, 0.57f, 0.60f, 1};
+	if (!isfinite(w->gap_limit))
+		return mg_gap_color(h / w->h0);
+	return mg_gap_use_color(h > 0.0 ? w->gap_limit / h : INFINITY);
+}
+
 /* ---- mesh building (set-up only) ---- */
 
 static bool push(struct builder *b, const float p[3], const float n[3], const float c[3])
@@ -291,6 +331,7 @@ struct mg_world *mg_world_create(struct mg_gfx *g, const struct mg_scene *scene,
 	w->car_len = scene->vehicle.length;
 	w->car_pitch = scene->vehicle.length + scene->train.car_gap;
 	w->h0 = scene->vehicle.gap;
+	w->gap_limit = mg_gap_limit(scene);
 	w->magnets = (mg_model_has(scene) & MG_HAS_MAGNETS) != 0;
 	w->exag = exag;
 	w->gap_drawn = exag * w->h0;
@@ -606,8 +647,7 @@ static void draw_car(struct mg_world *w, const struct mg_view_state *s, int c)
 	for (int side = -1; side <= 1; side += 2) {
 		float z = side * MAGNET_Z;
 		for (int k = 0; k < w->n_magnets; k++) {
-			struct mg_rgba col = w->magnets ? mg_gap_color(gap[k] / w->h0)
-			                                : (struct mg_rgba){0.55f, 0.57f, 0.60f, 1};
+			struct mg_rgba col = magnet_color(w, gap[k]);
 			const float tint[3] = {col.r, col.g, col.b};
 			float mc[3] = {(float)w->chi[k], mag_y, z},
 			      ms[3] = {ml, MAGNET_H, MAGNET_W};

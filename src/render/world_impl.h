@@ -48,7 +48,8 @@ struct mg_world {
 	int n_spans, n_magnets, cars; /* magnets of a car */
 	double span_len;              /* of the approach and departure girders, m */
 	double car_len, car_pitch, h0, exag;
-	double sx[MG_MAX_SPANS + 1];     /* support positions x_j, m */
+	double gap_limit;            /* m, the gap criterion's limit (mg_gap_limit); NAN: none */
+	double sx[MG_MAX_SPANS + 1]; /* support positions x_j, m */
 	double settle[MG_MAX_SPANS + 1]; /* s_j, m down (a bearing's foot) */
 	bool elastic[MG_MAX_SPANS + 1];  /* support j is a spring */
 	bool joint[MG_MAX_SPANS + 1];    /* girders end and begin at support j */

@@ -119,7 +119,16 @@ void mg_world_profile(const struct mg_world *w, const struct mg_sim *sim, float 
  */
 double mg_world_overview_exag(const struct mg_scene *scene, double disp, int width, int height);
 
-/** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond. */
+/** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond
+ * (the magnets' when no gap limit is set). */
 struct mg_rgba mg_gap_color(double h_over_h0);
+/**
+ * Colour of the gap criterion's use h_lim / h (docs/model.md M-9.7, 1 = the limit): blue
+ * at 0.25 and below, green at 0.5, yellow at 0.6, orange at 0.8, red at 1 and over,
+ * linear between.  The magnets' colour when the scene sets criteria.gap_min.
+ */
+struct mg_rgba mg_gap_use_color(double use);
+/** The gap criterion's limit h_lim = criteria.gap_min h0 (M-9.7), m; NAN when none is set. */
+double mg_gap_limit(const struct mg_scene *scene);
 
 #endif
