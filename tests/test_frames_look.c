@@ -3,7 +3,8 @@
  * overview views are orthographic, so a pier's edges are upright pixel columns;
  * the overview's magnification is chosen for the run's bowl, which it then draws
  * deep enough to read; the magnets are coloured by the gap criterion's use, the
- * display's colour bar giving the scale.
+ * display's colour bar giving the scale; each support is drawn as it holds the
+ * girder's end (pinned, restrained, clamped).
  */
 #include "harness.h"
 #include "hud.h"
@@ -297,10 +298,106 @@ static void test_magnet_colours(void)
 	mg_gfx_destroy(g);
 }
 
+/* What the pixels down a column of the girder's web are: the support's collar colours. */
+struct web_column {
+	int rows, purple, orange, concrete; /* of the upper (0) or lower (1) half */
+};
+
+static void web_pixels(const struct image *im, int c, int r0, int r1, struct web_column *wc)
+{
+	memset(wc, 0, sizeof *wc);
+	for (int y = r0; y <= r1; y++) {
+		const unsigned char *p = at(im, c, y);
+		int mx = p[0] > p[1] ? p[0] : p[1], mn = p[0] < p[1] ? p[0] : p[1];
+		mx = mx > p[2] ? mx : p[2];
+		mn = mn < p[2] ? mn : p[2];
+		wc->rows++;
+		wc->purple += p[0] > p[1] + 25 && p[2] > p[1] + 25;
+		wc->orange += p[0] > p[2] + 80 && p[1] > p[2] + 30;
+		wc->concrete += mx - mn < 25 && p[0] + p[1] + p[2] > 420;
+	}
+}
+
+/*
+ * Supports 5, 6 and 7 of a flat route in the side view, clamped, restrained (1e9 N m/rad)
+ * and pinned: half a metre either side of each support, down the girder's web below its
+ * lips, the clamped one is purple over the whole web, the restrained one orange over its
+ * lower half and concrete above, the pinned one concrete all down.  On simple spans each
+ * support is a joint (a collar on each girder end), on girders of three spans support 6 is
+ * a joint and 5 and 7 inner supports (one collar over the girder that runs through).
+ */
+static void test_bearings(void)
+{
+	for (int cont = 1; cont <= 3; cont += 2) {
+		struct mg_scene sc = mg_test_scene("scenes/default.scene");
+		sc.settlement.profile = MG_SETTLE_NONE;
+		sc.guideway.continuous = cont;
+		sc.guideway.support_rotation.n = sc.guideway.n_spans + 1;
+		for (int j = 0; j <= sc.guideway.n_spans; j++)
+			sc.guideway.support_rotation.v[j] = 0.0;
+		sc.guideway.support_rotation.v[5] = INFINITY;
+		sc.guideway.support_rotation.v[6] = 1e9;
+		struct image im;
+		struct mg_gfx *g = gfx(1280, 720, &im);
+		if (!g)
+			return;
+		struct mg_world *w = mg_world_create(g, &sc, 50.0, err, sizeof err);
+		double L = sc.guideway.span_length;
+		struct mg_view_state vs = {.x_front = -200.0, .fix_look = true, .look_x = 6 * L};
+		for (int k = 0; k < MG_MAX_MAGNETS; k++)
+			vs.gap[k] = sc.vehicle.gap;
+		draw(g, w, MG_VIEW_SIDE, &vs, &im);
+		const char *kind[3] = {"clamped", "restrained", "pinned"};
+		for (int j = 5; j <= 7; j++) {
+			double x = j * L, deck = mg_world_deck_y(w, x), r;
+			/* the web below the lips (0.55 m) to the bottom flange, a pixel in each end
+			 */
+			project_x(w, MG_VIEW_SIDE, &vs, x, deck - 0.55, 0.0, &r);
+			int top = (int)ceil(r) + 1;
+			project_x(w, MG_VIEW_SIDE, &vs, x, mg_world_girder_bottom(w, x), 0.0, &r);
+			int bot = (int)floor(r) - 1, mid = (top + bot) / 2;
+			int ok_sides = 0;
+			for (int side = -1; side <= 1; side += 2) {
+				int c = (int)project_x(w, MG_VIEW_SIDE, &vs, x + 0.5 * side, deck,
+				                       0.0, &r);
+				struct web_column up, low;
+				web_pixels(&im, c, top, mid - 2, &up);
+				web_pixels(&im, c, mid + 2, bot, &low);
+				bool ok = false;
+				if (j == 5)
+					ok = up.purple == up.rows && low.purple == low.rows;
+				else if (j == 6)
+					ok = low.orange == low.rows && up.concrete == up.rows;
+				else
+					ok = up.concrete == up.rows && low.concrete == low.rows;
+				ok_sides += ok;
+				printf("#  continuous %d, support %d (%s), %s: upper %d rows (%d "
+				       "purple, "
+				       "%d orange, %d concrete), lower %d rows (%d, %d, %d)\n",
+				       cont, j, kind[j - 5], side < 0 ? "left" : "right", up.rows,
+				       up.purple, up.orange, up.concrete, low.rows, low.purple,
+				       low.orange, low.concrete);
+			}
+			mg_check(
+			    ok_sides == 2 && bot - top > 20,
+			    "continuous %d: support %d (%s%s) is drawn %s on both sides (%d of 2)",
+			    cont, j, kind[j - 5], j % cont == 0 ? ", a joint" : ", inner",
+			    j == 5   ? "purple down the web"
+			    : j == 6 ? "orange on the lower web"
+			             : "as the bare web",
+			    ok_sides);
+		}
+		mg_world_destroy(w);
+		free(im.px);
+		mg_gfx_destroy(g);
+	}
+}
+
 int main(void)
 {
 	test_piers_upright();
 	test_overview_magnification();
 	test_magnet_colours();
+	test_bearings();
 	return mg_check_done();
 }

@@ -308,6 +308,10 @@ static void route_of(struct mg_world *w, const struct mg_scene *scene)
 		w->settle[j] = mg_support_settlement(scene, j);
 		w->elastic[j] = !isinf(mg_support_stiffness(scene, j));
 		w->joint[j] = false;
+		double kr = mg_support_rotation(scene, j); /* M-6.5b */
+		w->rotation[j] = isinf(kr)  ? MG_BEARING_CLAMPED
+		                 : kr > 0.0 ? MG_BEARING_RESTRAINED
+		                            : MG_BEARING_PINNED;
 	}
 	for (int gi = 0; gi < mg_girder_count(scene); gi++) {
 		mg_girder_spans(scene, gi, &first, &count);
@@ -566,6 +570,47 @@ static void draw_joint(struct mg_world *w, float x, double y_left, double y_righ
 	}
 }
 
+/*
+ * A girder end held against rotation at a support: a collar round its webs below the
+ * lips, from x0 to x1 along the route, moving with the end's deck at y_deck: over the
+ * whole web's depth in purple for a clamped end, over its lower half in the springs'
+ * colour for a restrained one (a pinned end has the pad alone).
+ */
+static void draw_collar(struct mg_world *w, enum mg_bearing_kind kind, float x0, float x1,
+                        double y_deck)
+{
+	if (kind == MG_BEARING_PINNED)
+		return;
+	mat4 id;
+	glm_mat4_identity(id);
+	const float clamp[3] = {0.40f, 0.18f, 0.45f}, spring[3] = {0.90f, 0.58f, 0.12f};
+	float bottom = (float)y_deck - GIRDER_DEPTH - 0.05f, top = (float)y_deck - 0.55f;
+	if (kind == MG_BEARING_RESTRAINED)
+		top = (float)y_deck - 0.5f * (0.55f + GIRDER_DEPTH);
+	float c[3] = {0.5f * (x0 + x1), 0.5f * (bottom + top), 0.0f},
+	      size[3] = {x1 - x0, top - bottom, 2.0f * (WEB_TOP_HALF + 0.05f)};
+	draw_box(w, id, c, size, kind == MG_BEARING_CLAMPED ? clamp : spring);
+}
+
+/* The collars of the girder ends on support j at x (none beyond the route): one for each
+ * end that meets the joint there, one over a continuous girder's inner support. */
+static void draw_collars(struct mg_world *w, int j, float x, double u_left, double u_right)
+{
+	int N = w->n_spans;
+	if (j < 0 || j > N || w->rotation[j] == MG_BEARING_PINNED)
+		return;
+	enum mg_bearing_kind kind = w->rotation[j];
+	const float reach = 0.9f; /* m, along the girder from its end */
+	if (!w->joint[j]) {
+		draw_collar(w, kind, x - reach, x + reach, -w->exag * u_right);
+		return;
+	}
+	if (j > 0)
+		draw_collar(w, kind, x - JOINT - reach, x - JOINT, -w->exag * u_left);
+	if (j < N)
+		draw_collar(w, kind, x + JOINT, x + JOINT + reach, -w->exag * u_right);
+}
+
 /* Pier j (0..n_spans on the route, beyond it the approach's and departure's): its cap,
  * the bearings under the girder ends on it, the joint between them, and its column down
  * to the ground. */
@@ -595,6 +640,7 @@ static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
 	}
 	if (!on || w->joint[j])
 		draw_joint(w, x, -w->exag * u_left, -w->exag * u_right);
+	draw_collars(w, j, x, u_left, u_right);
 	float col_top = top - CAP_DEPTH, col_h = col_top - (float)w->ground_y;
 	if (col_h > 0.0f) {
 		float c[3] = {x, (float)w->ground_y + col_h / 2, 0}, sz[3] = {1.5f, col_h, 1.8f};

@@ -31,6 +31,13 @@
 #define NX MG_WORLD_NX         /* girder segments along a span */
 #define PROFILE (2 * (NX + 1)) /* floats of a span's profile */
 
+/* How a support holds the girder's end against rotation (guideway.support_rotation). */
+enum mg_bearing_kind {
+	MG_BEARING_PINNED,     /* k_r = 0: a pad, free to rotate */
+	MG_BEARING_RESTRAINED, /* 0 < k_r < inf: a spring-coloured collar on the lower web */
+	MG_BEARING_CLAMPED,    /* k_r = inf: a purple collar over the web's whole depth */
+};
+
 struct mesh {
 	unsigned vao, vbo;
 	int n;
@@ -50,10 +57,11 @@ struct mg_world {
 	double car_len, car_pitch, h0, exag;
 	double gap_limit;            /* m, the gap criterion's limit (mg_gap_limit); NAN: none */
 	double sx[MG_MAX_SPANS + 1]; /* support positions x_j, m */
-	double settle[MG_MAX_SPANS + 1]; /* s_j, m down (a bearing's foot) */
-	bool elastic[MG_MAX_SPANS + 1];  /* support j is a spring */
-	bool joint[MG_MAX_SPANS + 1];    /* girders end and begin at support j */
-	float *static_profile;           /* n_spans x PROFILE: the static line alone */
+	double settle[MG_MAX_SPANS + 1];                 /* s_j, m down (a bearing's foot) */
+	bool elastic[MG_MAX_SPANS + 1];                  /* support j is a spring */
+	bool joint[MG_MAX_SPANS + 1];                    /* girders end and begin at support j */
+	enum mg_bearing_kind rotation[MG_MAX_SPANS + 1]; /* support j's rotational restraint */
+	float *static_profile; /* n_spans x PROFILE: the static line alone */
 	double chi[MG_MAX_MAGNETS];
 	double gap_drawn; /* exag h0, m */
 	bool magnets;     /* the vehicle model has magnets (MG_HAS_MAGNETS): else the boxes
