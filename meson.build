@@ -229,7 +229,7 @@ if have_figures
   figure_inc = include_directories('src/figure/include')
   figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_draw.c',
     'src/figure/figure_style.c', 'src/figure/figure_text.c',
-    'src/figure/figure_png.c',
+    'src/figure/figure_png.c', 'src/figure/figure_marks.c',
     include_directories : [figure_inc, include_directories('src/figure')],
     implicit_include_directories : false,
     dependencies : [cairo_dep, cairo_ft_dep, freetype_dep, png_dep, m_dep])
@@ -240,6 +240,7 @@ if have_figures
     'src/cli/cmd_plot.c',
     'src/cli/plot_table.c',
     'src/cli/sweep_columns.c',
+    'src/cli/figure_direct.c',
     cli_helper_src,
     kwargs : module_kwargs,
     dependencies : [scene_dep, figure_dep],
@@ -288,7 +289,8 @@ maglev = executable('maglev',
   'src/cli/csv_in.c',
   render_cli_src,
   tui_dep.found() ? files('src/cli/cmd_tui.c') : [],
-  include_directories : include_directories('src/cli'),
+  # figure.h for the figures bode and modes build (its types only: the code is the module's)
+  include_directories : [include_directories('src/cli')] + (have_figures ? [figure_inc] : []),
   implicit_include_directories : false,
   c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version()),
     '-DMG_MODULE_DIR="@0@"'.format(module_dir)] + render_c_args + figure_c_args + tui_c_args,

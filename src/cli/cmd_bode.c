@@ -107,8 +107,122 @@ static bool write_csv(FILE *f, const struct grid *g, const double *re, const dou
 }
 
 #if MG_HAVE_FIGURES
-/* The gain over the phase against log10 f: one figure, two panels sharing the frequency axis. */
-static int draw(const char *csv, const char *out, const struct mg_loop *lp, bool train)
+/* The response on the grid, what the figure draws: f [Hz], |L| [dB], phase [deg] unwrapped. */
+struct response {
+	const double *f, *gain_db, *phase;
+	int n;
+};
+
+/* v at frequency x, linear in log f between the grid's points; NAN off the grid. */
+static double at_f(const struct response *r, const double *v, double x)
+{
+	for (int i = 0; i + 1 < r->n; i++)
+		if (x >= r->f[i] && x <= r->f[i + 1]) {
+			double t = log(x / r->f[i]) / log(r->f[i + 1] / r->f[i]);
+			return v[i] + t * (v[i + 1] - v[i]);
+		}
+	return NAN;
+}
+
+/* The odd multiple of 180 deg the phase crosses at the margins (the one nearest the phase at
+ * the gain margin's frequency, or at the grid's end): the -180 deg line, unwrapped. */
+static double minus_180(const struct response *r, const struct mg_margins *m)
+{
+	double ph = isfinite(m->gain_up) ? at_f(r, r->phase, m->f_up) : NAN;
+	if (!isfinite(ph) && m->gain_down > 0)
+		ph = at_f(r, r->phase, m->f_down);
+	if (!isfinite(ph))
+		ph = r->phase[r->n - 1];
+	return -180.0 + 360.0 * round((ph + 180.0) / 360.0);
+}
+
+/* What the figure shows beyond the curves: its lines, its marks and their words. */
+struct bode_marks {
+	struct mg_fig_hline hl[2];
+	struct mg_fig_vline vl[3];
+	struct mg_fig_mark mk[MG_FIG_MAX_MARKS];
+	int n_vl, n_mk;
+	char text[8][96], note[320];
+};
+
+static void add_mark(struct bode_marks *b, int panel, double x, double y, double y2,
+                     const char *label)
+{
+	if (b->n_mk < MG_FIG_MAX_MARKS && isfinite(x) && isfinite(y))
+		b->mk[b->n_mk++] = (struct mg_fig_mark){panel, x, y, y2, label};
+}
+
+/* Every other crossing of v through level on the grid, unlabelled (the margins' own are
+ * labelled), kept 1 % in f from those. */
+static void add_crossings(struct bode_marks *b, const struct response *r, const double *v,
+                          int panel, double level, const double *skip, int n_skip)
+{
+	for (int i = 0; i + 1 < r->n; i++) {
+		double a = v[i] - level, c = v[i + 1] - level;
+		if (!(a * c < 0.0))
+			continue;
+		double x = r->f[i] * pow(r->f[i + 1] / r->f[i], a / (a - c));
+		bool near = false;
+		for (int k = 0; k < n_skip; k++)
+			near |= isfinite(skip[k]) && fabs(x / skip[k] - 1.0) < 0.01;
+		if (!near)
+			add_mark(b, panel, x, level, NAN, NULL);
+	}
+}
+
+/* The 0 dB and -180 deg lines, the crossovers and the margins with their values (the
+ * numbers print_margins says, docs/model.md sec. 8.3). */
+static void bode_marks_of(const struct response *r, const struct mg_margins *m,
+                          struct bode_marks *b)
+{
+	memset(b, 0, sizeof *b);
+	double l180 = minus_180(r, m);
+	snprintf(b->text[0], 96, "%.0f deg", l180);
+	b->hl[0] = (struct mg_fig_hline){0, 0.0, "0 dB"};
+	b->hl[1] = (struct mg_fig_hline){1, l180, b->text[0]};
+	char gm[96], lm[96], pm[96];
+	if (isfinite(m->phase)) {
+		snprintf(b->text[1], 96, "|L| = 1 at %.4g Hz", m->f_phase);
+		snprintf(b->text[2], 96, "phase margin %.2f deg", m->phase);
+		b->vl[b->n_vl++] = (struct mg_fig_vline){m->f_phase, b->text[1]};
+		add_mark(b, 0, m->f_phase, 0.0, NAN, NULL);
+		add_mark(b, 1, m->f_phase, l180 + m->phase, l180, b->text[2]);
+		snprintf(pm, sizeof pm, "phase margin %.2f deg at %.4g Hz", m->phase, m->f_phase);
+	} else {
+		snprintf(pm, sizeof pm, "phase margin none (|L| never crosses 1)");
+	}
+	if (isfinite(m->gain_up)) {
+		snprintf(b->text[3], 96, "%.0f deg at %.4g Hz", l180, m->f_up);
+		snprintf(b->text[4], 96, "gain margin x%.4g (%+.2f dB)", m->gain_up,
+		         20.0 * log10(m->gain_up));
+		b->vl[b->n_vl++] = (struct mg_fig_vline){m->f_up, b->text[3]};
+		add_mark(b, 1, m->f_up, l180, NAN, NULL);
+		add_mark(b, 0, m->f_up, -20.0 * log10(m->gain_up), 0.0, b->text[4]);
+		snprintf(gm, sizeof gm, "gain margin x%.4g at %.4g Hz", m->gain_up, m->f_up);
+	} else {
+		snprintf(gm, sizeof gm, "gain margin none");
+	}
+	if (m->gain_down > 0.0) {
+		snprintf(b->text[5], 96, "%.0f deg at %.4g Hz", l180, m->f_down);
+		snprintf(b->text[6], 96, "lower margin x%.4g (%+.2f dB)", m->gain_down,
+		         20.0 * log10(m->gain_down));
+		b->vl[b->n_vl++] = (struct mg_fig_vline){m->f_down, b->text[5]};
+		add_mark(b, 1, m->f_down, l180, NAN, NULL);
+		add_mark(b, 0, m->f_down, -20.0 * log10(m->gain_down), 0.0, b->text[6]);
+		snprintf(lm, sizeof lm, "lower margin x%.4g at %.4g Hz", m->gain_down, m->f_down);
+	} else {
+		snprintf(lm, sizeof lm, "lower margin none");
+	}
+	const double at_db[1] = {m->f_phase}, at_deg[2] = {m->f_up, m->f_down};
+	add_crossings(b, r, r->gain_db, 0, 0.0, at_db, 1);
+	add_crossings(b, r, r->phase, 1, l180, at_deg, 2);
+	snprintf(b->note, sizeof b->note, "%s; %s; %s", pm, gm, lm);
+}
+
+/* The gain over the phase against log10 f, with the 0 dB and -180 deg lines, the crossovers
+ * and the margins marked and labelled. */
+static int draw(const struct response *r, const char *out, const struct mg_loop *lp, bool train,
+                const struct mg_margins *m)
 {
 	char title[160];
 	if (lp->car > 1 || train)
@@ -118,16 +232,29 @@ static int draw(const char *csv, const char *out, const struct mg_loop *lp, bool
 	else
 		snprintf(title, sizeof title, "open loop of magnet %d, broken where its gain acts",
 		         lp->magnet);
-	struct mg_plot_request rq = {.csv = csv,
-	                             .out = out,
-	                             .title = title,
-	                             .x = "f",
-	                             .y = "gain_db,phase",
-	                             .labels = "gain;phase",
-	                             .logx = true};
-	int rc = mg_plot_csv_lazy(&rq);
+	struct bode_marks b;
+	bode_marks_of(r, m, &b);
+	struct mg_fig_series series[2] = {{"gain", r->f, r->gain_db, r->n, 0, 0.0},
+	                                  {"phase", r->f, r->phase, r->n, 1, 0.0}};
+	struct mg_fig fig = {.title = title,
+	                     .xlabel = "frequency [Hz]",
+	                     .panels = {{"gain [dB]", NULL}, {"phase [deg]", NULL}},
+	                     .n_panels = 2,
+	                     .series = series,
+	                     .n_series = 2,
+	                     .vlines = b.vl,
+	                     .n_vlines = b.n_vl,
+	                     .xlog = true,
+	                     .hlines = b.hl,
+	                     .n_hlines = 2,
+	                     .marks = b.mk,
+	                     .n_marks = b.n_mk,
+	                     .note = b.note};
+	int rc = mg_figure_write_lazy(&(struct mg_figure_request){
+	    .cmd = "bode", .out = out, .fig = &fig, .width_in = 8.0, .height_in = 5.0});
 	if (rc == MG_EXIT_OK)
-		printf("figure: %s (gain over phase)\n", out);
+		printf("figure: %s (gain over phase, 0 dB and %s lines, the margins marked)\n", out,
+		       b.text[0]);
 	return rc;
 }
 #endif
@@ -261,7 +388,7 @@ static void bode_report_model(const struct mg_scene *sc, const struct mg_loop *l
 }
 
 /* Compute and report: the margins of the loop asked for and of every loop together. */
-static int bode_margins(const struct mg_scene *sc, const struct mg_loop *lp)
+static int bode_margins(const struct mg_scene *sc, const struct mg_loop *lp, struct mg_margins *out)
 {
 	struct mg_margins m, all;
 	struct mg_loop every = {MG_LOOP_ALL, lp->flexible, lp->car};
@@ -275,46 +402,46 @@ static int bode_margins(const struct mg_scene *sc, const struct mg_loop *lp)
 	print_margins(sc, lp, &m);
 	putchar('\n');
 	print_margins(sc, &every, &all);
+	*out = m;
 	return MG_EXIT_OK;
 }
 
-/* Compute and write: the response on the grid into csv (or a temporary file for the figure). */
+/* Compute and write: the response on the grid into csv, and the figure from it. */
 static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, const struct grid *g,
-                         const char *csv, const char *out)
+                         const char *csv, const char *out, const struct mg_margins *m)
 {
-	double *f = malloc(sizeof(double) * (size_t)g->points * 4);
+	double *f = malloc(sizeof(double) * (size_t)g->points * 5);
 	if (!f)
 		return MG_EXIT_IO;
-	double *re = f + g->points, *im = re + g->points, *phase = im + g->points;
+	double *re = f + g->points, *im = re + g->points, *phase = im + g->points,
+	       *gain_db = phase + g->points;
 	for (int i = 0; i < g->points; i++)
 		f[i] = grid_f(g, i);
 	enum mg_status st = mg_open_loop(sc, lp, f, g->points, re, im);
-	char tmp[] = "/tmp/maglev-bode-XXXXXX", err[512];
-	const char *path = csv;
+	char err[512];
 	struct mg_out o = {0};
-	int fd = -1, rc = MG_EXIT_OK;
-	if (st == MG_OK && !csv && (fd = mkstemp(tmp)) >= 0) {
-		close(fd);
-		path = tmp;
-	}
-	if (st != MG_OK || !path || !mg_out_open(&o, path, err, sizeof err)) {
+	int rc = MG_EXIT_OK;
+	if (st != MG_OK || (csv && !mg_out_open(&o, csv, err, sizeof err))) {
 		fprintf(stderr, "maglev bode: %s\n", st != MG_OK ? mg_status_str(st) : err);
 		rc = MG_EXIT_IO;
-	} else {
+	} else if (csv) {
 		write_csv(o.f, g, re, im, phase);
 		if (!mg_out_close(&o, true, err, sizeof err)) {
 			fprintf(stderr, "maglev bode: %s\n", err);
 			rc = MG_EXIT_IO;
 		}
 	}
+	mg_unwrap_phase(re, im, g->points, phase);
+	for (int i = 0; i < g->points; i++)
+		gain_db[i] = 20.0 * log10(hypot(re[i], im[i]));
 #if MG_HAVE_FIGURES
 	if (rc == MG_EXIT_OK && out)
-		rc = draw(path, out, lp, sc->train.cars > 1);
+		rc = draw(&(struct response){f, gain_db, phase, g->points}, out, lp,
+		          sc->train.cars > 1, m);
 #else
 	(void)out;
+	(void)m;
 #endif
-	if (path == tmp)
-		unlink(tmp);
 	free(f);
 	return rc;
 }
@@ -338,8 +465,9 @@ int mg_cmd_bode(int argc, char **argv)
 	if (rc != MG_EXIT_OK)
 		return rc;
 	bode_report_model(&sc, &lp);
-	rc = bode_margins(&sc, &lp);
+	struct mg_margins m;
+	rc = bode_margins(&sc, &lp, &m);
 	if (rc != MG_EXIT_OK || (!csv && !out))
 		return rc;
-	return bode_response(&sc, &lp, &g, csv, out);
+	return bode_response(&sc, &lp, &g, csv, out, &m);
 }

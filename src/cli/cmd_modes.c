@@ -173,55 +173,60 @@ static bool write_shapes(FILE *f, const struct mg_scene *sc, struct mg_girder *c
 }
 
 #if MG_HAVE_FIGURES
-/* Girder 1's first modes scaled to 1, drawn through maglev plot from a CSV of columns. */
-static int draw_shapes(const char *png, const struct mg_scene *sc, const struct mg_girder *g)
+/* Girder 1's first modes as small multiples: one panel a shape, scaled to 1, titled with its
+ * number and f_n, its zero line and the girder's inner supports drawn in. */
+static int draw_shapes(const char *out, const struct mg_scene *sc, const struct mg_girder *g)
 {
-	char tmp[] = "/tmp/maglev-modes-XXXXXX";
-	int fd = mkstemp(tmp);
-	FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-	if (!f) {
-		fprintf(stderr, "maglev modes: cannot write a temporary file in /tmp\n");
-		return MG_EXIT_IO;
-	}
 	int nm = mg_girder_mode_count(g) < FIGURE_MODES ? mg_girder_mode_count(g) : FIGURE_MODES;
-	double x0, len, big[FIGURE_MODES] = {0}, out[3];
+	double x0, len, out3[3];
 	int first, count;
 	mg_girder_extent(g, &x0, &len, &first, &count);
 	int per_span = 4 * PER_SPAN, samples = per_span * count;
-	for (int n = 0; n < nm; n++)
-		for (int i = 0; i <= samples; i++) {
-			mg_girder_shape(g, n, sample_x(sc, first, count, per_span, i), out);
-			big[n] = fmax(big[n], fabs(out[0]));
-		}
-	char ylist[256] = "";
-	fputs("x [m]", f);
+	double *buf = malloc(sizeof(double) * (size_t)(samples + 1) * (size_t)(1 + nm));
+	if (!buf) {
+		fprintf(stderr, "maglev modes: out of memory\n");
+		return MG_EXIT_IO;
+	}
+	double *x = buf;
+	for (int i = 0; i <= samples; i++)
+		x[i] = sample_x(sc, first, count, per_span, i);
+	struct mg_fig_series series[FIGURE_MODES];
+	struct mg_fig_hline zero[FIGURE_MODES];
+	struct mg_fig_vline inner[MG_MAX_SPANS];
+	char titles[FIGURE_MODES][96];
+	struct mg_fig fig = {.title = "girder 1: mode shapes, each scaled to 1",
+	                     .xlabel = "x [m]",
+	                     .n_panels = nm,
+	                     .series = series,
+	                     .n_series = nm,
+	                     .hlines = zero,
+	                     .n_hlines = nm,
+	                     .vlines = inner};
 	for (int n = 0; n < nm; n++) {
-		fprintf(f, ",mode %d (%.4g Hz) [1]", n + 1, mg_girder_frequency(g, n));
-		snprintf(ylist + strlen(ylist), sizeof ylist - strlen(ylist), "%smode %d (%.4g Hz)",
-		         n ? "," : "", n + 1, mg_girder_frequency(g, n));
-	}
-	fputc('\n', f);
-	for (int i = 0; i <= samples; i++) {
-		double x = sample_x(sc, first, count, per_span, i);
-		fprintf(f, "%.6f", x);
-		for (int n = 0; n < nm; n++) {
-			mg_girder_shape(g, n, x, out);
-			fprintf(f, ",%.6g", out[0] / big[n]);
+		double *y = buf + (size_t)(samples + 1) * (size_t)(1 + n), big = 0.0;
+		for (int i = 0; i <= samples; i++) {
+			mg_girder_shape(g, n, x[i], out3);
+			y[i] = out3[0];
+			big = fmax(big, fabs(y[i]));
 		}
-		fputc('\n', f);
+		for (int i = 0; i <= samples && big > 0; i++)
+			y[i] /= big;
+		char name[64];
+		mode_name(g, 0, n, name, sizeof name);
+		/* "mode 2: f_n = 25.92 Hz, antisymmetric" */
+		const char *parity = strchr(name + strlen("girder 1, "), ',');
+		snprintf(titles[n], sizeof titles[n], "mode %d: f_n = %.4g Hz%s", n + 1,
+		         mg_girder_frequency(g, n), parity ? parity : "");
+		fig.panels[n] = (struct mg_fig_panel){"shape [1]", titles[n]};
+		series[n] = (struct mg_fig_series){titles[n], x, y, samples + 1, n, 0.0};
+		zero[n] = (struct mg_fig_hline){n, 0.0, NULL};
 	}
-	bool ok = fclose(f) == 0;
-	int rc = MG_EXIT_IO;
-	if (ok) {
-		struct mg_plot_request rq = {.csv = tmp,
-		                             .out = png,
-		                             .title = "girder 1: mode shapes, each scaled to 1",
-		                             .x = "x",
-		                             .y = ylist,
-		                             .ylabel = "mode shape, each scaled to 1"};
-		rc = mg_plot_csv_lazy(&rq);
-	}
-	unlink(tmp);
+	for (int j = 1; j < count; j++) /* the girder's inner supports, where its spans meet */
+		inner[fig.n_vlines++] =
+		    (struct mg_fig_vline){mg_support_x(sc, first - 1 + j), NULL};
+	int rc = mg_figure_write_lazy(&(struct mg_figure_request){
+	    .cmd = "modes", .out = out, .fig = &fig, .width_in = 8.0, .height_in = 1.4 + 1.0 * nm});
+	free(buf);
 	return rc;
 }
 #endif

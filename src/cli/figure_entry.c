@@ -6,8 +6,5 @@
 #endif
 
 __attribute__((visibility("default"))) const struct mg_figure_module mg_figure_module = {
-    MG_FIGURE_ABI,
-    MG_VERSION,
-    mg_cmd_plot,
-    mg_plot_csv,
+    MG_FIGURE_ABI, MG_VERSION, mg_cmd_plot, mg_plot_csv, mg_figure_write_file,
 };

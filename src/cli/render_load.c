@@ -262,4 +262,10 @@ int mg_plot_csv_lazy(const struct mg_plot_request *req)
 	const struct mg_figure_module *m = module_open(&figure_kind, "plot");
 	return m ? m->plot_csv(req) : figure_kind.failure;
 }
+
+int mg_figure_write_lazy(const struct mg_figure_request *req)
+{
+	const struct mg_figure_module *m = module_open(&figure_kind, req->cmd);
+	return m ? m->figure(req) : figure_kind.failure;
+}
 #endif

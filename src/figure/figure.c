@@ -239,12 +239,15 @@ static void layout(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
 	double tick_w = 0;
 	for (int p = 0; p < fg->n_panels; p++)
 		tick_w = fmax(tick_w, tick_label_width(cr, fo, fr->l.y0[p], fr->l.y1[p]));
+	double titles = fig_panel_title_h(fg); /* each panel's own, over it */
 	double top = PAD + (fg->title ? fr->title_lines * (FS_TITLE + 2) + PAD - 2 : 0) +
-	             (fr->subtitle ? FS_SMALL + 5 : 0) + rows * (FS_SMALL + 2) + (rows ? 3 : 0);
+	             (fr->subtitle ? FS_SMALL + 5 : 0) + rows * (FS_SMALL + 2) + (rows ? 3 : 0) +
+	             titles;
 	double bottom = fr->H - PAD - FS - 4 - FS - 3 - (fg->note ? FS_SMALL + 4 : 0);
 	fr->l.left = PAD + fr->ylabel_lines * (FS + 2) + 2 + tick_w + 5;
 	fr->l.right = fr->W - PAD - right_extra - 4;
-	double gap = FS * 0.9, h = (bottom - top - gap * (fg->n_panels - 1)) / fg->n_panels;
+	double gap = FS * 0.9 + titles,
+	       h = (bottom - top - gap * (fg->n_panels - 1)) / fg->n_panels;
 	for (int p = 0; p < fg->n_panels; p++) {
 		fr->l.top[p] = top + p * (h + gap);
 		fr->l.bottom[p] = fr->l.top[p] + h;
@@ -370,6 +373,7 @@ static void plan(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, s
 	}
 	for (int p = 0; p < fg->n_panels; p++) {
 		data_range(fg, p, false, &fr->l.y0[p], &fr->l.y1[p]);
+		fig_marks_range(fg, p, &fr->l.y0[p], &fr->l.y1[p]);
 		double dy = fr->l.y1[p] - fr->l.y0[p];
 		fr->l.y0[p] -= 0.06 * dy;
 		fr->l.y1[p] += 0.06 * dy;
@@ -425,6 +429,11 @@ static bool check(const struct mg_fig *fg, char *err, size_t errlen)
 		snprintf(err, errlen, "%d series: at most %d", fg->n_series, MG_FIG_MAX_SERIES);
 		return false;
 	}
+	if (fg->n_marks > MG_FIG_MAX_MARKS || fg->n_hlines > MG_FIG_MAX_HLINES) {
+		snprintf(err, errlen, "%d marks and %d horizontal lines: at most %d and %d",
+		         fg->n_marks, fg->n_hlines, MG_FIG_MAX_MARKS, MG_FIG_MAX_HLINES);
+		return false;
+	}
 	for (int s = 0; s < fg->n_series; s++)
 		if (fg->series[s].panel < 0 || fg->series[s].panel >= fg->n_panels) {
 			snprintf(err, errlen, "series %d: panel %d of %d", s, fg->series[s].panel,
@@ -449,6 +458,19 @@ static void scale_of(struct mg_fig_layout *l, double k)
 	for (int i = 0; i < l->n_labels; i++)
 		for (int c = 0; c < 4; c++)
 			l->label[i][c] *= k;
+	for (int i = 0; i < 4 * MG_FIG_MAX_PANELS; i++)
+		(&l->panel_title[0][0])[i] *= k;
+	for (int i = 0; i < MG_FIG_MAX_HLINES; i++) {
+		l->hline_y[i] *= k;
+		for (int c = 0; c < 4; c++)
+			l->hline_label[i][c] *= k;
+	}
+	for (int i = 0; i < MG_FIG_MAX_MARKS; i++)
+		for (int c = 0; c < 4; c++) {
+			if (c < 2)
+				l->mark_at[i][c] *= k;
+			l->mark_label[i][c] *= k;
+		}
 }
 
 bool mg_fig_write(const struct mg_fig *fg, const struct mg_fig_page *page,

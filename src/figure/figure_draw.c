@@ -190,8 +190,8 @@ static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 		cairo_stroke(cr);
 		cairo_set_dash(cr, NULL, 0, 0);
 		if (row_of[i] >= 0) {
-			double y =
-			    fr->l.top[0] - 3 - (fr->label_rows - 1 - row_of[i]) * (FS_SMALL + 2);
+			double y = fr->l.top[0] - 3 - fig_panel_title_h(fg) -
+			           (fr->label_rows - 1 - row_of[i]) * (FS_SMALL + 2);
 			cairo_set_source_rgb(cr, 0.30, 0.30, 0.35);
 			text_at(cr, fg->vlines[i].label, X, y, 0.5, 1.0);
 			if (fr->l.n_labels < 64) {
@@ -256,6 +256,7 @@ void fig_draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, stru
 	draw_vlines(cr, fo, fg, fr, row_of);
 	for (int s = 0; s < fg->n_series; s++)
 		draw_series(cr, fg, fr, s, vlo, vhi);
+	fig_draw_marks(cr, fo, fg, fr);
 	for (int p = 0; p < fg->n_panels; p++)
 		draw_legend(cr, fo, fg, fr, p);
 	if (fg->colorbar)

@@ -83,6 +83,12 @@ void fig_marker(cairo_t *cr, int shape, double x, double y, double r);
 double fig_px_x(const struct frame *fr, double x);
 double fig_px_y(const struct frame *fr, int p, double y);
 void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n);
+/** The room (units) a panel's title takes over it: 0 when no panel has one (figure_marks.c). */
+double fig_panel_title_h(const struct mg_fig *fg);
+/** Widens [lo, hi] to the horizontal lines and marks of panel p (figure_marks.c). */
+void fig_marks_range(const struct mg_fig *fg, int p, double *lo, double *hi);
+/** The panels' titles, the horizontal lines and the marks, recorded in fr->l (figure_marks.c). */
+void fig_draw_marks(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr);
 /** Draws the figure fg as laid out in fr (row_of: each reference line's label row). */
 void fig_draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
               const int *row_of);

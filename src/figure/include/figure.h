@@ -19,6 +19,7 @@
 
 enum { MG_FIG_MAX_PANELS = 8, MG_FIG_MAX_SERIES = 128 };
 enum { MG_FIG_MIN_SIZE = 16, MG_FIG_MAX_SIZE = 8192 }; /* px or pt a side */
+enum { MG_FIG_MAX_MARKS = 16, MG_FIG_MAX_HLINES = 16 };
 
 enum mg_fig_format { MG_FIG_PNG, MG_FIG_SVG, MG_FIG_PDF };
 
@@ -32,6 +33,23 @@ struct mg_fig_series {
 
 struct mg_fig_panel {
 	const char *ylabel; /* quantity and unit: "car body acceleration [m/s^2]" */
+	const char *title;  /* a small title over the panel ("mode 2: f_n = 25.92 Hz"), or NULL;
+	                       with titles the panels are small multiples, each named */
+};
+
+/* A horizontal reference line across one panel ("0 dB"), its label at its right end. */
+struct mg_fig_hline {
+	int panel;
+	double y;          /* in the panel's unit */
+	const char *label; /* short, or NULL */
+};
+
+/* A point marked on one panel (a ring), with its label beside it; a bar from y to y2 (a
+ * margin's length) when y2 is finite. */
+struct mg_fig_mark {
+	int panel;
+	double x, y, y2;   /* in the axes' units; y2 NAN: the point alone */
+	const char *label; /* "phase margin 97.65 deg", or NULL */
 };
 
 struct mg_fig_vline {
@@ -51,7 +69,11 @@ struct mg_fig {
 	int n_vlines;
 	const char *colorbar; /* non-NULL: series coloured by value on a bar with this label */
 	bool xlog;            /* the x axis in decades (points at x <= 0 are left out) */
-	const char *note;     /* one line under the axes, or NULL */
+	const struct mg_fig_hline *hlines; /* the panels' axes take their y in */
+	int n_hlines;
+	const struct mg_fig_mark *marks; /* at most MG_FIG_MAX_MARKS; the axes take them in */
+	int n_marks;
+	const char *note; /* one line under the axes, or NULL */
 };
 
 /* Where things went, in the surface's px (PNG) or pt (SVG, PDF) from the top left: for tests. */
@@ -67,6 +89,11 @@ struct mg_fig_layout {
 	double legend[MG_FIG_MAX_PANELS][4]; /* x, y, w, h of each panel's legend (w 0: none) */
 	int n_labels;                        /* reference lines' labels drawn */
 	double label[64][4];                 /* their boxes: x, y, w, h */
+	double panel_title[MG_FIG_MAX_PANELS][4]; /* each panel's title box (w 0: none) */
+	double hline_y[MG_FIG_MAX_HLINES];        /* each horizontal line's row (NAN: not drawn) */
+	double hline_label[MG_FIG_MAX_HLINES][4]; /* and its label's box (w 0: none) */
+	double mark_at[MG_FIG_MAX_MARKS][2];      /* each mark's centre (NAN: not drawn) */
+	double mark_label[MG_FIG_MAX_MARKS][4];   /* and its label's box (w 0: none) */
 };
 
 /** The format a path's extension names (.png, .svg, .pdf, any case); false if none. */
