@@ -135,6 +135,12 @@ if have_figures
   test_figure = executable('test_figure', 'test_figure.c',
     link_with : harness, dependencies : [scene_dep, figure_dep, dependency('libpng')])
   test('figure', test_figure, protocol : 'tap', suite : 'unit', workdir : meson.project_source_root(), timeout : 60)
+  test_figure_marks = executable('test_figure_marks', 'test_figure_marks.c',
+    link_with : harness, dependencies : [scene_dep, figure_dep, dependency('libpng')])
+  test('figure_marks', test_figure_marks, protocol : 'tap', suite : 'unit',
+    workdir : meson.project_source_root(), timeout : 60)
+  test('figure_cmds', bash, protocol : 'tap', args : [files('test_figure_cmds.sh'), maglev],
+    suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   test('figure_cli', bash, protocol : 'tap', args : [files('test_figure_cli.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   benchmark('plot', bash, args : [files('bench_plot.sh'), maglev],
