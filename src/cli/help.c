@@ -368,12 +368,14 @@ static const struct mg_help commands[] = {
 
     {"render",
      "SCENE (--out DIR | --video FILE.mp4) [--set ...] [--fps 30] [--size 1280x720]\n"
-     "[--view side|follow|span|overview] [--span K] [--exaggerate 50] [--slowmo 1]\n"
+     "[--view side|follow|span|overview] [--span K] [--exaggerate N] [--slowmo 1]\n"
      "[--frames A:B] [--backend osmesa|egl] [--encoder-timeout 60]",
      "the run as PNG frames at fixed steps of simulated time, or as a video",
      "Runs SCENE and draws it as DIR/frame_00000.png ...: the guideway (girders on piers "
-     "lowered by their settlement, bent by their mode shapes), the frame and car body, the "
-     "magnets coloured by their gap, and a heads-up display whose charts keep one scale, the "
+     "lowered by their settlement, bent by their mode shapes, each bearing as it holds the "
+     "girder: pinned, restrained or clamped), the frame and car body, the magnets coloured by "
+     "the gap criterion's use (criteria.gap_min h0 / h; by h / h0 without a limit), and a "
+     "heads-up display whose charts keep one scale, the "
      "whole run's, in every frame (the scene is run once first). Frames are taken at fixed "
      "intervals of simulated time; the ffmpeg command that makes a video of them is printed "
      "at the end, quoted for the shell, or --video pipes them straight to ffmpeg. The same "
@@ -392,10 +394,11 @@ static const struct mg_help commands[] = {
       {"--view side|follow|span|overview",
        "side: an elevation like the paper's Fig. 2; follow: a three-quarter view that tracks "
        "the car; span: the span under the car, cutting to the next as it crosses; overview: "
-       "the whole route and its settlement bowl (default side)"},
+       "the whole route and its settlement bowl, orthographic (default side)"},
       {"--span K", "the span view on span K alone, the car in sight over all of it"},
       {"--exaggerate N", "vertical motion magnified N times, stated in every frame, 1 to "
-                         "100000 (default 50)"},
+                         "100000 (default 50; the overview's chosen to draw the run's largest "
+                         "settlement or heave as 15 % of the frame's height, said)"},
       {"--slowmo N", "slow motion: each frame is 1/(fps N) s of the run, 0.001 to 1e6 (default "
                      "1); the summary suggests one when the video would be under 5 s"},
       {"--frames A:B", "only frames A to B; A: from A to the end (default: all)"},
