@@ -225,6 +225,7 @@ static void test_layout(void)
 		                   .exag = 50,
 		                   .h0 = 0.015,
 		                   .gap_limit = run < 3 ? 0.0 : 0.0075,
+		                   .bearings = run < 3 ? 0u : MG_HUD_CLAMPED | MG_HUD_RESTRAINED,
 		                   .status = "CONTACT: magnet 16 (car 2) touched the rail at t = "
 		                             "0.1234 s",
 		                   .status_short = "CONTACT: magnet 16, 0.1234 s",
@@ -253,10 +254,12 @@ static void test_layout(void)
 			off_plots +=
 			    !overlap(lo.text[i], lo.acc_plot) && !overlap(lo.text[i], lo.gap_plot);
 		}
-		mg_check(drawn == MG_HUD_PANELS && in_frame && apart,
+		/* without a limit and supports beside pinned ones, no bearings' panel */
+		int panels = MG_HUD_PANELS - (run < 3), texts = run < 3 ? 15 : 17;
+		mg_check(drawn == panels && in_frame && apart,
 		         "%dx%d: %d of %d panels drawn, inside the frame and apart", W, H, drawn,
-		         MG_HUD_PANELS);
-		mg_check(lo.n_text == 15 && texts_in == lo.n_text && off_plots == lo.n_text,
+		         panels);
+		mg_check(lo.n_text == texts && texts_in == lo.n_text && off_plots == lo.n_text,
 		         "%dx%d%s: all %d texts drawn, %d inside their panels, %d off the plots", W,
 		         H, run < 3 ? "" : " (gap limit)", lo.n_text, texts_in, off_plots);
 		mg_check(lo.fs >= min_fs[s], "%dx%d: text of %g px (at least %g)", W, H, lo.fs,

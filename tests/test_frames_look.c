@@ -387,6 +387,32 @@ static void test_bearings(void)
 			             : "as the bare web",
 			    ok_sides);
 		}
+		if (cont == 3) { /* the display names the collars: a swatch of each, its word */
+			struct mg_hud hd = {.t_end = 3,
+			                    .where = "span 6",
+			                    .exag = 50,
+			                    .h0 = sc.vehicle.gap,
+			                    .acc_range = 0.6,
+			                    .px_per_m = 20,
+			                    .bearings = MG_HUD_CLAMPED | MG_HUD_RESTRAINED};
+			struct mg_hud_layout lo;
+			mg_gfx_begin(g, (const float[3]){0.8f, 0.87f, 0.93f});
+			mg_world_draw(w, MG_VIEW_SIDE, &vs);
+			mg_hud_draw(g, &hd, &lo);
+			mg_gfx_read(g, im.px, err, sizeof err);
+			struct mg_hud_box b = lo.panel[MG_HUD_BEARINGS];
+			int texts = 0;
+			for (int i = 0; i < lo.n_text; i++)
+				texts += lo.text_panel[i] == MG_HUD_BEARINGS;
+			/* the swatches: down the panel's left, a pad in (clamped first) */
+			struct web_column sw;
+			web_pixels(&im, (int)(b.x + 0.6f * lo.fs), (int)b.y, (int)(b.y + b.h), &sw);
+			mg_check(
+			    b.w > 0 && texts == 2 && sw.purple >= 5 && sw.orange >= 5,
+			    "the display names both collars: a panel of %d texts, %d purple and %d "
+			    "orange swatch rows",
+			    texts, sw.purple, sw.orange);
+		}
 		mg_world_destroy(w);
 		free(im.px);
 		mg_gfx_destroy(g);

@@ -471,6 +471,46 @@ static void scale_panel(struct pass *p, const struct mg_hud *d, float right)
 	p->lo->bar_m = m;
 }
 
+/* Bottom left, over the scale bar: what the supports' collars mean, for the kinds the route
+ * has (a pinned support is a plain pad, named by none). */
+static void bearings_panel(struct pass *p, const struct mg_hud *d, float bottom, float right)
+{
+	if (!(d->bearings & (MG_HUD_RESTRAINED | MG_HUD_CLAMPED)))
+		return;
+	float fs = p->fs, pad = p->pad, lfs = roundf(fs * 0.8f), sw = roundf(lfs * 0.9f);
+	const char *names[2][2] = {{"clamped support", "clamped"},
+	                           {"rotationally restrained support", "restrained"}};
+	const unsigned bit[2] = {MG_HUD_CLAMPED, MG_HUD_RESTRAINED};
+	float avail = right - 4 * pad - sw - 0.4f * lfs, w = 0;
+	int form = 0, lines = 0;
+	for (int k = 0; k < 2; k++)
+		if ((d->bearings & bit[k]) && text_w(p, lfs, names[k][0]) > avail)
+			form = 1;
+	for (int k = 0; k < 2; k++)
+		if (d->bearings & bit[k]) {
+			w = fmaxf(w, text_w(p, lfs, names[k][form]));
+			lines++;
+		}
+	float line = roundf(lfs * 1.3f);
+	struct mg_hud_box b =
+	    box_of(pad, 0, roundf(sw + 0.4f * lfs + w + 2 * pad),
+	           roundf(2 * pad + (lines - 1) * line + (ASCENT + DESCENT) * lfs));
+	b.y = bottom - b.h;
+	if (b.y < p->H * 0.5f || b.x + b.w > right - pad)
+		return; /* no room beside the charts: the frame is too small */
+	panel(p, MG_HUD_BEARINGS, b, panel_bg);
+	float base = b.y + pad + ASCENT * lfs;
+	for (int k = 0; k < 2; k++) {
+		if (!(d->bearings & bit[k]))
+			continue;
+		mg_ui_rect(p->g, b.x + pad, base - ASCENT * lfs + 0.5f * (ASCENT * lfs - sw) + 1,
+		           sw, sw, mg_collar_color(bit[k] == MG_HUD_CLAMPED));
+		text(p, MG_HUD_BEARINGS, b.x + pad + sw + 0.4f * lfs, base, lfs, MG_ALIGN_LEFT, ink,
+		     names[k][form]);
+		base += line;
+	}
+}
+
 /* Under the top panels: how the run ended, in red, in the longest form that fits. */
 static void status_panel(struct pass *p, const struct mg_hud *d, float y)
 {
@@ -503,4 +543,6 @@ void mg_hud_draw(struct mg_gfx *g, const struct mg_hud *d, struct mg_hud_layout 
 	status_panel(&p, d, fmaxf(ib.y + ib.h, gb.y + gb.h) + p.pad);
 	struct mg_hud_box cb = charts_panel(&p, d);
 	scale_panel(&p, d, cb.x);
+	struct mg_hud_box sb = lo->panel[MG_HUD_SCALE];
+	bearings_panel(&p, d, (sb.w > 0 ? sb.y : p.H) - p.pad, cb.x);
 }

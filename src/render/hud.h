@@ -29,6 +29,8 @@ struct mg_hud {
 	double px_per_m;      /* the scene's scale where the scale bar's note says; 0: no bar */
 	const char *scale_at; /* where that scale holds ("at the car"); NULL: everywhere */
 	int cars;             /* of the train: > 1 names car 1's chart and the train's gap */
+	unsigned bearings;    /* MG_HUD_RESTRAINED | MG_HUD_CLAMPED: the kinds of support the route
+	                         has beside pinned ones, named with their collars' colours */
 	unsigned lacks; /* the parts (mg.h MG_HAS_*) the vehicle model has not: no magnets, no gap
 	                   legend or chart; no car body, no acceleration chart (both said) */
 	const char
@@ -46,10 +48,12 @@ enum mg_hud_panel {
 	MG_HUD_CHARTS,
 	MG_HUD_SCALE,
 	MG_HUD_STATUS,
+	MG_HUD_BEARINGS,
 	MG_HUD_PANELS
 };
 
 enum { MG_HUD_MAX_TEXTS = 24 };
+enum { MG_HUD_RESTRAINED = 1u, MG_HUD_CLAMPED = 2u };
 
 /* Where mg_hud_draw() put things, for tests and callers that place more. */
 struct mg_hud_layout {

@@ -287,6 +287,7 @@ struct movie {
 	double exag, disp; /* the drawing's magnification; the run's largest vertical
 	                      displacement (settlement or heave), m */
 	bool exag_chosen;  /* exag is the overview's, chosen for disp */
+	unsigned bearings; /* hud.h MG_HUD_RESTRAINED | MG_HUD_CLAMPED: the route's supports */
 	bool early;        /* the run ends before its t_end: t_end is when, and a frame shows it */
 };
 
@@ -340,6 +341,7 @@ static void draw_frame(struct movie *m, double tf, char *status, size_t status_l
 	    .px_per_m = ppm,
 	    .scale_at = scale_at,
 	    .cars = m->cars,
+	    .bearings = m->bearings,
 	    .lacks = MG_HAS_MASK & ~mg_model_has(m->scene),
 	    .model = model};
 	mg_hud_draw(m->g, &hud, NULL);
@@ -420,6 +422,10 @@ static enum mg_movie_status movie_open(struct movie *m, struct mg_rail **rail, c
 		m->early = true;
 	}
 	choose_exag(m);
+	for (int j = 0; j <= m->scene->guideway.n_spans; j++) { /* M-6.5b */
+		double kr = mg_support_rotation(m->scene, j);
+		m->bearings |= isinf(kr) ? MG_HUD_CLAMPED : kr > 0.0 ? MG_HUD_RESTRAINED : 0u;
+	}
 	return movie_world(m, err, errlen);
 }
 

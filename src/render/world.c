@@ -50,6 +50,12 @@ struct mg_rgba mg_gap_use_color(double use)
 	return c;
 }
 
+struct mg_rgba mg_collar_color(bool clamped)
+{
+	return clamped ? (struct mg_rgba){0.40f, 0.18f, 0.45f, 1}  /* purple */
+	               : (struct mg_rgba){0.90f, 0.58f, 0.12f, 1}; /* the springs' orange */
+}
+
 double mg_gap_limit(const struct mg_scene *scene)
 {
 	double share = scene->criteria.gap_min; /* of h0; NAN: none (params.def) */
@@ -583,13 +589,14 @@ static void draw_collar(struct mg_world *w, enum mg_bearing_kind kind, float x0,
 		return;
 	mat4 id;
 	glm_mat4_identity(id);
-	const float clamp[3] = {0.40f, 0.18f, 0.45f}, spring[3] = {0.90f, 0.58f, 0.12f};
+	struct mg_rgba c4 = mg_collar_color(kind == MG_BEARING_CLAMPED);
+	const float tint[3] = {c4.r, c4.g, c4.b};
 	float bottom = (float)y_deck - GIRDER_DEPTH - 0.05f, top = (float)y_deck - 0.55f;
 	if (kind == MG_BEARING_RESTRAINED)
 		top = (float)y_deck - 0.5f * (0.55f + GIRDER_DEPTH);
 	float c[3] = {0.5f * (x0 + x1), 0.5f * (bottom + top), 0.0f},
 	      size[3] = {x1 - x0, top - bottom, 2.0f * (WEB_TOP_HALF + 0.05f)};
-	draw_box(w, id, c, size, kind == MG_BEARING_CLAMPED ? clamp : spring);
+	draw_box(w, id, c, size, tint);
 }
 
 /* The collars of the girder ends on support j at x (none beyond the route): one for each

@@ -128,6 +128,8 @@ struct mg_rgba mg_gap_color(double h_over_h0);
  * linear between.  The magnets' colour when the scene sets criteria.gap_min.
  */
 struct mg_rgba mg_gap_use_color(double use);
+/** The collar's colour of a rotationally restrained (clamped false) or clamped support. */
+struct mg_rgba mg_collar_color(bool clamped);
 /** The gap criterion's limit h_lim = criteria.gap_min h0 (M-9.7), m; NAN when none is set. */
 double mg_gap_limit(const struct mg_scene *scene);
 
