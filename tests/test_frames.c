@@ -210,8 +210,8 @@ static void test_layout(void)
 	}
 	const int sizes[3][2] = {{1280, 720}, {640, 360}, {320, 180}};
 	const float min_fs[3] = {16, 11, 8}; /* px: 11 reads at 640x360 */
-	for (int s = 0; s < 3; s++) {
-		int W = sizes[s][0], H = sizes[s][1];
+	for (int run = 0; run < 6; run++) {  /* each size without and with a gap limit */
+		int s = run % 3, W = sizes[s][0], H = sizes[s][1];
 		struct image im;
 		struct mg_gfx *g = gfx(W, H, &im);
 		if (!g)
@@ -224,6 +224,8 @@ static void test_layout(void)
 		                   .where = "departure",
 		                   .exag = 50,
 		                   .h0 = 0.015,
+		                   .gap_limit = run < 3 ? 0.0 : 0.0075,
+		                   .bearings = run < 3 ? 0u : MG_HUD_CLAMPED | MG_HUD_RESTRAINED,
 		                   .status = "CONTACT: magnet 16 (car 2) touched the rail at t = "
 		                             "0.1234 s",
 		                   .status_short = "CONTACT: magnet 16, 0.1234 s",
@@ -252,12 +254,14 @@ static void test_layout(void)
 			off_plots +=
 			    !overlap(lo.text[i], lo.acc_plot) && !overlap(lo.text[i], lo.gap_plot);
 		}
-		mg_check(drawn == MG_HUD_PANELS && in_frame && apart,
+		/* without a limit and supports beside pinned ones, no bearings' panel */
+		int panels = MG_HUD_PANELS - (run < 3), texts = run < 3 ? 15 : 17;
+		mg_check(drawn == panels && in_frame && apart,
 		         "%dx%d: %d of %d panels drawn, inside the frame and apart", W, H, drawn,
-		         MG_HUD_PANELS);
-		mg_check(lo.n_text == 15 && texts_in == lo.n_text && off_plots == lo.n_text,
-		         "%dx%d: all %d texts drawn, %d inside their panels, %d off the plots", W,
-		         H, lo.n_text, texts_in, off_plots);
+		         panels);
+		mg_check(lo.n_text == texts && texts_in == lo.n_text && off_plots == lo.n_text,
+		         "%dx%d%s: all %d texts drawn, %d inside their panels, %d off the plots", W,
+		         H, run < 3 ? "" : " (gap limit)", lo.n_text, texts_in, off_plots);
 		mg_check(lo.fs >= min_fs[s], "%dx%d: text of %g px (at least %g)", W, H, lo.fs,
 		         min_fs[s]);
 		/* the curve pixels of the charts' panel are all on the plots */
@@ -640,21 +644,23 @@ static void test_overview(void)
 	         "the route from x = 0 to %.0f m is in the frame: columns %.0f "
 	         "to %.0f of %d",
 	         route, c0, cN, im.w);
-	/* half a span in from each end and at mid-route, clear of piers */
-	double xs[3] = {0.5 * sc.guideway.span_length, 0.5 * route,
+	/* half a span in from each end and from mid-route, clear of piers and joints (seen
+	 * from above, a joint's dark top shows where a girder's pale deck does not) */
+	double xs[3] = {0.5 * sc.guideway.span_length, 0.5 * route - 0.5 * sc.guideway.span_length,
 	                route - 0.5 * sc.guideway.span_length};
 	int rows[3];
 	double want[3];
 	for (int i = 0; i < 3; i++) {
 		want[i] = row_of(w, MG_VIEW_OVERVIEW, &vs, xs[i], mg_world_deck_y(w, xs[i]), 0.0);
-		/* from 30 px above: far off, the haze greys the ground out of is_ground() */
+		/* from 8 px above, over the ground behind the deck (the ground's far edge, where
+		 * sky and ground blend, is above the deck by the car's height: 16 px here) */
 		rows[i] = first_solid(&im, (int)lround(col_of(w, MG_VIEW_OVERVIEW, &vs, xs[i])),
-		                      (int)want[i] - 30);
+		                      (int)want[i] - 8);
 	}
 	double dip = rows[1] - 0.5 * (rows[0] + rows[2]),
 	       dip_want = want[1] - 0.5 * (want[0] + want[2]);
 	mg_check(dip_want > 10 && fabs(dip - dip_want) <= 2.0,
-	         "the deck at mid-route is drawn %.1f px below its ends (the bowl's x50 %.0f mm: "
+	         "the deck by mid-route is drawn %.1f px below its ends (the bowl's x50 %.0f mm: "
 	         "want %.1f +- 2)",
 	         dip, 1e3 * sc.settlement.max, dip_want);
 	mg_world_destroy(w);

@@ -15,7 +15,11 @@ struct mg_hud {
 	double x_first;           /* m, the least (negative on an approach, run.approach) */
 	const char *where;        /* what the car front is on: mg_span_name() of mg_span_at() */
 	double exag;              /* magnification of the drawing */
+	double exag_for;          /* m, > 0: exag was chosen to draw this displacement (the
+	                             run's largest, said); 0: asked for */
 	double h0;                /* m */
+	double gap_limit;         /* m, > 0: the gap criterion's limit (mg_gap_limit), the
+	                             magnets coloured by its use; 0: by the gap, 0 to 2 h0 */
 	const char *view;         /* "side"... */
 	const char *status;       /* NULL, or e.g. "CONTACT: magnet 3" */
 	const char *status_short; /* the same in fewer words, for a narrow frame; NULL: status */
@@ -25,6 +29,8 @@ struct mg_hud {
 	double px_per_m;      /* the scene's scale where the scale bar's note says; 0: no bar */
 	const char *scale_at; /* where that scale holds ("at the car"); NULL: everywhere */
 	int cars;             /* of the train: > 1 names car 1's chart and the train's gap */
+	unsigned bearings;    /* MG_HUD_RESTRAINED | MG_HUD_CLAMPED: the kinds of support the route
+	                         has beside pinned ones, named with their collars' colours */
 	unsigned lacks; /* the parts (mg.h MG_HAS_*) the vehicle model has not: no magnets, no gap
 	                   legend or chart; no car body, no acceleration chart (both said) */
 	const char
@@ -42,10 +48,12 @@ enum mg_hud_panel {
 	MG_HUD_CHARTS,
 	MG_HUD_SCALE,
 	MG_HUD_STATUS,
+	MG_HUD_BEARINGS,
 	MG_HUD_PANELS
 };
 
 enum { MG_HUD_MAX_TEXTS = 24 };
+enum { MG_HUD_RESTRAINED = 1u, MG_HUD_CLAMPED = 2u };
 
 /* Where mg_hud_draw() put things, for tests and callers that place more. */
 struct mg_hud_layout {
@@ -55,6 +63,9 @@ struct mg_hud_layout {
 	struct mg_hud_box acc_labels;           /* the acceleration scale's labels, a box that
 	                                           does not depend on the values */
 	struct mg_hud_box bar;                  /* the scale bar itself (w = 0: none) */
+	struct mg_hud_box gap_bar;              /* the colour bar of the magnets (w = 0: none) */
+	double gap_bar_lo, gap_bar_hi;          /* what its ends stand for: the gap criterion's
+	                                           use, or h / h0 */
 	double bar_m;                           /* its length, m */
 	int n_text;
 	struct mg_hud_box text[MG_HUD_MAX_TEXTS];       /* each text's extent: advance by the font's

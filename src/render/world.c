@@ -26,6 +26,52 @@ struct mg_rgba mg_gap_color(double r)
 	return c;
 }
 
+struct mg_rgba mg_gap_use_color(double use)
+{
+	/* the criterion's use (M-9.7): 25 % and below (a gap of 2 h0 on the default's 0.5 h0
+	 * limit), 50 % (h0 there), 60 %, 80 %, and 100 %, the limit, and over: the colour
+	 * changes most between h0 and the limit, where a run uses its margin */
+	static const double at[5] = {0.25, 0.50, 0.60, 0.80, 1.00};
+	static const float stops[5][3] = {{0.18f, 0.30f, 0.92f},
+	                                  {0.20f, 0.78f, 0.32f},
+	                                  {0.93f, 0.84f, 0.12f},
+	                                  {0.97f, 0.52f, 0.08f},
+	                                  {0.86f, 0.08f, 0.08f}};
+	double u = isnan(use) ? 1.0 : fmin(fmax(use, at[0]), at[4]);
+	int i = 0;
+	while (i < 3 && u > at[i + 1])
+		i++;
+	float f = (float)((u - at[i]) / (at[i + 1] - at[i]));
+	struct mg_rgba c;
+	c.r = stops[i][0] + f * (stops[i + 1][0] - stops[i][0]);
+	c.g = stops[i][1] + f * (stops[i + 1][1] - stops[i][1]);
+	c.b = stops[i][2] + f * (stops[i + 1][2] - stops[i][2]);
+	c.a = 1.0f;
+	return c;
+}
+
+struct mg_rgba mg_collar_color(bool clamped)
+{
+	return clamped ? (struct mg_rgba){0.40f, 0.18f, 0.45f, 1}  /* purple */
+	               : (struct mg_rgba){0.90f, 0.58f, 0.12f, 1}; /* the springs' orange */
+}
+
+double mg_gap_limit(const struct mg_scene *scene)
+{
+	double share = scene->criteria.gap_min; /* of h0; NAN: none (params.def) */
+	return share > 0.0 && isfinite(share) ? share * scene->vehicle.gap : NAN;
+}
+
+/* Magnet k's colour at gap h (m): by the gap criterion's use, or by h / h0 without one. */
+static struct mg_rgba magnet_color(const struct mg_world *w, double h)
+{
+	if (!w->magnets)
+		return (struct mg_rgba){0.55f, 0.57f, 0.60f, 1};
+	if (!isfinite(w->gap_limit))
+		return mg_gap_color(h / w->h0);
+	return mg_gap_use_color(h > 0.0 ? w->gap_limit / h : INFINITY);
+}
+
 /* ---- mesh building (set-up only) ---- */
 
 static bool push(struct builder *b, const float p[3], const float n[3], const float c[3])
@@ -268,6 +314,10 @@ static void route_of(struct mg_world *w, const struct mg_scene *scene)
 		w->settle[j] = mg_support_settlement(scene, j);
 		w->elastic[j] = !isinf(mg_support_stiffness(scene, j));
 		w->joint[j] = false;
+		double kr = mg_support_rotation(scene, j); /* M-6.5b */
+		w->rotation[j] = isinf(kr)  ? MG_BEARING_CLAMPED
+		                 : kr > 0.0 ? MG_BEARING_RESTRAINED
+		                            : MG_BEARING_PINNED;
 	}
 	for (int gi = 0; gi < mg_girder_count(scene); gi++) {
 		mg_girder_spans(scene, gi, &first, &count);
@@ -291,6 +341,7 @@ struct mg_world *mg_world_create(struct mg_gfx *g, const struct mg_scene *scene,
 	w->car_len = scene->vehicle.length;
 	w->car_pitch = scene->vehicle.length + scene->train.car_gap;
 	w->h0 = scene->vehicle.gap;
+	w->gap_limit = mg_gap_limit(scene);
 	w->magnets = (mg_model_has(scene) & MG_HAS_MAGNETS) != 0;
 	w->exag = exag;
 	w->gap_drawn = exag * w->h0;
@@ -525,6 +576,48 @@ static void draw_joint(struct mg_world *w, float x, double y_left, double y_righ
 	}
 }
 
+/*
+ * A girder end held against rotation at a support: a collar round its webs below the
+ * lips, from x0 to x1 along the route, moving with the end's deck at y_deck: over the
+ * whole web's depth in purple for a clamped end, over its lower half in the springs'
+ * colour for a restrained one (a pinned end has the pad alone).
+ */
+static void draw_collar(struct mg_world *w, enum mg_bearing_kind kind, float x0, float x1,
+                        double y_deck)
+{
+	if (kind == MG_BEARING_PINNED)
+		return;
+	mat4 id;
+	glm_mat4_identity(id);
+	struct mg_rgba c4 = mg_collar_color(kind == MG_BEARING_CLAMPED);
+	const float tint[3] = {c4.r, c4.g, c4.b};
+	float bottom = (float)y_deck - GIRDER_DEPTH - 0.05f, top = (float)y_deck - 0.55f;
+	if (kind == MG_BEARING_RESTRAINED)
+		top = (float)y_deck - 0.5f * (0.55f + GIRDER_DEPTH);
+	float c[3] = {0.5f * (x0 + x1), 0.5f * (bottom + top), 0.0f},
+	      size[3] = {x1 - x0, top - bottom, 2.0f * (WEB_TOP_HALF + 0.05f)};
+	draw_box(w, id, c, size, tint);
+}
+
+/* The collars of the girder ends on support j at x (none beyond the route): one for each
+ * end that meets the joint there, one over a continuous girder's inner support. */
+static void draw_collars(struct mg_world *w, int j, float x, double u_left, double u_right)
+{
+	int N = w->n_spans;
+	if (j < 0 || j > N || w->rotation[j] == MG_BEARING_PINNED)
+		return;
+	enum mg_bearing_kind kind = w->rotation[j];
+	const float reach = 0.9f; /* m, along the girder from its end */
+	if (!w->joint[j]) {
+		draw_collar(w, kind, x - reach, x + reach, -w->exag * u_right);
+		return;
+	}
+	if (j > 0)
+		draw_collar(w, kind, x - JOINT - reach, x - JOINT, -w->exag * u_left);
+	if (j < N)
+		draw_collar(w, kind, x + JOINT, x + JOINT + reach, -w->exag * u_right);
+}
+
 /* Pier j (0..n_spans on the route, beyond it the approach's and departure's): its cap,
  * the bearings under the girder ends on it, the joint between them, and its column down
  * to the ground. */
@@ -554,6 +647,7 @@ static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
 	}
 	if (!on || w->joint[j])
 		draw_joint(w, x, -w->exag * u_left, -w->exag * u_right);
+	draw_collars(w, j, x, u_left, u_right);
 	float col_top = top - CAP_DEPTH, col_h = col_top - (float)w->ground_y;
 	if (col_h > 0.0f) {
 		float c[3] = {x, (float)w->ground_y + col_h / 2, 0}, sz[3] = {1.5f, col_h, 1.8f};
@@ -561,8 +655,10 @@ static void draw_pier(struct mg_world *w, const struct mg_view_state *s, int j)
 	}
 }
 
-static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, bool elevation)
+static void draw_guideway(struct mg_world *w, const struct mg_view_state *s,
+                          const struct camera *cam)
 {
+	bool elevation = cam->elevation;
 	/* the train's length beyond each end, and the approach it starts on (run.approach) */
 	double reach = (w->cars - 1) * w->car_pitch + w->car_len + 0.3 * w->span_len;
 	int n_app[2] = {(int)ceil((w->approach + reach) / w->span_len),
@@ -577,7 +673,8 @@ static void draw_guideway(struct mg_world *w, const struct mg_view_state *s, boo
 	const float ground_tint[3] = {0.56f, 0.66f, 0.42f};
 	float gx = (float)(0.5 * (w->x_min + w->x_max)),
 	      gw = (float)(w->x_max - w->x_min) + 4000.0f;
-	float gz = elevation ? -1400.0f : 0.0f, gd = elevation ? 3000.0f : 6000.0f;
+	float front = elevation ? 100.0f : 3000.0f, back = cam->ground_back;
+	float gz = 0.5f * (front + back), gd = front - back;
 	float gc[3] = {gx, (float)w->ground_y - 30.0f, gz}, gs[3] = {gw, 60.0f, gd};
 	draw_box(w, id, gc, gs, ground_tint);
 	if (!elevation) {
@@ -603,8 +700,7 @@ static void draw_car(struct mg_world *w, const struct mg_view_state *s, int c)
 	for (int side = -1; side <= 1; side += 2) {
 		float z = side * MAGNET_Z;
 		for (int k = 0; k < w->n_magnets; k++) {
-			struct mg_rgba col = w->magnets ? mg_gap_color(gap[k] / w->h0)
-			                                : (struct mg_rgba){0.55f, 0.57f, 0.60f, 1};
+			struct mg_rgba col = magnet_color(w, gap[k]);
 			const float tint[3] = {col.r, col.g, col.b};
 			float mc[3] = {(float)w->chi[k], mag_y, z},
 			      ms[3] = {ml, MAGNET_H, MAGNET_W};
@@ -668,7 +764,7 @@ void mg_world_draw(struct mg_world *w, enum mg_view view, const struct mg_view_s
 	gl->Uniform3f(pr->haze_color, horizon.r, horizon.g, horizon.b);
 	gl->Uniform1f(pr->haze_dist, cam.haze);
 	gl->Uniform1i(pr->deflect, 0);
-	draw_guideway(w, s, cam.ortho);
+	draw_guideway(w, s, &cam);
 	for (int c = 0; c < (s->cars > 0 ? s->cars : 1) && c < w->cars; c++)
 		draw_car(w, s, c);
 	gl->BindVertexArray(0);

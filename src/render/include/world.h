@@ -20,14 +20,17 @@
 
 #include <stdbool.h>
 
-#define MG_WORLD_NX 64 /* segments of a drawn span: its profile has NX + 1 samples */
+#define MG_WORLD_NX 64     /* segments of a drawn span: its profile has NX + 1 samples */
+#define MG_WORLD_EXAG 50.0 /* the magnification of the views but the overview's, unless asked */
+#define MG_WORLD_OVERVIEW_SHARE 0.15 /* of the frame's height: the overview's drawn bowl */
 
 enum mg_view {
 	MG_VIEW_SIDE,   /* orthographic elevation (the paper's Fig. 2), tracking along the route */
 	MG_VIEW_FOLLOW, /* three-quarter perspective that tracks the vehicle */
 	MG_VIEW_SPAN,   /* perspective on one span at a time: the one under the first car's
 	                   middle (cutting to the next as it crosses), or mg_view_state.span */
-	MG_VIEW_OVERVIEW, /* perspective on the whole route, the settled supports' bowl in it */
+	MG_VIEW_OVERVIEW, /* orthographic on the whole route from a little above, the settled
+	                     supports' bowl in it */
 };
 
 /** "side", "follow", "span", "overview", static storage. */
@@ -106,7 +109,28 @@ void mg_world_sample_x(const struct mg_world *w, int j, double *x);
 /** The guideway of sim now as a profile (mg_world_profile_size() floats). */
 void mg_world_profile(const struct mg_world *w, const struct mg_sim *sim, float *profile);
 
-/** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond. */
+/**
+ * The overview's magnification for a run whose largest vertical displacement (the
+ * supports' settlement, or a car's heave on it) is disp (m), in a frame of width x
+ * height px: the one that draws disp as MG_WORLD_OVERVIEW_SHARE of the frame's height
+ * at the overview's scale along the route, rounded down to 1, 1.5, 2, 2.5, 3, 4, 5, 6
+ * or 8 x 10^n (as the display rounds its chart's scale), within [1, 1e5];
+ * MG_WORLD_EXAG for a run that does not move.
+ */
+double mg_world_overview_exag(const struct mg_scene *scene, double disp, int width, int height);
+
+/** Colour of a gap h relative to h0: red at contact, green at h0, blue at 2 h0 and beyond
+ * (the magnets' when no gap limit is set). */
 struct mg_rgba mg_gap_color(double h_over_h0);
+/**
+ * Colour of the gap criterion's use h_lim / h (docs/model.md M-9.7, 1 = the limit): blue
+ * at 0.25 and below, green at 0.5, yellow at 0.6, orange at 0.8, red at 1 and over,
+ * linear between.  The magnets' colour when the scene sets criteria.gap_min.
+ */
+struct mg_rgba mg_gap_use_color(double use);
+/** The collar's colour of a rotationally restrained (clamped false) or clamped support. */
+struct mg_rgba mg_collar_color(bool clamped);
+/** The gap criterion's limit h_lim = criteria.gap_min h0 (M-9.7), m; NAN when none is set. */
+double mg_gap_limit(const struct mg_scene *scene);
 
 #endif
