@@ -22,6 +22,7 @@ c_tests = {
   'tune' : ['unit', 60],
   'comfort' : ['unit', 60],
   'results' : ['unit', 60],
+  'stats' : ['unit', 60],
   'bode' : ['unit', 60],
   'layout' : ['unit', 60],
   'vbi' : ['unit', 120],
