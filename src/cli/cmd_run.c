@@ -8,6 +8,7 @@
 #include "run_text.h"
 #include "run_verdict.h"
 #include "scene_io.h"
+#include "seeds.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -19,6 +20,8 @@ struct run_opts {
 	int every;
 	bool quiet;
 	bool strict; /* --strict: a failed criterion exits MG_EXIT_CRITERIA */
+	int seeds;   /* --seeds N: statistics over N rails (seeds.c); 0: one run */
+	int jobs;    /* --jobs: the pool's threads for --seeds, 0: one per core */
 };
 
 /*
@@ -388,8 +391,10 @@ static void write_json(FILE *f, const char *scene_path, const struct mg_scene *s
 /* Parse: the options into o; MG_EXIT_OK or a usage error's status (said). */
 static int run_parse(int argc, char **argv, struct run_opts *o)
 {
-	const char *every = NULL;
+	const char *every = NULL, *seeds = NULL, *jobs = NULL;
 	const struct mg_opt opts[] = {{.name = "--csv", .what = "a file name", .value = &o->csv},
+	                              {.name = "--seeds", .what = "a number", .value = &seeds},
+	                              {.name = "--jobs", .what = "a number", .value = &jobs},
 	                              {.name = "--json", .what = "a file name", .value = &o->json},
 	                              {.name = "--every", .what = "a number", .value = &every},
 	                              {.name = "--quiet", .alias = "-q", .flag = &o->quiet},
@@ -419,6 +424,10 @@ static int run_parse(int argc, char **argv, struct run_opts *o)
 		}
 		o->every = (int)n;
 	}
+	if (seeds && !mg_seeds_parse("run", seeds, &o->seeds))
+		return MG_EXIT_USAGE;
+	if (jobs && !mg_parse_jobs("run", jobs, &o->jobs))
+		return MG_EXIT_USAGE;
 	if ((o->csv && strcmp(o->csv, "-") == 0) || (o->json && strcmp(o->json, "-") == 0))
 		o->quiet = true; /* standard output holds the file: the summary stays out of it */
 	return MG_EXIT_OK;
@@ -549,9 +558,22 @@ int mg_cmd_run(int argc, char **argv)
 	if (rc == MG_EXIT_OK &&
 	    mg_refuse_outputs("run", o.scene.path, "--csv", o.csv, "--json", o.json))
 		rc = MG_EXIT_USAGE;
+	if (rc == MG_EXIT_OK && o.seeds && !mg_seeds_random("run", &sc))
+		rc = MG_EXIT_USAGE;
 	struct mg_out csv = {0}, js = {0};
 	if (rc == MG_EXIT_OK)
 		rc = run_open(&o, &csv, &js);
+	if (rc == MG_EXIT_OK && o.seeds) {
+		struct mg_seeds_run sr = {.args = &o.scene,
+		                          .n = o.seeds,
+		                          .jobs = o.jobs,
+		                          .every = o.every,
+		                          .quiet = o.quiet,
+		                          .strict = o.strict,
+		                          .csv = &csv,
+		                          .json = &js};
+		return mg_run_seeds(&sr, &sc);
+	}
 	struct mg_summary sum;
 	double wall = 0.0;
 	if (rc == MG_EXIT_OK)

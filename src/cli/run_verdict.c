@@ -70,7 +70,12 @@ void mg_run_print_verdict(const struct mg_scene *sc, const struct mg_judgement *
 		printf("\nverdict: none, the run did not complete (its outcome is the result)\n");
 		return;
 	}
-	printf("\nverdict ([criteria], docs/model.md sec. 9.7; use > 100 %% fails):\n");
+	if (j->basis) /* an ensemble's (M-9.8): of no one rail, no where or when */
+		printf("\nverdict on %s ([criteria], docs/model.md secs. 9.7, 9.8; use > 100 %% "
+		       "fails):\n",
+		       j->basis);
+	else
+		printf("\nverdict ([criteria], docs/model.md sec. 9.7; use > 100 %% fails):\n");
 	printf("  %-17s %14s %14s %7s  %-5s %-7s %-22s %s\n", "criterion", "value", "limit",
 	       "use %", "", "where", "when (train front)", "level");
 	for (int k = 0; k < MG_CRIT_COUNT; k++)
@@ -137,5 +142,10 @@ void mg_run_json_verdict(FILE *f, const struct mg_scene *sc, const struct mg_jud
 	else
 		mg_json_string(f, short_name(j->v[j->governing].c));
 	mg_json_field(f, "use", j->governing < 0 ? NAN : 100.0 * j->v[j->governing].use, false);
-	fprintf(f, ", \"pass\": %s},\n", !j->judged ? "null" : j->failed ? "false" : "true");
+	fprintf(f, ", \"pass\": %s", !j->judged ? "null" : j->failed ? "false" : "true");
+	if (j->basis) {
+		fputs(", \"basis\": ", f);
+		mg_json_string(f, j->basis);
+	}
+	fputs("},\n", f);
 }

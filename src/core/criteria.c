@@ -95,6 +95,7 @@ void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
 {
 	out->governing = -1;
 	out->failed = false;
+	out->basis = NULL;
 	out->judged = sum->event.status == MG_OK;
 	for (int k = 0; k < MG_CRIT_COUNT; k++) {
 		struct mg_verdict *v = &out->v[k];
@@ -106,6 +107,31 @@ void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
 			continue;
 		}
 		if (!v->present || isnan(v->use))
+			continue;
+		out->failed |= !v->pass;
+		if (out->governing < 0 || v->use > out->v[out->governing].use)
+			out->governing = k;
+	}
+}
+
+void mg_criteria_judge_values(const struct mg_scene *sc, const double *value, const char *basis,
+                              struct mg_judgement *out)
+{
+	out->governing = -1;
+	out->failed = false;
+	out->judged = true;
+	out->basis = basis;
+	for (int k = 0; k < MG_CRIT_COUNT; k++) {
+		struct mg_verdict *v = &out->v[k];
+		*v = unjudged(&mg_criteria[k]);
+		v->present = mg_result_present(&mg_results[v->c->result], sc);
+		if (!v->present)
+			continue;
+		v->limit = limit_of(v->c->id, sc);
+		v->value = value[k];
+		v->use = use_of(v->c->sense, v->value, v->limit);
+		v->pass = isnan(v->use) || v->use <= 1.0;
+		if (isnan(v->use))
 			continue;
 		out->failed |= !v->pass;
 		if (out->governing < 0 || v->use > out->v[out->governing].use)

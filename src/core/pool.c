@@ -23,6 +23,18 @@ static bool keep_going(const struct mg_sim *sim, void *user)
 	return !(p->stop && *p->stop);
 }
 
+/* A job's own step function after the pool's flag (struct mg_job step). */
+struct job_steps {
+	const struct pool *p;
+	const struct mg_job *job;
+};
+
+static bool job_step(const struct mg_sim *sim, void *user)
+{
+	const struct job_steps *js = user;
+	return keep_going(sim, (void *)js->p) && js->job->step(sim, js->job->step_user);
+}
+
 /* The same flag for the set-up: a rich rail takes seconds to make (struct mg_cancel). */
 static bool stop_asked(void *user, double done)
 {
@@ -41,8 +53,10 @@ static void *worker(void *arg)
 		int index = p->order ? p->order[i] : i;
 		struct mg_job *j = &p->jobs[index];
 		struct mg_cancel cancel = {stop_asked, p};
+		struct job_steps js = {p, j};
 		j->status = mg_run_cancellable(&j->scene, p->rail ? p->rail[index] : NULL,
-		                               keep_going, p, &cancel, &j->sum);
+		                               j->step ? job_step : keep_going,
+		                               j->step ? (void *)&js : (void *)p, &cancel, &j->sum);
 		if (j->status == MG_OK) {
 			atomic_store(&j->done, true);
 			atomic_fetch_add(&p->completed, 1);

@@ -54,12 +54,21 @@ struct mg_judgement {
 	                  outcome is the result; each v[] then says only whether it is present */
 	int governing; /* the criterion of the largest use (-1: no limit set, not judged) */
 	bool failed;   /* some criterion failed */
+	const char *basis; /* NULL: one run's peaks; else what the values are ("the
+	                      characteristic values of 20 rails", mg_criteria_judge_values) */
 };
 
 /** Judges the summary sum of a run of scene sc by sc's [criteria] into *out; a run that
  * did not complete is not judged (out->judged false). */
 void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
                        struct mg_judgement *out);
+
+/** Judges given governing values value[k] (SI, one per criterion, in criteria.def order:
+ * an ensemble's characteristic values, M-9.8) by sc's [criteria] into *out, as
+ * mg_criteria_judge does one run's; they are of no one instant or instance (where -1, no
+ * when).  basis (kept, not copied) says what the values are. */
+void mg_criteria_judge_values(const struct mg_scene *sc, const double *value, const char *basis,
+                              struct mg_judgement *out);
 
 /** The comfort level or band a value of criterion id's result reaches (EN 1990
  * A2.4.4.3's levels for the car-body acceleration, ISO 2631-1 Annex C's overlapping

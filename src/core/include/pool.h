@@ -18,6 +18,9 @@ struct mg_job {
 	enum mg_status status; /* out: mg_run()'s */
 	atomic_bool done;      /* out: ran to its own end (not interrupted) */
 	atomic_bool over;      /* out: the pool is through with it (done, or stopped) */
+	mg_step_fn step;       /* in, may be NULL: called after every step, on the worker's
+	                          thread, as mg_run's fn (false stops this run) */
+	void *step_user;       /* in: step's user */
 };
 
 /* How far a pool has got: the runs that ran to their end (a stopped one is not). */
