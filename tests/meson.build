@@ -174,5 +174,7 @@ if valgrind.found()
     timeout_multiplier : 40,
     env : ['MAGLEV_VALGRIND=1'])
 endif
+test('seeds', bash, protocol : 'tap', args : [files('test_seeds.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('rail_file_cli', bash, protocol : 'tap', args : [files('test_rail_file_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)

@@ -34,8 +34,8 @@ bool mg_seeds_parse(const char *cmd, const char *text, int *n)
 	long v = strtol(text, &end, 10);
 	if (*end || end == text || v < MG_SEEDS_MIN || v > MG_SEEDS_MAX) {
 		fprintf(stderr,
-		        "maglev %s: --seeds: must be a whole number of rails %d..%d (got %s)\n", cmd,
-		        MG_SEEDS_MIN, MG_SEEDS_MAX, text);
+		        "maglev %s: --seeds: must be a whole number of rails %d..%d (got %s)\n",
+		        cmd, MG_SEEDS_MIN, MG_SEEDS_MAX, text);
 		return false;
 	}
 	*n = (int)v;
@@ -160,7 +160,7 @@ static double governing(const struct mg_result *r, const struct mg_scene *sc,
 struct rail {
 	enum mg_status status;
 	struct mg_event event;
-	double result[MG_RES_COUNT];  /* governing values, SI; NaN: absent or none */
+	double result[MG_RES_COUNT];   /* governing values, SI; NaN: absent or none */
 	double verdict[MG_CRIT_COUNT]; /* each criterion's governing value in its sense */
 };
 
@@ -238,8 +238,8 @@ static bool block_init(struct block *b, const struct mg_scene *sc, int every, bo
 	mg_derive(sc, &d);
 	int cap = d.n_steps / every + 3; /* step 0, every Nth, the last */
 	for (int i = 0; i < BLOCK; i++) {
-		b->hist[i] = (struct history){.cols = b->cols, .n_cols = b->n_cols, .cap = cap,
-		                              .every = every};
+		b->hist[i] = (struct history){
+		    .cols = b->cols, .n_cols = b->n_cols, .cap = cap, .every = every};
 		b->hist[i].v = malloc((size_t)cap * (size_t)b->n_cols * sizeof(double));
 		if (!b->hist[i].v)
 			return false;
@@ -345,9 +345,10 @@ static void statistics(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		         "the characteristic values X_k of %d rails (k_n = %.4f)", res->completed,
 		         res->k_n);
 	else
-		snprintf(res->basis, sizeof res->basis,
-		         "the largest of %d rails (no X_k below n = %d: EN 1990 Table D1 gives none)",
-		         res->completed, MG_STATS_MIN_N);
+		snprintf(
+		    res->basis, sizeof res->basis,
+		    "the largest of %d rails (no X_k below n = %d: EN 1990 Table D1 gives none)",
+		    res->completed, MG_STATS_MIN_N);
 	mg_criteria_judge_values(sc, governing_value, res->basis, &res->jd);
 	res->jd.judged = res->first_failed < 0; /* a cut rail: its outcome is the result */
 }

@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define KN_SOURCE                                                                          \
-	"EN 1990:2002 Annex D, D7.2, Table D1 (V_X unknown): k_n = t_0.95,n-1 sqrt(1 + 1/n), "   \
+#define KN_SOURCE                                                                                  \
+	"EN 1990:2002 Annex D, D7.2, Table D1 (V_X unknown): k_n = t_0.95,n-1 sqrt(1 + 1/n), "     \
 	"the 5 % fractile of a prediction from n samples"
 
 /* How a result's governing value is taken over a run and its instances. */
@@ -66,7 +66,8 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 	if (res->completed >= MG_STATS_MIN_N)
 		printf("  k_n = %.4f for n = %d: %s\n", res->k_n, res->completed, KN_SOURCE);
 	else
-		printf("  no X_k for n = %d: EN 1990 Table D1 starts at n = %d; judged on the largest\n",
+		printf("  no X_k for n = %d: EN 1990 Table D1 starts at n = %d; judged on the "
+		       "largest\n",
 		       res->completed, MG_STATS_MIN_N);
 	printf("  %-36s %-8s %-7s %11s %11s %11s %11s\n", "result", "taken", "unit", "mean", "sd",
 	       "largest", "X_k");

@@ -22,16 +22,16 @@ bool mg_seeds_lower(const struct mg_result *r);
 
 /* The ensemble's statistics over the completed rails. */
 struct mg_seeds_result {
-	bool present[MG_RES_COUNT];      /* a result of the statistics (present, not a place) */
-	struct mg_stat stat[MG_RES_COUNT]; /* of each result's governing value, SI */
+	bool present[MG_RES_COUNT];         /* a result of the statistics (present, not a place) */
+	struct mg_stat stat[MG_RES_COUNT];  /* of each result's governing value, SI */
 	struct mg_stat crit[MG_CRIT_COUNT]; /* of each criterion's governing value, its sense */
-	const struct mg_event *events;   /* each rail's outcome, in seed order (o->n) */
-	int completed;                   /* rails that ran to their end */
-	int first_failed;                /* the first rail that did not (-1: none) */
-	double k_n;                      /* mg_stats_kn(completed) */
-	char basis[160];                 /* what the verdict judges */
-	struct mg_judgement jd;          /* on the characteristic (or the largest) values */
-	double wall;                     /* s */
+	const struct mg_event *events;      /* each rail's outcome, in seed order (o->n) */
+	int completed;                      /* rails that ran to their end */
+	int first_failed;                   /* the first rail that did not (-1: none) */
+	double k_n;                         /* mg_stats_kn(completed) */
+	char basis[160];                    /* what the verdict judges */
+	struct mg_judgement jd;             /* on the characteristic (or the largest) values */
+	double wall;                        /* s */
 	int threads;
 };
 

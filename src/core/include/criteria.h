@@ -50,10 +50,10 @@ struct mg_verdict {
 /* The verdict on a whole run. */
 struct mg_judgement {
 	struct mg_verdict v[MG_CRIT_COUNT];
-	bool judged;   /* the run completed (MG_OK): a run that did not has no verdict, its
-	                  outcome is the result; each v[] then says only whether it is present */
-	int governing; /* the criterion of the largest use (-1: no limit set, not judged) */
-	bool failed;   /* some criterion failed */
+	bool judged;       /* the run completed (MG_OK): a run that did not has no verdict, its
+	                      outcome is the result; each v[] then says only whether it is present */
+	int governing;     /* the criterion of the largest use (-1: no limit set, not judged) */
+	bool failed;       /* some criterion failed */
 	const char *basis; /* NULL: one run's peaks; else what the values are ("the
 	                      characteristic values of 20 rails", mg_criteria_judge_values) */
 };
