@@ -69,7 +69,7 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		printf("  no X_k for n = %d: EN 1990 Table D1 starts at n = %d; judged on the "
 		       "largest\n",
 		       res->completed, MG_STATS_MIN_N);
-	printf("  %-36s %-8s %-7s %11s %11s %11s %11s\n", "result", "taken", "unit", "mean", "sd",
+	printf("  %-48s %-8s %-7s %11s %11s %11s %11s\n", "result", "taken", "unit", "mean", "sd",
 	       "largest", "X_k");
 	for (int r = 0; r < MG_RES_COUNT; r++) {
 		const struct mg_result *x = &mg_results[r];
@@ -81,7 +81,7 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		cell(x, s->sd, sd, sizeof sd);
 		cell(x, s->worst, w, sizeof w);
 		cell(x, s->characteristic, ch, sizeof ch);
-		printf("  %-36.36s %-8s %-7s %11s %11s %11s %11s\n", x->label, taken(x),
+		printf("  %-48.48s %-8s %-7s %11s %11s %11s %11s\n", x->label, taken(x),
 		       strcmp(x->show_unit, "1") ? x->show_unit : "", m, sd, w, ch);
 	}
 	mg_run_print_verdict(sc, &res->jd);
