@@ -8,7 +8,7 @@ _maglev_commands='run check sweep merge poles modes bode tune study render plot 
 _maglev_options()
 {
 	case $1 in
-	run) echo --set --csv --json --every --quiet --strict ;;
+	run) echo --set --csv --json --every --seeds --jobs --quiet --strict ;;
 	check) echo --set --write ;;
 	sweep) echo --set --speed --over --jobs --shard --csv --resume --hold-gains --quiet ;;
 	poles) echo --set ;;
@@ -114,7 +114,7 @@ _maglev()
 		_maglev_add -f -- "$cur"
 		return 0
 		;;
-	--every | --jobs | --shard | --speed | --fps | --size | --exaggerate | --slowmo | --frames | \
+	--every | --seeds | --jobs | --shard | --speed | --fps | --size | --exaggerate | --slowmo | --frames | \
 		--dpi | --title | --x | --y | --labels)
 		return 0 # a value to type
 		;;

@@ -71,7 +71,7 @@ struct mg_help {
 	const char *summary;     /* one line, for the usage */
 	const char *description; /* one paragraph */
 	struct mg_help_option options[16];
-	const char *examples[5];
+	const char *examples[6];
 	unsigned exits;    /* EX_* */
 	const char *needs; /* NULL, or the part of the build the command needs */
 	bool built;
@@ -95,7 +95,7 @@ struct mg_help {
 static const struct mg_help commands[] = {
     {"run",
      "SCENE [--set section.key=value ...] [--csv FILE]\n"
-     "[--json FILE] [--every N] [--quiet]",
+     "[--json FILE] [--every N] [--seeds N [--jobs N]] [--quiet] [--strict]",
      "run a scene: print the peak responses, write time histories (CSV) and the summary (JSON)",
      "Runs the vehicle of SCENE over its guideway and prints what the run was (guideway, each "
      "girder's f1, f3 and deck band from its own modes, vehicle, magnets, resolved controller "
@@ -132,6 +132,16 @@ static const struct mg_help commands[] = {
        "(left_route, stopped, t_end), when and where"},
       {"--every N", "keep every Nth step in the CSV, and always the last (a whole number >= 1; "
                     "default 1)"},
+      {"--seeds N",
+       "statistics over N random rails, irregularity.seed s to s + N - 1 (s the scene's; "
+       "N 2 to 100000; irregularity.profile psd only): of each result's governing value "
+       "(the worst car, span or support) the mean, sample sd (n - 1), the largest (the "
+       "smallest for a lower bound such as gap_min) and the characteristic X_k = m + k_n s "
+       "(m - k_n s for a lower bound), k_n = t_0.95,n-1 sqrt(1 + 1/n) of EN 1990 Annex D "
+       "Table D1 (V_X unknown; none below 3 rails); the verdict judges X_k (the largest "
+       "below 3); --json gives a statistics object, --csv per step each channel's ensemble "
+       "NAME_mean and NAME_sd (docs/model.md sec. 9.8). The same numbers whatever --jobs"},
+      {"--jobs N", "threads for --seeds, 1 to 1024 (default: every online core)"},
       {"-q, --quiet", "print nothing but the outcome of a run that did not complete"},
       {"--strict", "exit 6 when the run completed but a criterion of [criteria] failed, each "
                    "failed one named on stderr (the "
@@ -141,7 +151,8 @@ static const struct mg_help commands[] = {
       "maglev run default --set run.speed=600km/h --csv out.csv --json out.json",
       "maglev run yau2009-mg1      # the paper's own controller: contact, exit 3",
       "maglev run default --set run.acceleration=-20   # brakes: 'ended' says where it stopped",
-      "maglev run default --set criteria.deck_acc=3.5m/s^2 --strict   # ballasted: exit 6"},
+      "maglev run default --set criteria.deck_acc=3.5m/s^2 --strict   # ballasted: exit 6",
+      "maglev run default --seeds 20 --csv ens.csv   # 20 rails: mean, sd, largest, X_k"},
      EX_OK | EX_IO | EX_USAGE | EX_CONTACT | EX_DIVERGED | EX_LOST | EX_CRITERIA | EX_INTERRUPTED,
      NULL,
      true},
