@@ -9,9 +9,11 @@
 #include "params.h"
 #include "pool.h"
 #include "scene_io.h"
+#include "seeds.h"
 #include "sweep.h"
 #include "sweep_file.h"
 #include "sweep_resume.h"
+#include "sweep_seeds.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -29,19 +31,24 @@
  * wk and sperling columns) and each car's car-body peak and mid-body W_z.
  */
 static void csv_header(FILE *f, const struct mg_axis *ax, int n_axes, const struct mg_scene *sc,
-                       int cars)
+                       int cars, int seeds)
 {
 	fputs("run", f);
 	for (int a = 0; a < n_axes; a++) /* SI, as every other column */
 		fprintf(f, ",%s [%s]", ax[a].p->name, ax[a].p->si_unit);
 	fputs(",outcome,t_stop [s],event_magnet,event_magnet_x [m],event_span", f);
-	mg_sweep_result_header(f, sc, cars); /* results.def, sweep_file.c */
+	if (seeds) /* statistics over each point's rails (sweep_seeds.c) */
+		mg_sweep_seeds_header(f, sc, cars);
+	else
+		mg_sweep_result_header(f, sc, cars); /* results.def, sweep_file.c */
 	fputs(",check\n", f); /* last, whatever columns come before it (sweep_file.h) */
 }
 
-static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_axis *ax,
-                    int n_axes, int cars)
+static void csv_row(FILE *f, int index, const struct mg_job *point, const struct mg_axis *ax,
+                    int n_axes, int cars, int seeds)
 {
+	/* --seeds: point[0..seeds) are its rails; the outcome is the first cut rail's */
+	const struct mg_job *r = seeds ? mg_sweep_seeds_outcome(point, seeds) : point;
 	const struct mg_summary *s = &r->sum;
 	int dt = mg_decimals(r->scene.run.dt),
 	    dx = mg_decimals(r->scene.run.speed * r->scene.run.dt);
@@ -53,7 +60,10 @@ static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_
 	fprintf(f, ",%s,%.*f,%d,%.*f,%d", mg_outcome_name(e->status), dt,
 	        e->status == MG_OK ? s->steps * r->scene.run.dt : e->t, contact ? e->magnet : 0, dx,
 	        contact ? e->x : 0.0, contact ? e->span : 0);
-	mg_sweep_result_cells(f, &r->scene, s, cars); /* results.def, sweep_file.c */
+	if (seeds)
+		mg_sweep_seeds_cells(f, point, seeds, cars);
+	else
+		mg_sweep_result_cells(f, &r->scene, s, cars); /* results.def, sweep_file.c */
 }
 
 /*
@@ -77,6 +87,7 @@ struct row_writer {
 	bool bar;     /* draw the progress bar (stderr is a terminal) */
 	int written, contacts;
 	int cars;    /* the most cars of any run: a train's columns */
+	int seeds;   /* --seeds N: a point is N jobs of the batch (sweep_seeds.c); 0: one */
 	uint64_t id; /* the sweep's: each row's check starts from it (sweep_file.h) */
 	/* bytes of whole rows (and the lines before them) in the file; a write failed (a full
 	 * disk, a size limit): nothing more is written, the sweep stops, that many are kept */
@@ -149,23 +160,30 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 				continue;
 			break;
 		}
-		const struct mg_job *r = &w->batch[slot];
-		if (!atomic_load(&r->over) && !w->stopped)
+		int per = w->seeds ? w->seeds : 1;
+		const struct mg_job *r = &w->batch[slot * per];
+		bool over = true, done = true; /* every rail of the point's */
+		for (int k = 0; k < per; k++) {
+			over &= atomic_load(&r[k].over);
+			done &= atomic_load(&r[k].done);
+		}
+		if (!over && !w->stopped)
 			break; /* still running: the rows stay in order */
-		if (!atomic_load(&r->done))
+		if (!done)
 			continue;
 		char *text = NULL;
 		size_t len = 0;
 		FILE *m = open_memstream(&text, &len);
 		if (!m)
 			break;
-		csv_row(m, w->todo[w->next], r, w->ax, w->n_axes, w->cars);
+		csv_row(m, w->todo[w->next], r, w->ax, w->n_axes, w->cars, w->seeds);
 		fclose(m);
 		bool put = put_checked(w, text, len);
 		free(text);
 		if (!put)
 			break; /* out of memory: the row stays for the next tick */
-		w->contacts += r->sum.event.status == MG_ERR_CONTACT;
+		w->contacts += (w->seeds ? mg_sweep_seeds_outcome(r, per) : r)->sum.event.status ==
+		               MG_ERR_CONTACT;
 	}
 	if (w->bar && progress) {
 		struct mg_pool_progress all = {
@@ -214,17 +232,16 @@ static void say_estimate(double seconds, int n_runs, int jobs)
 
 static void usage(void)
 {
-	fprintf(
-	    stderr,
-	    "usage: maglev sweep SCENE [--set k=v ...] (--speed FROM:TO:STEP | --over "
-	    "section.key=FROM:TO:STEP[UNIT]) [--over ...]\n"
-	    "                    [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] "
-	    "[--quiet]\n"
-	    "  --speed 100:700:10    is --over run.speed=100:700:10 km/h\n"
-	    "  a second --over crosses the first (first slow, second fast)\n"
-	    "  --shard K/N           run only runs i with i %% N == K-1 (join with "
-	    "maglev merge)\n"
-	    "  --hold-gains          the base scene's auto controller gains for every point\n");
+	fprintf(stderr,
+	        "usage: maglev sweep SCENE [--set k=v ...] (--speed FROM:TO:STEP | --over "
+	        "section.key=FROM:TO:STEP[UNIT]) [--over ...]\n"
+	        "                    [--seeds N] [--jobs N] [--shard K/N] [--csv FILE [--resume]] "
+	        "[--hold-gains] [--quiet]\n"
+	        "  --speed 100:700:10    is --over run.speed=100:700:10 km/h\n"
+	        "  a second --over crosses the first (first slow, second fast)\n"
+	        "  --shard K/N           run only runs i with i %% N == K-1 (join with "
+	        "maglev merge)\n"
+	        "  --hold-gains          the base scene's auto controller gains for every point\n");
 }
 
 /* What a sweep was asked: the scene, the axes, the shard, the output. */
@@ -232,6 +249,7 @@ struct sweep_args {
 	struct mg_scene_args scene;
 	struct mg_axis ax[2];
 	int n_axes, jobs, shard_k, shard_n;
+	int seeds; /* --seeds N: each point on N rails, its row their statistics (M-9.8) */
 	const char *csv_path;
 	bool quiet, resume;
 	bool hold; /* --hold-gains: the base scene's auto gains for every point (M-5.3) */
@@ -242,7 +260,7 @@ struct sweep_args {
  * slow one), --jobs and --shard.  An exit code, MG_EXIT_OK to go on. */
 static int parse_args(int argc, char **argv, struct sweep_args *a)
 {
-	const char *jobs_text = NULL, *shard = NULL, *spec_of[2];
+	const char *jobs_text = NULL, *shard = NULL, *seeds = NULL, *spec_of[2];
 	char kind[2]; /* 's': --speed (km/h unless said), 'o': --over */
 	int n_specs = 0;
 	const struct mg_opt opts[] = {
@@ -261,6 +279,7 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 	     .tags = kind,
 	     .tag = 'o'},
 	    {.name = "--jobs", .what = "a number", .value = &jobs_text},
+	    {.name = "--seeds", .what = "a number", .value = &seeds},
 	    {.name = "--shard", .what = "K/N", .value = &shard},
 	    {.name = "--csv", .what = "a file name", .value = &a->csv_path},
 	    {.name = "--resume", .flag = &a->resume},
@@ -290,6 +309,8 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 		return MG_EXIT_USAGE;
 	}
 	if (jobs_text && !mg_parse_jobs("sweep", jobs_text, &a->jobs))
+		return MG_EXIT_USAGE;
+	if (seeds && !mg_seeds_parse("sweep", seeds, &a->seeds))
 		return MG_EXIT_USAGE;
 	char extra;
 	if (shard && (sscanf(shard, "%d/%d%c", &a->shard_k, &a->shard_n, &extra) != 2 ||
@@ -366,18 +387,26 @@ static int check_points(const struct sweep_args *a, const struct mg_scene *base,
 	return bad;
 }
 
+/* The sweep's id: of the resolved scene and the grid, and the rails of a point (--seeds). */
+static uint64_t sweep_id(const struct sweep_args *a, const struct mg_scene *base)
+{
+	return mg_sweep_seeds_id(mg_sweep_id(base, a->ax, a->n_axes), a->seeds);
+}
+
 /* The identity line before the rows (sweep_file.h): the resolved scene and the grid by
  * hash, then the axes, the scene's path and the overrides as given. */
 static void write_ident(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
                         const struct grid *g)
 {
 	fprintf(f, MG_SWEEP_IDENT "%d shard=%d/%d id=%016" PRIx64 " params=%016" PRIx64, g->n_runs,
-	        a->shard_k, a->shard_n, mg_sweep_id(base, a->ax, a->n_axes), mg_sweep_params(base));
+	        a->shard_k, a->shard_n, sweep_id(a, base), mg_sweep_params(base));
 	for (int k = 0; k < a->n_axes; k++) {
 		char spec[192];
 		mg_axis_spec(&a->ax[k], spec, sizeof spec);
 		fprintf(f, " over=%s", spec);
 	}
+	if (a->seeds) /* each point's rails: irregularity.seed s .. s + N - 1 */
+		fprintf(f, " seeds=%d", a->seeds);
 	fputs(" scene=", f);
 	mg_comment_text(f, a->scene.path);          /* one line, whatever the path holds */
 	for (int i = 0; i < a->scene.n_sets; i++) { /* what else the runs share */
@@ -452,7 +481,7 @@ static char *header_text(const struct sweep_args *a, const struct mg_scene *base
 	FILE *m = open_memstream(&text, &len);
 	if (!m)
 		return NULL;
-	csv_header(m, a->ax, a->n_axes, base, cars);
+	csv_header(m, a->ax, a->n_axes, base, cars, a->seeds);
 	fclose(m);
 	if (len > 0 && text[len - 1] == '\n')
 		text[len - 1] = '\0';
@@ -473,7 +502,7 @@ static int read_kept(const struct sweep_args *a, const struct mg_scene *base, co
 	                              .n_runs = g->n_runs,
 	                              .shard_k = a->shard_k,
 	                              .shard_n = a->shard_n,
-	                              .id = mg_sweep_id(base, a->ax, a->n_axes),
+	                              .id = sweep_id(a, base),
 	                              .params = mg_sweep_params(base),
 	                              .values = row_values,
 	                              .user = &pv};
@@ -492,13 +521,18 @@ static int read_kept(const struct sweep_args *a, const struct mg_scene *base, co
 static int fill_batch(const struct sweep_args *a, const struct mg_scene *base, const struct grid *g,
                       struct row_writer *w, struct mg_job *batch, int cap, int *from)
 {
-	int m = 0;
+	int m = 0, per = a->seeds ? a->seeds : 1;
 	for (; *from < g->n_todo && m < cap; (*from)++) {
 		if (w->slot[*from] != SLOT_LATER)
 			continue;
-		struct mg_job *j = &batch[m];
+		struct mg_job *j = &batch[m * per];
 		memset(j, 0, sizeof *j);
 		make_point(a, base, g->todo[*from], &j->scene, false); /* checked before */
+		for (int k = 1; k < per; k++) { /* --seeds: the point's rails */
+			memset(&j[k], 0, sizeof j[k]);
+			j[k].scene = j->scene;
+			j[k].scene.irregularity.seed = j->scene.irregularity.seed + (uint64_t)k;
+		}
 		w->slot[*from] = m++;
 	}
 	return m;
@@ -514,7 +548,7 @@ static long long write_top(FILE *f, const struct sweep_args *a, const struct mg_
 	FILE *m = open_memstream(&text, &len);
 	if (!m)
 		return -1;
-	csv_header(m, a->ax, a->n_axes, base, g->cars);
+	csv_header(m, a->ax, a->n_axes, base, g->cars, a->seeds);
 	write_ident(m, a, base, g);
 	fclose(m);
 	bool ok = fwrite(text, 1, len, f) == len && fflush(f) == 0;
@@ -583,12 +617,13 @@ static int *plan_slots(const struct grid *g, const struct mg_resume *kept, int *
 static int run_batches(const struct sweep_args *a, const struct mg_scene *base,
                        const struct grid *g, struct row_writer *rw, struct mg_job *batch, int cap)
 {
-	int from = 0, used = 1;
+	int from = 0, used = 1, per = a->seeds ? a->seeds : 1;
 	for (;;) {
 		rw->stopped = false;
 		int m = fill_batch(a, base, g, rw, batch, cap, &from);
 		if (m == 0 || mg_interrupted)
 			break;
+		m *= per; /* --seeds: every rail of every point of the batch on the pool */
 		used = mg_pool_run(batch, NULL, m, a->jobs, &mg_interrupted, write_rows, rw);
 		for (int j = 0; j < m; j++)
 			rw->ran_before += atomic_load(&batch[j].done);
@@ -651,9 +686,11 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	int to_run;
 	double seconds;
 	int *slot = plan_slots(g, kept, &to_run, &seconds);
-	int threads = mg_pool_threads(a->jobs, to_run);
-	int cap = to_run < 32 * threads ? to_run : 32 * threads; /* ~2.6 MB a thread */
-	struct mg_job *batch = calloc((size_t)(cap > 0 ? cap : 1), sizeof *batch);
+	int per = a->seeds ? a->seeds : 1; /* --seeds: a point's rails, jobs side by side */
+	int threads = mg_pool_threads(a->jobs, to_run * per);
+	int cap = (32 * threads + per - 1) / per; /* points of ~32 jobs a thread: ~2.6 MB */
+	cap = to_run < cap ? to_run : cap;
+	struct mg_job *batch = calloc((size_t)(cap > 0 ? cap : 1) * (size_t)per, sizeof *batch);
 	if (!slot || !batch) {
 		free(slot);
 		free(batch);
@@ -661,7 +698,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 		return MG_EXIT_IO;
 	}
 	if (!a->quiet)
-		say_estimate(seconds, to_run, a->jobs);
+		say_estimate(seconds * per, to_run * per, a->jobs);
 	mg_catch_interrupts(); /* before the file exists, so that Ctrl-C never leaves it behind */
 	signal(SIGXFSZ, SIG_IGN); /* a file size limit: a failed write (EFBIG), rows kept */
 	if (a->csv_path) {
@@ -688,13 +725,14 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	                        .ax = a->ax,
 	                        .n_axes = a->n_axes,
 	                        .cars = g->cars,
-	                        .id = mg_sweep_id(base, a->ax, a->n_axes),
+	                        .seeds = a->seeds,
+	                        .id = sweep_id(a, base),
 	                        .good = good > 0 ? good : 0,
 	                        .file = a->csv_path ? &out.file : NULL,
 	                        .failed = good < 0,
 	                        .error = good < 0 ? errno : 0,
 	                        .bar = !a->quiet && isatty(STDERR_FILENO),
-	                        .to_run = to_run,
+	                        .to_run = to_run * per,
 	                        .t0 = mg_now_s()};
 	if (rw.failed)
 		mg_interrupted = -1; /* the header did not reach the file: nothing is run */
@@ -733,6 +771,8 @@ int mg_cmd_sweep(int argc, char **argv)
 	code = mg_load_scene(&a.scene, &base);
 	if (code)
 		return code;
+	if (a.seeds && !mg_seeds_random("sweep", &base))
+		return MG_EXIT_USAGE;
 	/* M-5.3: resolved once on the base scene, explicit in every point (and in params=) */
 	a.unheld = base;
 	if (a.hold && mg_hold_gains(&base) == 0 && !a.quiet)

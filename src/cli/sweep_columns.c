@@ -270,3 +270,38 @@ bool mg_sweep_result_column(const char *name, struct mg_sweep_column_info *out)
 	return false;
 }
 #pragma GCC diagnostic pop
+
+int mg_sweep_value_columns(const struct mg_scene *sc, int cars, struct mg_sweep_value *out)
+{
+	int n = 0, n_spans = sc->guideway.n_spans;
+#define PUT(ID, I, DIGITS, FMT, ...)                                                               \
+	do {                                                                                       \
+		if (out) {                                                                         \
+			out[n].id = (ID);                                                          \
+			out[n].i = (I);                                                            \
+			out[n].digits = (DIGITS);                                                  \
+			snprintf(out[n].name, sizeof out[n].name, FMT, __VA_ARGS__);               \
+		}                                                                                  \
+		n++;                                                                               \
+	} while (0)
+	for (int c = 0; c < N_OF(columns); c++)
+		if (mg_result_id_present(columns[c].id, sc))
+			PUT(columns[c].id, columns[c].pick == PICK_LAST_SPAN ? n_spans - 1 : -1,
+			    columns[c].digits, "%s%s", columns[c].prefix,
+			    mg_results[columns[c].id].name);
+	for (int c = 1; cars > 1 && c <= cars; c++)
+		for (int k = 0; k < N_OF(per_car); k++)
+			if (mg_result_id_present(per_car[k].id, sc))
+				PUT(per_car[k].id, c - 1, per_car[k].digits, "car%d_%s", c,
+				    per_car[k].name);
+	for (int j = 1; j <= n_spans; j++)
+		for (int k = 0; k < N_OF(per_span); k++)
+			PUT(per_span[k].id, j - 1, per_span[k].digits, "%s_%d", per_span[k].name,
+			    j);
+	for (int j = 0; j <= n_spans; j++)
+		for (int k = 0; k < N_OF(per_support); k++)
+			PUT(per_support[k].id, j, per_support[k].digits, "%s_%d",
+			    per_support[k].name, j);
+#undef PUT
+	return n;
+}

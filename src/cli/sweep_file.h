@@ -60,6 +60,18 @@ void mg_sweep_result_header(FILE *f, const struct mg_scene *sc, int cars);
 void mg_sweep_result_cells(FILE *f, const struct mg_scene *sc, const struct mg_summary *s,
                            int cars);
 
+/* A value column of the header (not its companions: time, position, magnet, span): the
+ * result, its instance for mg_result_value (-1: the train's) and its name. */
+struct mg_sweep_value {
+	int id; /* enum mg_result_id */
+	int i;
+	int digits; /* significant digits of its cells */
+	char name[64];
+};
+/** The value columns of mg_sweep_result_header(sc, cars), in its order, into out (NULL:
+ * count only); how many.  A sweep --seeds writes statistics of each (sweep_seeds.c). */
+int mg_sweep_value_columns(const struct mg_scene *sc, int cars, struct mg_sweep_value *out);
+
 struct mg_result;
 /* What a result column of a sweep is, for its readers (maglev plot). */
 struct mg_sweep_column_info {

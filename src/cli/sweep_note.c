@@ -21,7 +21,12 @@ static bool take_columns(struct mg_sweep_note *n, const char *header)
 		if (name < sizeof buf) {
 			memcpy(buf, p, name);
 			buf[name] = '\0';
-			if (mg_result_is_response(buf) && n->n_cols < MG_NOTE_MAX_COLS) {
+			/* a sweep --seeds watches each result's mean over the rails (M-9.8) */
+			char base[96];
+			size_t stem =
+			    name > 5 && strcmp(buf + name - 5, "_mean") == 0 ? name - 5 : name;
+			snprintf(base, sizeof base, "%.*s", (int)stem, buf);
+			if (mg_result_is_response(base) && n->n_cols < MG_NOTE_MAX_COLS) {
 				n->field[n->n_cols] = field;
 				memcpy(n->name[n->n_cols++], buf, name + 1);
 			}
