@@ -119,6 +119,57 @@ ok = s['k_n'] is None and s['judged_on'] == 'max' and r['body_acc']['characteris
 ok = ok and c['gap_min']['value'] == r['gap_min']['max'] and c['body_acc']['value'] == r['body_acc']['max']
 sys.exit(not ok)"
 
+# ---- sweep --seeds: a point's row is run --seeds' statistics; resume, shards, merge, note ----
+sw="sweep $scene --speed 300:400:50 --seeds 5 -q"
+# shellcheck disable=SC2086
+"$maglev" $sw --jobs 1 --csv "$tmp/sw1.csv"
+# shellcheck disable=SC2086
+"$maglev" $sw --jobs 2 --csv "$tmp/sw2.csv"
+check "sweep --seeds 5: --jobs 1 and --jobs 2 write the same file" cmp "$tmp/sw1.csv" "$tmp/sw2.csv"
+check "sweep --seeds 5: NAME_mean, _sd, _max, _char columns" \
+	sh -c "head -1 '$tmp/sw1.csv' | grep -q ',event_span,rails_completed,body_acc_mean \[m/s^2\],body_acc_sd \[m/s^2\],body_acc_max \[m/s^2\],body_acc_char \[m/s^2\],'"
+check "sweep --seeds 5: the identity line says seeds=5" \
+	grep -q '^# maglev sweep runs=3 shard=1/1 id=[0-9a-f]* params=[0-9a-f]* over=run.speed=300:400:50_km/h seeds=5 scene=' "$tmp/sw1.csv"
+check_showing "sweep --seeds 5: the 400 km/h row's body_acc, gap_min, deck_acc, sperling_mid statistics are run --seeds 5's" \
+	"$tmp/sw_check" sh -c "'$py' - '$tmp' >'$tmp/sw_check' 2>&1 <<'PY'
+import csv, json, math, sys
+tmp = sys.argv[1]
+rows = list(csv.DictReader(l for l in open(tmp + '/sw1.csv') if not l.startswith('#')))
+row = [r for r in rows if abs(float(r['run.speed [m/s]']) - 400 / 3.6) < 1e-9][0]
+res = json.load(open(tmp + '/seeds.json'))['statistics']['results']
+bad = []
+for name in ('body_acc', 'gap_min', 'deck_acc', 'sperling_mid', 'current_max'):
+    for part, key in (('mean', 'mean'), ('sd', 'sd'), ('max', 'max'), ('char', 'characteristic')):
+        col = [c for c in row if c.split(' ')[0] == name + '_' + part][0]
+        got, want = float(row[col]), res[name][key]
+        digits = 5 if name.startswith('sperling') else 9  # the column's significant digits
+        tol = 0.51 * 10 ** (math.floor(math.log10(abs(want))) - digits + 1) + 1e-8 * abs(want)
+        if abs(got - want) > tol:
+            bad.append((name, part, got, want))
+print(bad, row['rails_completed'])
+sys.exit(1 if bad or row['rails_completed'] != '5' else 0)
+PY"
+# shellcheck disable=SC2086
+"$maglev" $sw --shard 1/2 --csv "$tmp/sh1.csv"
+# shellcheck disable=SC2086
+"$maglev" $sw --shard 2/2 --csv "$tmp/sh2.csv"
+"$maglev" merge "$tmp/merged.csv" "$tmp/sh2.csv" "$tmp/sh1.csv"
+check "sweep --seeds 5: two shards merged are the one-machine file byte for byte" cmp "$tmp/merged.csv" "$tmp/sw1.csv"
+head -3 "$tmp/sw1.csv" >"$tmp/cut.csv" # the header, the identity line, one row
+# shellcheck disable=SC2086
+"$maglev" $sw --csv "$tmp/cut.csv" --resume
+check "sweep --seeds 5 --resume: a cut file completed is the whole file" cmp "$tmp/cut.csv" "$tmp/sw1.csv"
+head -3 "$tmp/sw1.csv" >"$tmp/cut.csv"
+check_refused "sweep --seeds 4 --resume of a --seeds 5 file" 2 "written by another sweep" \
+	"$maglev" sweep "$scene" --speed 300:400:50 --seeds 4 -q --csv "$tmp/cut.csv" --resume
+"$maglev" sweep "$scene" --over criteria.deck_acc=3:5:1 --seeds 3 -q --csv "$tmp/note.csv" 2>"$tmp/note.err"
+check "sweep --seeds 3 over a key that changes nothing: the note, on the means" \
+	grep -q '^# note: criteria.deck_acc changes none of the accelerations, comfort and deck results by more than 0.1 % (at most 0 %, body_acc_mean)$' "$tmp/note.csv"
+check_refused "sweep --seeds with irregularity.profile = bump" 2 "irregularity.profile = bump is not random" \
+	"$maglev" sweep "$scene" --speed 300:400:50 --set irregularity.profile=bump --seeds 3
+check_refused "sweep --seeds 1" 2 "maglev sweep: --seeds: must be a whole number of rails 2..100000 (got 1)" \
+	"$maglev" sweep "$scene" --speed 300:400:50 --seeds 1
+
 # ---- the ensemble variance of a linear case against its exact value ----
 # vehicle.model = mass (M-3.6b) on its damped contact (M-3.6e, c_c auto = sqrt(k_c M/2)) over
 # one span made rigid (EI 1e14: 4000 times the default), no settlement, 20 m/s: the contact
