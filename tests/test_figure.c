@@ -71,6 +71,62 @@ static bool boxes_overlap(const double *a, const double *b)
 	return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
 }
 
+/* A band (struct mg_fig_band): shaded in its series' colour at a fifth between lo and hi,
+ * white beyond, the line drawn over it, and the axis range holding it. */
+static void band_check(void)
+{
+	enum { N = 21 };
+	double x[N], y[N], lo[N], hi[N];
+	for (int i = 0; i < N; i++) {
+		x[i] = i;
+		y[i] = 1.0;
+		lo[i] = 0.5;
+		hi[i] = 1.5 + (i == N / 2 ? 1.0 : 0.0); /* its top reaches 2.5 once */
+	}
+	struct mg_fig_series s = {"mean", x, y, N, 0, 0};
+	struct mg_fig_band b = {0, lo, hi};
+	struct mg_fig fig = {.panels = {{"a [m/s^2]"}},
+	                     .n_panels = 1,
+	                     .series = &s,
+	                     .n_series = 1,
+	                     .bands = &b,
+	                     .n_bands = 1};
+	char err[512];
+	struct mg_fig_layout l;
+	FILE *f = tmpfile();
+	bool ok =
+	    f && mg_fig_write(
+	             &fig,
+	             &(struct mg_fig_page){
+	                 .format = MG_FIG_PNG, .file = f, .width = 800, .height = 500, .dpi = 100},
+	             &l, err, sizeof err);
+	int w = 0, h = 0;
+	unsigned char *px = ok ? read_png(f, &w, &h) : NULL;
+	if (f)
+		fclose(f);
+	if (!mg_check(px != NULL, "a figure with a band: %s", px ? "written" : err))
+		return;
+	unsigned char c[3], tint[3], white[3] = {255, 255, 255};
+	mg_fig_color(0, c);
+	for (int k = 0; k < 3; k++) /* 0.2 of the colour over white */
+		tint[k] = (unsigned char)lround(0.2 * c[k] + 0.8 * 255);
+	double X = px_x(&l, 5.0);
+	const unsigned char *in = at(px, w, X, px_y(&l, 0, 1.25)),
+	                    *out = at(px, w, X, px_y(&l, 0, 1.75)),
+	                    *line = at(px, w, X, px_y(&l, 0, 1.0));
+	mg_check(near(in, tint, 6),
+	         "inside the band (y 1.25): the colour at 0.2 over white "
+	         "(%d %d %d, want %d %d %d)",
+	         in[0], in[1], in[2], tint[0], tint[1], tint[2]);
+	mg_check(near(out, white, 6), "above the band (y 1.75): white (%d %d %d)", out[0], out[1],
+	         out[2]);
+	mg_check(near(line, c, 40), "the mean's line over the band (%d %d %d)", line[0], line[1],
+	         line[2]);
+	mg_check(l.y1[0] >= 2.5 && l.y0[0] <= 0.5, "the axis holds the band: %.3g..%.3g", l.y0[0],
+	         l.y1[0]);
+	free(px);
+}
+
 int main(void)
 {
 	/* two quantities of two units: a rising acceleration and a gap falling, sharing x */
@@ -276,5 +332,6 @@ int main(void)
 	             mg_fig_format_of("x.pdf", &fmt) && fmt == MG_FIG_PDF &&
 	             !mg_fig_format_of("x.jpg", &fmt) && !mg_fig_format_of("a.png/b", &fmt),
 	         "formats by extension: .SVG, .pdf; not .jpg, not a folder's dot");
+	band_check();
 	return mg_check_done();
 }

@@ -94,6 +94,13 @@ check "--seeds 20: the CSV has NAME_mean, NAME_sd columns" \
 check "--seeds 20: the CSV's footer names the seeds" \
 	grep -q '^# seeds: irregularity.seed 2009 to 2028, 20 rails, 20 completed' "$tmp/j1.csv"
 
+# ---- plot: a --seeds column drawn as its mean with a shaded +-sd band ----
+check "plot of run --seeds' CSV, --y body_acc: its mean, the band said" sh -c "
+	'$maglev' plot '$tmp/j1.csv' --y body_acc --out '$tmp/j1.png' >'$tmp/plot.out' &&
+	grep -q '^  panel 1: car body acceleration, mean over the rails \[m/s^2\]' '$tmp/plot.out' &&
+	grep -q '^  note: shaded: the mean ± one standard deviation over the rails' '$tmp/plot.out' &&
+	test -s '$tmp/j1.png'"
+
 # ---- refusals ----
 awk 'BEGIN { printf "x [m],r [mm]\n"; for (i = 0; i <= 4000; i++) printf "%.1f,0\n", i / 10 }' >"$tmp/rail.csv"
 for p in bump step file; do
@@ -149,6 +156,10 @@ for name in ('body_acc', 'gap_min', 'deck_acc', 'sperling_mid', 'current_max'):
 print(bad, row['rails_completed'])
 sys.exit(1 if bad or row['rails_completed'] != '5' else 0)
 PY"
+check "plot of sweep --seeds' CSV, --y deck_acc: its mean with a band" sh -c "
+	'$maglev' plot '$tmp/sw1.csv' --y deck_acc --out '$tmp/sw1.png' >'$tmp/plot.out' &&
+	grep -q 'deck acceleration, largest span (EN 1990 band), mean over the rails' '$tmp/plot.out' &&
+	grep -q '^  note: shaded: the mean ± one standard deviation' '$tmp/plot.out'"
 # shellcheck disable=SC2086
 "$maglev" $sw --shard 1/2 --csv "$tmp/sh1.csv"
 # shellcheck disable=SC2086

@@ -29,10 +29,13 @@ struct build {
 	struct table t;
 	int xc, gc;         /* x column; the column whose values group the curves, or -1 */
 	int yc[MAX_Y], n_y; /* the plotted columns */
+	int band[MAX_Y];    /* each one's NAME_sd column (a --seeds mean: a band), or -1 */
 	struct column_info xi, gi, yi[MAX_Y];
 	double groups[MG_FIG_MAX_SERIES];
 	int n_groups;
 	double *xs, *ys; /* n_rows points for each series */
+	double *lo, *hi; /* the same for the bands: mean -+ sd (NULL: none) */
+	struct mg_fig_band bands[MG_FIG_MAX_SERIES];
 	struct mg_fig_series series[MG_FIG_MAX_SERIES];
 	char names[MG_FIG_MAX_SERIES][420];
 	int n_series;
@@ -67,6 +70,11 @@ static int y_column(const struct table *t, const char *name)
 		char car[128];
 		snprintf(car, sizeof car, "car1_%s", name);
 		c = table_column(t, car);
+	}
+	for (int k = 0; c < 0 && k < 2; k++) { /* run or sweep --seeds: its mean (M-9.8) */
+		char mean[140];
+		snprintf(mean, sizeof mean, "%s%s_mean", k ? "car1_" : "", name);
+		c = table_column(t, mean);
 	}
 	return c;
 }
@@ -124,6 +132,7 @@ static bool pick_y(struct build *b, char *list)
 			return false;
 		}
 		column_describe(t->names[c], t->sweep, &b->yi[b->n_y]);
+		b->band[b->n_y] = table_band(t, c);
 		b->yc[b->n_y++] = c;
 	}
 	return ok;
@@ -294,7 +303,9 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 {
 	const struct table *t = &b->t;
 	double *sx = b->xs + (size_t)s * t->n_rows, *sy = b->ys + (size_t)s * t->n_rows;
-	int n = 0, skipped = 0, breaks = 0, c = b->yc[yi];
+	int n = 0, skipped = 0, breaks = 0, c = b->yc[yi], bc = b->band[yi];
+	double *lo = bc >= 0 ? b->lo + (size_t)s * t->n_rows : NULL,
+	       *hi = bc >= 0 ? b->hi + (size_t)s * t->n_rows : NULL;
 	for (int r = 0; r < t->n_rows; r++) {
 		const double *row = t->cells + (size_t)r * t->n_cols;
 		if ((b->gc >= 0 && row[b->gc] != b->groups[gi]) || !t->completed[r])
@@ -303,6 +314,8 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 			skipped++; /* a cell that is not a number, or beyond any axis: a gap */
 			if (drawable(row[b->xc]) && n > 0 && isfinite(sy[n - 1])) {
 				sx[n] = row[b->xc] * b->xi.scale;
+				if (lo)
+					lo[n] = hi[n] = NAN;
 				sy[n++] = NAN;
 				breaks++;
 			}
@@ -310,6 +323,10 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 		}
 		sx[n] = row[b->xc] * b->xi.scale;
 		sy[n] = (take_abs(b, yi) ? fabs(row[c]) : row[c]) * b->yi[yi].scale;
+		if (lo) { /* the band: the mean -+ one sd over the rails */
+			lo[n] = sy[n] - row[bc] * b->yi[yi].scale;
+			hi[n] = sy[n] + row[bc] * b->yi[yi].scale;
+		}
 		n++;
 	}
 	while (n > 0 && !isfinite(sy[n - 1])) {
@@ -342,6 +359,8 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 	series_name(b, yi, gi, s);
 	b->series[s] = (struct mg_fig_series){
 	    b->names[s], sx, sy, n, 0, b->gc >= 0 ? b->groups[gi] * b->gi.scale : 0};
+	if (lo)
+		b->bands[b->fig.n_bands++] = (struct mg_fig_band){s, lo, hi};
 	return true;
 }
 
@@ -519,7 +538,19 @@ static bool make_figure(struct build *b)
 	int n = b->n_y * b->n_groups;
 	b->xs = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->xs);
 	b->ys = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->ys);
-	if (!b->xs || !b->ys) {
+	bool bands = false;
+	for (int yi = 0; yi < b->n_y; yi++)
+		bands |= b->band[yi] >= 0;
+	if (bands) {
+		b->lo = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->lo);
+		b->hi = malloc((size_t)t->n_rows * (size_t)n * sizeof *b->hi);
+		b->fig.bands = b->bands;
+		snprintf(b->note, sizeof b->note,
+		         "shaded: the mean ± one standard deviation "
+		         "over the rails (maglev --seeds, M-9.8)");
+		b->fig.note = b->note;
+	}
+	if (!b->xs || !b->ys || (bands && (!b->lo || !b->hi))) {
 		fprintf(stderr, "maglev plot: out of memory\n");
 		return false;
 	}
@@ -677,6 +708,8 @@ int mg_plot_csv(const struct mg_plot_request *rq)
 		rc = write_figure(b, out, fmt);
 	free(b->xs);
 	free(b->ys);
+	free(b->lo);
+	free(b->hi);
 	table_free(&b->t);
 	free(b);
 	return rc;

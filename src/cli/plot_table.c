@@ -314,10 +314,31 @@ static bool sweep_column(struct column_info *c, const char *si, bool sweep)
 	return false;
 }
 
+int table_band(const struct table *t, int c)
+{
+	const char *h = t->names[c];
+	size_t n = strcspn(h, " ");
+	if (n <= 5 || strncmp(h + n - 5, "_mean", 5) != 0)
+		return -1;
+	char sd[160];
+	snprintf(sd, sizeof sd, "%.*s_sd", (int)(n - 5), h);
+	return table_column(t, sd);
+}
+
 void column_describe(const char *h, bool sweep, struct column_info *c)
 {
 	memset(c, 0, sizeof *c);
 	const char *b = strstr(h, " [");
+	size_t n = b ? (size_t)(b - h) : strlen(h);
+	if (n > 5 && strncmp(h + n - 5, "_mean", 5) == 0) { /* an ensemble's mean (M-9.8) */
+		char base[256];
+		snprintf(base, sizeof base, "%.*s%s", (int)(n - 5), h, b ? b : "");
+		column_describe(base, sweep, c);
+		snprintf(c->name, sizeof c->name, "%.*s", (int)n, h);
+		size_t q = strlen(c->quantity);
+		snprintf(c->quantity + q, sizeof c->quantity - q, ", mean over the rails");
+		return;
+	}
 	snprintf(c->name, sizeof c->name, "%.*s", b ? (int)(b - h) : (int)strlen(h), h);
 	char si[32] = "";
 	if (b) {

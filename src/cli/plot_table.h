@@ -38,6 +38,10 @@ void table_free(struct table *t);
 /** Column index by name: the whole header cell, or its name before " [unit]"; -1 if none. */
 int table_column(const struct table *t, const char *name);
 
+/** The NAME_sd column beside column c when c is a NAME_mean (maglev run or sweep --seeds:
+ * an ensemble's mean and standard deviation, docs/model.md sec. 9.8); -1 if none. */
+int table_band(const struct table *t, int c);
+
 /* What a column is, for an axis or a legend. */
 struct column_info {
 	char name[96];      /* the CSV's name without the unit: "gap_3" */

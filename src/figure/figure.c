@@ -49,6 +49,16 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 			    !(fg->xlog && !(se->x[i] > 0))) {
 				*lo = fmin(*lo, v);
 				*hi = fmax(*hi, v);
+				for (int b = 0; !xaxis && b < fg->n_bands; b++) {
+					const struct mg_fig_band *bd =
+					    &fg->bands[b]; /* the band too */
+					if (bd->series != s)
+						continue;
+					if (isfinite(bd->lo[i]))
+						*lo = fmin(*lo, bd->lo[i]);
+					if (isfinite(bd->hi[i]))
+						*hi = fmax(*hi, bd->hi[i]);
+				}
 			}
 		}
 	}

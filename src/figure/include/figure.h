@@ -30,6 +30,13 @@ struct mg_fig_series {
 	double value; /* with a colour bar: the value of the key this curve stands for */
 };
 
+/* A band shaded behind series `series` in its colour, from lo[i] to hi[i] at its x[i] (an
+ * ensemble's mean +- sd): n of the series' points; a non-finite bound breaks it. */
+struct mg_fig_band {
+	int series;
+	const double *lo, *hi;
+};
+
 struct mg_fig_panel {
 	const char *ylabel; /* quantity and unit: "car body acceleration [m/s^2]" */
 };
@@ -49,6 +56,8 @@ struct mg_fig {
 	int n_series;
 	const struct mg_fig_vline *vlines;
 	int n_vlines;
+	const struct mg_fig_band *bands; /* at most one a series; may be NULL */
+	int n_bands;
 	const char *colorbar; /* non-NULL: series coloured by value on a bar with this label */
 	bool xlog;            /* the x axis in decades (points at x <= 0 are left out) */
 	const char *note;     /* one line under the axes, or NULL */
