@@ -177,7 +177,7 @@ static const struct mg_help commands[] = {
 
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
-     "[--over ...] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] [--quiet]",
+     "[--over ...] [--seeds N] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] [--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
@@ -205,6 +205,13 @@ static const struct mg_help commands[] = {
        "display unit (maglev params) unless UNIT follows, e.g. vehicle.gap=0.01:0.03:0.005m; a "
        "second --over (or --speed) crosses the first, the first varying slowest; at most two"},
       {"--jobs N", "threads, 1 to 1024 (default: every online core)"},
+      {"--seeds N",
+       "each point on N random rails, irregularity.seed s to s + N - 1 (2 to 100000; "
+       "irregularity.profile psd only), the point's runs spread over the pool: its row has "
+       "rails_completed and per result column NAME its NAME_mean, NAME_sd (n - 1), NAME_max "
+       "(the smallest for a lower bound) and NAME_char, the characteristic value of EN 1990 "
+       "Annex D (docs/model.md sec. 9.8); seeds=N in the identity line (--resume and merge "
+       "keep N); the same bytes whatever --jobs"},
       {"--shard K/N", "run only every Nth run from the Kth (1 <= K <= N), e.g. for a cluster's "
                       "job array; maglev merge joins the shards"},
       {"--csv FILE", "write the rows to FILE (default: standard output)"},
@@ -223,7 +230,8 @@ static const struct mg_help commands[] = {
       "maglev sweep default --set run.speed=300km/h --over vehicle.gap=10:20:5 --hold-gains",
       "maglev sweep default --over vehicle.gap=10:30:5 --speed 300:600:50",
       "maglev sweep default --speed 100:700:10 --shard 3/8 --csv shard3.csv",
-      "maglev sweep default --speed 100:700:10 --csv sweep.csv --resume"},
+      "maglev sweep default --speed 100:700:10 --csv sweep.csv --resume",
+      "maglev sweep default --speed 300:600:50 --seeds 20 --csv seeds.csv   # statistics"},
      EX_OK | EX_IO | EX_USAGE | EX_INTERRUPTED,
      NULL,
      true},
@@ -437,7 +445,9 @@ static const struct mg_help commands[] = {
      "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
      "speeds in km/h) and named as the channel table names it; quantities of different "
      "units go in panels of their own, stacked over one x axis. Columns are named as in the "
-     "CSV's header, without the unit.",
+     "CSV's header, without the unit. The CSV of run or sweep --seeds has NAME_mean and "
+     "NAME_sd: --y NAME draws the mean with mean +- one sd shaded behind it (docs/model.md "
+     "sec. 9.8).",
      {{"CSV", "the CSV of maglev run --csv or maglev sweep --csv"},
       {"-o, --out FILE", "the figure, .png, .svg or .pdf (default: CSV with .png for .csv)"},
       {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc, those "
