@@ -664,6 +664,8 @@ static int finish_sweep(const struct sweep_args *a, struct mg_out *out, struct r
 		fprintf(stderr,
 		        "maglev sweep: %d runs (%d ended in contact) in %.2f s on %d threads",
 		        rw->written - kept->kept, rw->contacts, wall, used);
+		if (a->seeds) /* a row: its point's rails */
+			fprintf(stderr, ", each of %d rails", a->seeds);
 		if (kept->kept)
 			fprintf(stderr, ", %d rows kept from %s", kept->kept, path);
 		fputc('\n', stderr);

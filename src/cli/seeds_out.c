@@ -236,8 +236,11 @@ int mg_seeds_report(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		mg_print_outcome(stderr, &res->events[res->first_failed]);
 	}
 	char err[512];
-	if (o->csv->f && !write_csv(o->csv->f, o, sc, res, h))
-		fprintf(stderr, "maglev run: --seeds: out of memory\n");
+	if (o->csv->f && !write_csv(o->csv->f, o, sc, res, h)) {
+		fprintf(stderr, "maglev run: --seeds: out of memory; the CSV is not written\n");
+		mg_out_close(o->csv, false, err, sizeof err);
+		rc = MG_EXIT_IO;
+	}
 	if (o->csv->f && !mg_out_close(o->csv, true, err, sizeof err)) {
 		fprintf(stderr, "maglev run: %s\n", err);
 		rc = MG_EXIT_IO;
