@@ -115,6 +115,24 @@ for bad_n in 0 1 100001 x 3.5 -4; do
 done
 check_refused "--jobs 0" 2 "--jobs" "$maglev" run "$scene" --seeds 3 --jobs 0
 
+# ---- rails that do not complete: named, no verdict, the outcome's exit ----
+cp scenes/yau2009-mg1.scene "$tmp/"
+exit_code 3 "$maglev" run "$tmp/yau2009-mg1.scene" --seeds 3 --json "$tmp/mg1.json" --csv "$tmp/mg1.csv"
+check "--seeds 3 of the paper's MG-1 (contact on every rail): exit 3" test -s "$tmp/out"
+check "--seeds 3 of MG-1: 0 completed, each rail's contact named" sh -c "
+	grep -q '^rails      3: irregularity.seed 2009 to 2011 (M-4.3), 0 completed$' '$tmp/out' &&
+	test \$(grep -c '^  seed 20[01][0-9]: CONTACT: ' '$tmp/out') = 3"
+check "--seeds 3 of MG-1: no verdict" grep -q '^verdict: none, the run did not complete' "$tmp/out"
+check "--seeds 3 of MG-1: JSON rails contact, verdict null, statistics of none" "$py" -c "
+import json, sys
+d = json.load(open('$tmp/mg1.json')); s = d['statistics']
+ok = [r['outcome'] for r in d['rails']] == ['contact'] * 3 and d['verdict']['pass'] is None
+ok = ok and s['seeds']['completed'] == 0 and s['results']['body_acc']['mean'] is None
+sys.exit(not ok)"
+check "--seeds 3 of MG-1: the CSV's header and footer, no rows, the first contact" sh -c "
+	grep -q '^# outcome: CONTACT: magnet 1 touched the rail at t = 0.3854 s' '$tmp/mg1.csv' &&
+	test \$(grep -vc '^#' '$tmp/mg1.csv') = 1"
+
 # ---- n = 2: no characteristic value, judged on the largest ----
 exit_code 0 "$maglev" run "$scene" --seeds 2 --json "$tmp/two.json"
 check "--seeds 2: no X_k, said" grep -q 'no X_k for n = 2: EN 1990 Table D1 starts at n = 3; judged on the largest' "$tmp/out"

@@ -164,12 +164,18 @@ struct rail {
 	double verdict[MG_CRIT_COUNT]; /* each criterion's governing value in its sense */
 };
 
+/* How a rail's run ended: completed, or a physical outcome (contact, lost, diverged). */
+static enum mg_status outcome(const struct mg_job *j)
+{
+	return j->sum.event.status;
+}
+
 static void keep_rail(const struct mg_scene *sc, const struct mg_job *j, struct rail *out)
 {
-	out->status = j->status;
+	out->status = outcome(j);
 	out->event = j->sum.event;
 	for (int r = 0; r < MG_RES_COUNT; r++)
-		out->result[r] = counted(&mg_results[r], sc) && j->status == MG_OK
+		out->result[r] = counted(&mg_results[r], sc) && outcome(j) == MG_OK
 		                     ? governing(&mg_results[r], &j->scene, &j->sum)
 		                     : NAN;
 	struct mg_judgement jd;
@@ -293,16 +299,19 @@ static int run_rails(const struct mg_seeds_run *o, const struct mg_scene *sc, st
 		}
 		for (int i = 0; i < m && rc == MG_EXIT_OK; i++) {
 			const struct mg_job *j = &b.jobs[i];
-			if (j->status != MG_OK && j->status != MG_ERR_CONTACT &&
-			    j->status != MG_ERR_LOST && j->status != MG_ERR_DIVERGED) {
+			if (j->status != MG_OK) { /* not an outcome: the run could not be made */
 				fprintf(stderr, "maglev run: seed %" PRIu64 ": %s\n",
 				        j->scene.irregularity.seed, mg_status_str(j->status));
 				rc = MG_EXIT_IO;
 				break;
 			}
 			keep_rail(sc, j, &rails[first + i]);
-			if (b.cols && j->status == MG_OK && !fold(e, &b.hist[i])) {
-				fprintf(stderr, "maglev run: --seeds: out of memory\n");
+			if (b.cols && outcome(j) == MG_OK && !fold(e, &b.hist[i])) {
+				fprintf(stderr,
+				        "maglev run: --seeds: seed %" PRIu64
+				        ": out of memory, or its rows are not the first "
+				        "rail's\n",
+				        j->scene.irregularity.seed);
 				rc = MG_EXIT_IO;
 			}
 		}

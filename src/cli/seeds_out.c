@@ -66,9 +66,8 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 	if (res->completed >= MG_STATS_MIN_N)
 		printf("  k_n = %.4f for n = %d: %s\n", res->k_n, res->completed, KN_SOURCE);
 	else
-		printf("  no X_k for n = %d: EN 1990 Table D1 starts at n = %d; judged on the "
-		       "largest\n",
-		       res->completed, MG_STATS_MIN_N);
+		printf("  no X_k for n = %d: EN 1990 Table D1 starts at n = %d%s\n", res->completed,
+		       MG_STATS_MIN_N, res->first_failed < 0 ? "; judged on the largest" : "");
 	printf("  %-48s %-8s %-7s %11s %11s %11s %11s\n", "result", "taken", "unit", "mean", "sd",
 	       "largest", "X_k");
 	for (int r = 0; r < MG_RES_COUNT; r++) {
@@ -85,8 +84,9 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		       strcmp(x->show_unit, "1") ? x->show_unit : "", m, sd, w, ch);
 	}
 	mg_run_print_verdict(sc, &res->jd);
-	if (!res->jd.judged)
-		printf("  (a rail did not complete: its outcome is the result, exit as it)\n");
+	if (!res->jd.judged) /* mg_run_print_verdict said none */
+		printf("  (a rail did not complete: the first such rail's outcome is the exit "
+		       "status)\n");
 }
 
 /* ---- JSON ---- */
