@@ -229,6 +229,7 @@ if have_figures
   # public: figure.h; figure_impl.h is the figure library's own
   figure_inc = include_directories('src/figure/include')
   figure_lib = static_library('mgfigure', 'src/figure/figure.c', 'src/figure/figure_draw.c',
+    'src/figure/figure_band.c',
     'src/figure/figure_style.c', 'src/figure/figure_text.c',
     'src/figure/figure_png.c',
     include_directories : [figure_inc, include_directories('src/figure')],

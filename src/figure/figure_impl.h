@@ -82,6 +82,9 @@ void fig_set_dash(cairo_t *cr, int style, double lw);
 void fig_marker(cairo_t *cr, int shape, double x, double y, double r);
 double fig_px_x(const struct frame *fr, double x);
 double fig_px_y(const struct frame *fr, int p, double y);
+/* Band bd of series se in colour rgb at a fifth, behind its line (figure_band.c). */
+void fig_draw_band(cairo_t *cr, const struct frame *fr, const struct mg_fig_series *se,
+                   const struct mg_fig_band *bd, const unsigned char rgb[3]);
 void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n);
 /** Draws the figure fg as laid out in fr (row_of: each reference line's label row). */
 void fig_draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, struct frame *fr,
