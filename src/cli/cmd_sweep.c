@@ -13,7 +13,6 @@
 #include "sweep.h"
 #include "sweep_file.h"
 #include "sweep_resume.h"
-#include "sweep_seeds.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -171,19 +170,21 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 			break; /* still running: the rows stay in order */
 		if (!done)
 			continue;
+		const struct mg_job *point = r; /* --seeds: its rails */
+		if (w->seeds) /* the rail whose outcome the row gives (and the contacts count) */
+			r = mg_sweep_seeds_outcome(point, per);
 		char *text = NULL;
 		size_t len = 0;
 		FILE *m = open_memstream(&text, &len);
 		if (!m)
 			break;
-		csv_row(m, w->todo[w->next], r, w->ax, w->n_axes, w->cars, w->seeds);
+		csv_row(m, w->todo[w->next], point, w->ax, w->n_axes, w->cars, w->seeds);
 		fclose(m);
 		bool put = put_checked(w, text, len);
 		free(text);
 		if (!put)
 			break; /* out of memory: the row stays for the next tick */
-		w->contacts += (w->seeds ? mg_sweep_seeds_outcome(r, per) : r)->sum.event.status ==
-		               MG_ERR_CONTACT;
+		w->contacts += r->sum.event.status == MG_ERR_CONTACT;
 	}
 	if (w->bar && progress) {
 		struct mg_pool_progress all = {
@@ -734,10 +735,11 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	                        .failed = good < 0,
 	                        .error = good < 0 ? errno : 0,
 	                        .bar = !a->quiet && isatty(STDERR_FILENO),
-	                        .to_run = to_run * per,
+	                        .to_run = to_run,
 	                        .t0 = mg_now_s()};
 	if (rw.failed)
 		mg_interrupted = -1; /* the header did not reach the file: nothing is run */
+	rw.to_run *= per;            /* --seeds: the bar counts every rail */
 	struct mg_sweep_note *note = calloc(1, sizeof *note);
 	char *header = header_text(a, base, g->cars);
 	if (note && mg_sweep_note_init(note, header, g->n_runs))

@@ -3,9 +3,12 @@
 #define MG_SEEDS_H
 
 #include "output.h"
+#include "pool.h"
 #include "scene_find.h" /* struct mg_scene_args */
 
 #include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
 
 /* The rails an ensemble may have: two for a standard deviation, and a bound on the time. */
 #define MG_SEEDS_MIN 2
@@ -38,5 +41,23 @@ void mg_seeds_range(const struct mg_scene *sc, int n, char *buf, size_t len);
  * (commits or removes) o's outputs.  Returns the exit code.
  */
 int mg_run_seeds(const struct mg_seeds_run *o, const struct mg_scene *sc);
+
+/* ---- sweep --seeds N (sweep_seeds.c): each point's row as statistics over its N rails,
+ * the point's runs spread over the pool like any others ---- */
+
+/** The header's result columns of a sweep --seeds (in place of mg_sweep_result_header):
+ * ",rails_completed", then per value column NAME of the plain sweep (mg_sweep_value_columns)
+ * NAME_mean, NAME_sd, NAME_max (the smallest for a lower bound) and NAME_char, the
+ * characteristic value X_k (M-9.8), each with its SI unit. */
+void mg_sweep_seeds_header(FILE *f, const struct mg_scene *sc, int cars);
+/** A point's cells of those columns from its n rails' jobs (in seed order; statistics of the
+ * rails that completed; a signed peak by its magnitude; an empty cell for none). */
+void mg_sweep_seeds_cells(FILE *f, const struct mg_job *jobs, int n, int cars);
+/** The job whose outcome the row gives: the first rail that did not complete, else the
+ * first. */
+const struct mg_job *mg_sweep_seeds_outcome(const struct mg_job *jobs, int n);
+/** The sweep's id of a sweep --seeds n from a plain sweep's id (n rails per point make
+ * another sweep: --resume and merge refuse to mix them); the same id for n = 0. */
+uint64_t mg_sweep_seeds_id(uint64_t id, int n);
 
 #endif

@@ -1,6 +1,6 @@
 /* maglev sweep --seeds N: a point's row as statistics over its N rails (docs/model.md
  * sec. 9.8): per value column its mean, sample sd, worst and characteristic value. */
-#include "sweep_seeds.h"
+#include "seeds.h"
 
 #include "results.h"
 #include "stats.h"
