@@ -177,7 +177,8 @@ static const struct mg_help commands[] = {
 
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
-     "[--over ...] [--seeds N] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] [--quiet]",
+     "[--over ...] [--seeds N] [--jobs N] [--shard K/N]\n"
+     "[--csv FILE [--resume]] [--hold-gains] [--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
