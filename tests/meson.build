@@ -22,6 +22,7 @@ c_tests = {
   'tune' : ['unit', 60],
   'comfort' : ['unit', 60],
   'results' : ['unit', 60],
+  'stats' : ['unit', 60],
   'bode' : ['unit', 60],
   'layout' : ['unit', 60],
   'vbi' : ['unit', 120],
@@ -185,5 +186,7 @@ if valgrind.found()
     timeout_multiplier : 40,
     env : ['MAGLEV_VALGRIND=1'])
 endif
+test('seeds', bash, protocol : 'tap', args : [files('test_seeds.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('rail_file_cli', bash, protocol : 'tap', args : [files('test_rail_file_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)

@@ -71,7 +71,7 @@ struct mg_help {
 	const char *summary;     /* one line, for the usage */
 	const char *description; /* one paragraph */
 	struct mg_help_option options[16];
-	const char *examples[5];
+	const char *examples[6];
 	unsigned exits;    /* EX_* */
 	const char *needs; /* NULL, or the part of the build the command needs */
 	bool built;
@@ -95,7 +95,7 @@ struct mg_help {
 static const struct mg_help commands[] = {
     {"run",
      "SCENE [--set section.key=value ...] [--csv FILE]\n"
-     "[--json FILE] [--every N] [--quiet]",
+     "[--json FILE] [--every N] [--seeds N [--jobs N]] [--quiet] [--strict]",
      "run a scene: print the peak responses, write time histories (CSV) and the summary (JSON)",
      "Runs the vehicle of SCENE over its guideway and prints what the run was (guideway, each "
      "girder's f1, f3 and deck band from its own modes, vehicle, magnets, resolved controller "
@@ -132,6 +132,16 @@ static const struct mg_help commands[] = {
        "(left_route, stopped, t_end), when and where"},
       {"--every N", "keep every Nth step in the CSV, and always the last (a whole number >= 1; "
                     "default 1)"},
+      {"--seeds N",
+       "statistics over N random rails, irregularity.seed s to s + N - 1 (s the scene's; "
+       "N 2 to 100000; irregularity.profile psd only): of each result's governing value "
+       "(the worst car, span or support) the mean, sample sd (n - 1), the largest (the "
+       "smallest for a lower bound such as gap_min) and the characteristic X_k = m + k_n s "
+       "(m - k_n s for a lower bound), k_n = t_0.95,n-1 sqrt(1 + 1/n) of EN 1990 Annex D "
+       "Table D1 (V_X unknown; none below 3 rails); the verdict judges X_k (the largest "
+       "below 3); --json gives a statistics object, --csv per step each channel's ensemble "
+       "NAME_mean and NAME_sd (docs/model.md sec. 9.8). The same numbers whatever --jobs"},
+      {"--jobs N", "threads for --seeds, 1 to 1024 (default: every online core)"},
       {"-q, --quiet", "print nothing but the outcome of a run that did not complete"},
       {"--strict", "exit 6 when the run completed but a criterion of [criteria] failed, each "
                    "failed one named on stderr (the "
@@ -141,7 +151,8 @@ static const struct mg_help commands[] = {
       "maglev run default --set run.speed=600km/h --csv out.csv --json out.json",
       "maglev run yau2009-mg1      # the paper's own controller: contact, exit 3",
       "maglev run default --set run.acceleration=-20   # brakes: 'ended' says where it stopped",
-      "maglev run default --set criteria.deck_acc=3.5m/s^2 --strict   # ballasted: exit 6"},
+      "maglev run default --set criteria.deck_acc=3.5m/s^2 --strict   # ballasted: exit 6",
+      "maglev run default --seeds 20 --csv ens.csv   # 20 rails: mean, sd, largest, X_k"},
      EX_OK | EX_IO | EX_USAGE | EX_CONTACT | EX_DIVERGED | EX_LOST | EX_CRITERIA | EX_INTERRUPTED,
      NULL,
      true},
@@ -166,7 +177,8 @@ static const struct mg_help commands[] = {
 
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
-     "[--over ...] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] [--quiet]",
+     "[--over ...] [--seeds N] [--jobs N] [--shard K/N]\n"
+     "[--csv FILE [--resume]] [--hold-gains] [--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
@@ -194,6 +206,13 @@ static const struct mg_help commands[] = {
        "display unit (maglev params) unless UNIT follows, e.g. vehicle.gap=0.01:0.03:0.005m; a "
        "second --over (or --speed) crosses the first, the first varying slowest; at most two"},
       {"--jobs N", "threads, 1 to 1024 (default: every online core)"},
+      {"--seeds N",
+       "each point on N random rails, irregularity.seed s to s + N - 1 (2 to 100000; "
+       "irregularity.profile psd only), the point's runs spread over the pool: its row has "
+       "rails_completed and per result column NAME its NAME_mean, NAME_sd (n - 1), NAME_max "
+       "(the smallest for a lower bound) and NAME_char, the characteristic value of EN 1990 "
+       "Annex D (docs/model.md sec. 9.8); seeds=N in the identity line (--resume and merge "
+       "keep N); the same bytes whatever --jobs"},
       {"--shard K/N", "run only every Nth run from the Kth (1 <= K <= N), e.g. for a cluster's "
                       "job array; maglev merge joins the shards"},
       {"--csv FILE", "write the rows to FILE; - is standard output. Without --csv the CSV goes "
@@ -218,7 +237,8 @@ static const struct mg_help commands[] = {
       "maglev sweep default --set run.speed=300km/h --over vehicle.gap=10:20:5 --hold-gains",
       "maglev sweep default --over vehicle.gap=10:30:5 --speed 300:600:50",
       "maglev sweep default --speed 100:700:10 --shard 3/8 --csv shard3.csv",
-      "maglev sweep default --speed 100:700:10 --csv sweep.csv --resume"},
+      "maglev sweep default --speed 100:700:10 --csv sweep.csv --resume",
+      "maglev sweep default --speed 300:600:50 --seeds 20 --csv seeds.csv   # statistics"},
      EX_OK | EX_IO | EX_USAGE | EX_INTERRUPTED,
      NULL,
      true},
@@ -438,7 +458,9 @@ static const struct mg_help commands[] = {
      "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
      "speeds in km/h) and named as the channel table names it; quantities of different "
      "units go in panels of their own, stacked over one x axis. Columns are named as in the "
-     "CSV's header, without the unit.",
+     "CSV's header, without the unit. The CSV of run or sweep --seeds has NAME_mean and "
+     "NAME_sd: --y NAME draws the mean with mean +- one sd shaded behind it (docs/model.md "
+     "sec. 9.8).",
      {{"CSV", "the CSV of maglev run --csv or maglev sweep --csv"},
       {"-o, --out FILE", "the figure, .png, .svg or .pdf (default: CSV with .png for .csv)"},
       {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc, those "

@@ -114,6 +114,9 @@ static void draw_series(cairo_t *cr, const struct mg_fig *fg, const struct frame
 	cairo_rectangle(cr, fr->l.left, fr->l.top[p] - 6, fr->l.right - fr->l.left,
 	                fr->l.bottom[p] - fr->l.top[p] + 12);
 	cairo_clip(cr);
+	for (int b = 0; b < fg->n_bands; b++)
+		if (fg->bands[b].series == s)
+			fig_draw_band(cr, fr, se, &fg->bands[b], rgb);
 	fig_set_rgb(cr, rgb);
 	cairo_set_line_width(cr, fr->lw);
 	cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);

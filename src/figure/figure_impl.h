@@ -82,6 +82,9 @@ void fig_set_dash(cairo_t *cr, int style, double lw);
 void fig_marker(cairo_t *cr, int shape, double x, double y, double r);
 double fig_px_x(const struct frame *fr, double x);
 double fig_px_y(const struct frame *fr, int p, double y);
+/* Band bd of series se in colour rgb at a fifth, behind its line (figure_band.c). */
+void fig_draw_band(cairo_t *cr, const struct frame *fr, const struct mg_fig_series *se,
+                   const struct mg_fig_band *bd, const unsigned char rgb[3]);
 void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n);
 /** The room (units) a panel's title takes over it: 0 when no panel has one (figure_marks.c). */
 double fig_panel_title_h(const struct mg_fig *fg);
