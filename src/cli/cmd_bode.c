@@ -429,7 +429,7 @@ static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, co
 		if (!mg_out_close(&o, true, err, sizeof err)) {
 			fprintf(stderr, "maglev bode: %s\n", err);
 			rc = MG_EXIT_IO;
-		} else if (path == csv && strcmp(csv, "-") != 0) {
+		} else if (strcmp(csv, "-") != 0) {
 			printf("csv: %s (%d frequencies: f, gain, phase, re and im of L)\n", csv,
 			       g->points);
 		}
