@@ -106,4 +106,24 @@ check_showing "the same 4 rows" "$tmp/tty" bash -c "
 check "piped: the CSV file's bytes" cmp -s "$tmp/piped.csv" "$tmp/s.csv"
 on_tty "$maglev" "${sweep[@]}" --quiet --csv -
 check "--csv - on a terminal: the CSV file's lines" cmp -s "$tmp/tty" "$tmp/s.csv"
+# ---- --seeds N: each row a point's N rails, its peaks their X_k, judged on them (M-9.8) ----
+check "--seeds 4 on a terminal: exit 0" on_tty "$maglev" "${sweep[@]}" --quiet --seeds 4
+cp "$tmp/tty" "$tmp/seeds_table"
+"$maglev" "${sweep[@]}" --quiet --seeds 4 --csv "$tmp/seeds.csv"
+check_showing "the first line says the rows are X_k of 4 rails" "$tmp/seeds_table" \
+	grep -qE "^maglev sweep .*: 4 runs over run\.speed; X_k of 4 rails \(M-9\.8\)$" "$tmp/seeds_table"
+# the CSV's X_k columns (deck_acc_char, body_acc_char, gap_min_char) in display units, and
+# the governing use judged here on them: gap 7.5 mm / X_k, deck |X_k| / 5, body / 1.3
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { split($i, w, " "); c[w[1]] = i } next }
+	/^#/ { next }
+	{ d = $c["deck_acc_char"]; b = $c["body_acc_char"]; g = $c["gap_min_char"]
+	  u = g > 0 ? 7.5e-3 / g : 0; n = "gap_min"
+	  if (d / 5 > u) { u = d / 5; n = "deck_acc" }
+	  if (b / 1.3 > u) { u = b / 1.3; n = "body_acc" }
+	  printf "%d %.4f %.4f %.3f %.1f %s\n", $c["run.speed"] * 3.6 + 0.5, d, b, g * 1e3, 100 * u, n }' \
+	"$tmp/seeds.csv" >"$tmp/seeds_want"
+awk '/completed/ { printf "%d %s %s %s %s %s\n", $1, $3, $4, $5, $7, $8 }' "$tmp/seeds_table" \
+	>"$tmp/seeds_got"
+check_showing "each row's a_deck, a_v, h_min are the CSV's X_k, its use the governing one on them" \
+	"$tmp/seeds_got" diff "$tmp/seeds_want" "$tmp/seeds_got"
 finish

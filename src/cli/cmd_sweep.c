@@ -186,7 +186,9 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 		free(text);
 		if (!put)
 			break; /* out of memory: the row stays for the next tick */
-		if (w->table)
+		if (w->table && w->seeds)
+			mg_sweep_table_rails(w->table, point, per);
+		else if (w->table)
 			mg_sweep_table_row(w->table, w->todo[w->next], &r->scene, &r->sum);
 		w->contacts += r->sum.event.status == MG_ERR_CONTACT;
 	}
@@ -707,7 +709,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	bool tabled = mg_sweep_table_wanted(a->csv_path);
 	if (tabled)
 		mg_sweep_table_start(&table, f, a->ax, a->n_axes, base, a->scene.path, g->n_runs,
-		                     !a->quiet && isatty(STDERR_FILENO));
+		                     a->seeds, !a->quiet && isatty(STDERR_FILENO));
 	long long good = tabled ? 0 : write_top(f, a, base, g);
 	if (a->csv_path)
 		mg_file_keep_on_signal(&out.file);

@@ -178,12 +178,7 @@ static void keep_rail(const struct mg_scene *sc, const struct mg_job *j, struct 
 		out->result[r] = counted(&mg_results[r], sc) && outcome(j) == MG_OK
 		                     ? governing(&mg_results[r], &j->scene, &j->sum)
 		                     : NAN;
-	struct mg_judgement jd;
-	mg_criteria_judge(&j->scene, &j->sum, &jd);
-	for (int k = 0; k < MG_CRIT_COUNT; k++) {
-		double v = jd.v[k].value; /* NaN for a cut run: not judged */
-		out->verdict[k] = mg_criteria[k].sense == MG_CRIT_ABS_BELOW ? fabs(v) : v;
-	}
+	mg_criteria_values(&j->scene, &j->sum, out->verdict);
 }
 
 /* ---- the ensemble's history: mean and sd per cell, gathered in seed order ---- */
@@ -332,15 +327,11 @@ static void statistics(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		res->present[r] = counted(&mg_results[r], sc);
 		mg_stat_of(x, o->n, mg_seeds_lower(&mg_results[r]), &res->stat[r]);
 	}
-	double governing_value[MG_CRIT_COUNT];
-	for (int c = 0; c < MG_CRIT_COUNT && x; c++) {
-		for (int k = 0; k < o->n; k++)
-			x[k] = rails[k].verdict[c];
-		struct mg_stat *s = &res->crit[c];
-		mg_stat_of(x, o->n, mg_criteria[c].sense == MG_CRIT_ABOVE, s);
-		governing_value[c] = s->n >= MG_STATS_MIN_N ? s->characteristic : s->worst;
-	}
 	free(x);
+	double *values = malloc((size_t)o->n * MG_CRIT_COUNT * sizeof *values);
+	for (int k = 0; values && k < o->n; k++)
+		for (int c = 0; c < MG_CRIT_COUNT; c++)
+			values[(size_t)k * MG_CRIT_COUNT + c] = rails[k].verdict[c];
 	res->completed = 0;
 	res->first_failed = -1;
 	for (int k = 0; k < o->n; k++)
@@ -349,16 +340,10 @@ static void statistics(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		else if (res->first_failed < 0)
 			res->first_failed = k;
 	res->k_n = mg_stats_kn(res->completed);
-	if (res->completed >= MG_STATS_MIN_N)
-		snprintf(res->basis, sizeof res->basis,
-		         "the characteristic values X_k of %d rails (k_n = %.4f)", res->completed,
-		         res->k_n);
-	else
-		snprintf(
-		    res->basis, sizeof res->basis,
-		    "the largest of %d rails (no X_k below n = %d: EN 1990 Table D1 gives none)",
-		    res->completed, MG_STATS_MIN_N);
-	mg_criteria_judge_values(sc, governing_value, res->basis, &res->jd);
+	if (values)
+		mg_criteria_judge_ensemble(sc, values, o->n, res->crit, res->basis,
+		                           sizeof res->basis, &res->jd);
+	free(values);
 	res->jd.judged = res->first_failed < 0; /* a cut rail: its outcome is the result */
 }
 

@@ -8,9 +8,11 @@
 
 #include "output.h"
 #include "params.h"
+#include "stats.h"
 #include "units.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -91,9 +93,11 @@ static void choose_peaks(struct mg_sweep_table *t, const struct mg_scene *base)
 }
 
 void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axis *ax, int n_axes,
-                          const struct mg_scene *base, const char *scene_path, int n_runs, bool bar)
+                          const struct mg_scene *base, const char *scene_path, int n_runs,
+                          int seeds, bool bar)
 {
 	memset(t, 0, sizeof *t);
+	t->seeds = seeds;
 	t->f = f;
 	t->ax = ax;
 	t->n_axes = n_axes;
@@ -103,7 +107,10 @@ void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axi
 	fprintf(f, "maglev sweep %s: %d runs over ", scene_path, n_runs);
 	for (int a = 0; a < n_axes; a++)
 		fprintf(f, "%s%s", a ? " x " : "", ax[a].p->name);
-	fputs("; the train's peaks\n", f);
+	if (t->seeds > 0)
+		fprintf(f, "; X_k of %d rails (M-9.8)\n", t->seeds);
+	else
+		fputs("; the train's peaks\n", f);
 	/* the names, then their units (the governing criterion's use: value / limit, %) */
 	for (int a = 0; a < n_axes; a++)
 		fprintf(f, "%*.*s ", AXIS_WIDTH, AXIS_WIDTH, axis_name(&ax[a]));
@@ -121,20 +128,17 @@ void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axi
 }
 
 /* The governing criterion's use and name, "-" if the run was not judged. */
-static void governing_cells(const struct mg_sweep_table *t, const struct mg_scene *sc,
-                            const struct mg_summary *s)
+static void governing_cells(const struct mg_sweep_table *t, const struct mg_judgement *j)
 {
-	struct mg_judgement j;
-	mg_criteria_judge(sc, s, &j);
-	if (!j.judged) {
+	if (!j->judged) {
 		fprintf(t->f, " %*s -", USE_WIDTH, "-");
 		return;
 	}
-	if (j.governing < 0) {
+	if (j->governing < 0) {
 		fprintf(t->f, " %*s none (no limit set)", USE_WIDTH, "-");
 		return;
 	}
-	const struct mg_verdict *v = &j.v[j.governing];
+	const struct mg_verdict *v = &j->v[j->governing];
 	if (isinf(v->use))
 		fprintf(t->f, " %*s", USE_WIDTH, ">1e6");
 	else
@@ -142,28 +146,84 @@ static void governing_cells(const struct mg_sweep_table *t, const struct mg_scen
 	fprintf(t->f, " %s%s", crit_name(v->c), v->pass ? "" : " FAIL");
 }
 
-void mg_sweep_table_row(struct mg_sweep_table *t, int index, const struct mg_scene *sc,
-                        const struct mg_summary *s)
+/* A line: the swept values of sc, the outcome, the peaks' values (SI, NaN: none) and the
+ * judgement. */
+static void put_line(struct mg_sweep_table *t, const struct mg_scene *sc, enum mg_status status,
+                     const double *peak, const struct mg_judgement *j)
 {
-	(void)index; /* the rows come in the grid's order: the swept values say which */
-	if (t->bar)  /* the bar's line, cleared: it is drawn again on the next tick */
+	if (t->bar) /* the bar's line, cleared: it is drawn again on the next tick */
 		fprintf(stderr, "\r%*s\r", MG_TABLE_WIDTH - 1, "");
 	for (int a = 0; a < t->n_axes; a++)
 		fprintf(t->f, "%*.6g ", AXIS_WIDTH,
 		        in_axis_unit(&t->ax[a], mg_param_number(sc, t->ax[a].p)));
-	fprintf(t->f, "%-*s", OUTCOME_WIDTH, mg_outcome_name(s->event.status));
+	fprintf(t->f, "%-*s", OUTCOME_WIDTH, mg_outcome_name(status));
 	for (int k = 0; k < t->n_peaks; k++) {
 		const struct mg_result *r = &mg_results[t->peak[k]];
-		double v = mg_result_present(r, sc) ? mg_result_value(r->id, sc, s, -1, NULL) : NAN;
-		if (isfinite(v))
-			fprintf(t->f, " %*.*f", t->width[k], r->digits, v * r->scale);
+		if (isfinite(peak[k]))
+			fprintf(t->f, " %*.*f", t->width[k], r->digits, peak[k] * r->scale);
 		else /* absent, or none taken */
 			fprintf(t->f, " %*s", t->width[k], "-");
 	}
-	governing_cells(t, sc, s);
+	governing_cells(t, j);
 	fputc('\n', t->f);
 	fflush(t->f);
 	t->rows++;
+}
+
+/* Peak k's value (SI) in summary s of a run of sc, the train's; NaN if absent. */
+static double peak_value(const struct mg_sweep_table *t, int k, const struct mg_scene *sc,
+                         const struct mg_summary *s)
+{
+	const struct mg_result *r = &mg_results[t->peak[k]];
+	return mg_result_present(r, sc) ? mg_result_value(r->id, sc, s, -1, NULL) : NAN;
+}
+
+void mg_sweep_table_row(struct mg_sweep_table *t, int index, const struct mg_scene *sc,
+                        const struct mg_summary *s)
+{
+	(void)index; /* the rows come in the grid's order: the swept values say which */
+	double peak[MG_TABLE_MAX_PEAKS];
+	for (int k = 0; k < t->n_peaks; k++)
+		peak[k] = peak_value(t, k, sc, s);
+	struct mg_judgement j;
+	mg_criteria_judge(sc, s, &j);
+	put_line(t, sc, s->event.status, peak, &j);
+}
+
+void mg_sweep_table_rails(struct mg_sweep_table *t, const struct mg_job *jobs, int n)
+{
+	const struct mg_scene *sc = &jobs[0].scene;
+	double peak[MG_TABLE_MAX_PEAKS], *x = malloc((size_t)n * sizeof *x);
+	double *values = malloc((size_t)n * MG_CRIT_COUNT * sizeof *values);
+	enum mg_status status = MG_OK;
+	for (int r = 0; r < n; r++)
+		if (status == MG_OK)
+			status =
+			    jobs[r].sum.event.status; /* the first rail that did not complete */
+	for (int k = 0; k < t->n_peaks; k++) {
+		const struct mg_result *r = &mg_results[t->peak[k]];
+		struct mg_stat st = {.characteristic = NAN, .worst = NAN};
+		for (int i = 0; x && i < n; i++) {
+			double v = jobs[i].sum.event.status == MG_OK
+			               ? peak_value(t, k, &jobs[i].scene, &jobs[i].sum)
+			               : NAN;
+			x[i] = r->take == MG_TAKE_ABS ? fabs(v) : v;
+		}
+		if (x)
+			mg_stat_of(x, n, r->take == MG_TAKE_MIN, &st);
+		peak[k] = st.n >= MG_STATS_MIN_N ? st.characteristic : st.worst;
+	}
+	for (int i = 0; values && i < n; i++)
+		mg_criteria_values(&jobs[i].scene, &jobs[i].sum,
+		                   values + (size_t)i * MG_CRIT_COUNT);
+	struct mg_judgement j = {.judged = false};
+	char basis[160];
+	if (values)
+		mg_criteria_judge_ensemble(sc, values, n, NULL, basis, sizeof basis, &j);
+	j.judged = j.judged && status == MG_OK; /* a cut rail: its outcome is the row's result */
+	put_line(t, sc, status, peak, &j);
+	free(values);
+	free(x);
 }
 
 void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns)

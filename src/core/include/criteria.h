@@ -70,6 +70,24 @@ void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
 void mg_criteria_judge_values(const struct mg_scene *sc, const double *value, const char *basis,
                               struct mg_judgement *out);
 
+/** Each criterion's governing value in the summary sum of one run of sc, in its sense
+ * (the magnitude of an |.| criterion), into out; NaN where it has none (a run not judged,
+ * a result the model has not). */
+void mg_criteria_values(const struct mg_scene *sc, const struct mg_summary *sum,
+                        double out[MG_CRIT_COUNT]);
+
+struct mg_stat;
+/**
+ * The verdict on an ensemble (M-9.8): values[r MG_CRIT_COUNT + k] is criterion k's value
+ * on rail r of n (mg_criteria_values, in seed order; NaN ones passed over).  Each
+ * criterion's statistics go to stat (may be NULL), what is judged to basis (len bytes, kept
+ * by out: "the characteristic values X_k of 20 rails (k_n = 1.7718)"), and the verdict on
+ * the characteristic values (the worst below MG_STATS_MIN_N rails) to *out.
+ */
+void mg_criteria_judge_ensemble(const struct mg_scene *sc, const double *values, int n,
+                                struct mg_stat *stat, char *basis, size_t len,
+                                struct mg_judgement *out);
+
 /** The comfort level or band a value of criterion id's result reaches (EN 1990
  * A2.4.4.3's levels for the car-body acceleration, ISO 2631-1 Annex C's overlapping
  * bands for W_k r.m.s.) into buf; "" for the others. */
