@@ -27,6 +27,7 @@ c_tests = {
   'vbi' : ['unit', 120],
   'moments' : ['unit', 120],
   'accel' : ['unit', 120],
+  'allowed' : ['unit', 60],
   'convergence' : ['slow', 300],
   'speeds' : ['slow', 300],
 }
