@@ -12,6 +12,7 @@
 #include "csv_in.h"
 #include "output.h"
 #include "sweep.h"
+#include "sweep_allowed.h"
 #include "sweep_file.h"
 #include "units.h"
 
@@ -195,7 +196,8 @@ static int shard_read_lines(struct merge *m, struct mg_csv_in *in, const char *p
 			else if (strncmp(line, MG_SWEEP_END, strlen(MG_SWEEP_END)) == 0)
 				sh->end_rows = strtol(line + strlen(MG_SWEEP_END), NULL, 10);
 			else if (!m->header && (strncmp(line, "# reference", 11) == 0 ||
-			                        strncmp(line, "# hold-gains:", 13) == 0)) {
+			                        strncmp(line, "# hold-gains:", 13) == 0 ||
+			                        strncmp(line, "# criteria:", 11) == 0)) {
 				char **more = realloc(m->refs, (m->n_refs + 1) * sizeof *m->refs);
 				if (!more || !(more[m->n_refs] = strdup(line)))
 					code = MG_EXIT_IO;
@@ -358,6 +360,13 @@ static int write_merged(const struct merge *m, const char *out_path)
 	fprintf(out.f, MG_SWEEP_END "%zu\n", m->n_rows);
 	for (size_t i = 0; i < m->n_refs; i++)
 		fprintf(out.f, "%s\n", m->refs[i]);
+	struct mg_sweep_answer answer; /* found again from the rows, as the sweep does */
+	if (mg_sweep_answer_init(&answer, m->header, m->first.n_axes, (int)m->first.runs)) {
+		for (size_t i = 0; i < m->n_rows; i++)
+			mg_sweep_answer_row(&answer, m->rows[i].text, strlen(m->rows[i].text));
+		mg_sweep_answer_write(out.f, &answer, m->first.ax, m->first.n_axes);
+		mg_sweep_answer_free(&answer);
+	}
 	if (!mg_out_close(&out, true, err, sizeof err)) {
 		fprintf(stderr, "maglev merge: %s\n", err);
 		return MG_EXIT_IO;

@@ -10,6 +10,7 @@
 #include "pool.h"
 #include "scene_io.h"
 #include "sweep.h"
+#include "sweep_allowed.h"
 #include "sweep_file.h"
 #include "sweep_resume.h"
 
@@ -35,7 +36,8 @@ static void csv_header(FILE *f, const struct mg_axis *ax, int n_axes, const stru
 	for (int a = 0; a < n_axes; a++) /* SI, as every other column */
 		fprintf(f, ",%s [%s]", ax[a].p->name, ax[a].p->si_unit);
 	fputs(",outcome,t_stop [s],event_magnet,event_magnet_x [m],event_span", f);
-	mg_sweep_result_header(f, sc, cars); /* results.def, sweep_file.c */
+	mg_sweep_result_header(f, sc, cars);    /* results.def, sweep_file.c */
+	mg_sweep_use_header(f, sc, ax, n_axes); /* criteria.def, sweep_allowed.c */
 	fputs(",check\n", f); /* last, whatever columns come before it (sweep_file.h) */
 }
 
@@ -54,6 +56,7 @@ static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_
 	        e->status == MG_OK ? s->steps * r->scene.run.dt : e->t, contact ? e->magnet : 0, dx,
 	        contact ? e->x : 0.0, contact ? e->span : 0);
 	mg_sweep_result_cells(f, &r->scene, s, cars); /* results.def, sweep_file.c */
+	mg_sweep_use_cells(f, &r->scene, s);          /* criteria.def, sweep_allowed.c */
 }
 
 /*
@@ -82,10 +85,11 @@ struct row_writer {
 	 * disk, a size limit): nothing more is written, the sweep stops, that many are kept */
 	long long good;
 	bool failed;
-	int error;                  /* the failed write's errno */
-	const struct mg_file *file; /* the output (NULL: standard output), for that errno */
-	int kept_written;           /* of the rows kept from an earlier file */
-	struct mg_sweep_note *note; /* the rows' watched results (sweep_note.c), or NULL */
+	int error;                      /* the failed write's errno */
+	const struct mg_file *file;     /* the output (NULL: standard output), for that errno */
+	int kept_written;               /* of the rows kept from an earlier file */
+	struct mg_sweep_note *note;     /* the rows' watched results (sweep_note.c), or NULL */
+	struct mg_sweep_answer *answer; /* the rows' uses (sweep_allowed.c), or NULL */
 	/* the bar over every batch: runs to do, done before this batch, since when */
 	int to_run, ran_before;
 	double t0;
@@ -109,6 +113,8 @@ static void put_row(struct row_writer *w, const char *text, size_t len)
 	w->written++;
 	if (w->note)
 		mg_sweep_note_row(w->note, text, len);
+	if (w->answer)
+		mg_sweep_answer_row(w->answer, text, len);
 }
 
 /* A computed row (no newline) with its check and newline, then put_row. */
@@ -224,7 +230,8 @@ static void usage(void)
 	    "  a second --over crosses the first (first slow, second fast)\n"
 	    "  --shard K/N           run only runs i with i %% N == K-1 (join with "
 	    "maglev merge)\n"
-	    "  --hold-gains          the base scene's auto controller gains for every point\n");
+	    "  --hold-gains          the base scene's auto controller gains for every point\n"
+	    "  --json FILE           the allowed value, the failing bands and each point's uses\n");
 }
 
 /* What a sweep was asked: the scene, the axes, the shard, the output. */
@@ -232,7 +239,7 @@ struct sweep_args {
 	struct mg_scene_args scene;
 	struct mg_axis ax[2];
 	int n_axes, jobs, shard_k, shard_n;
-	const char *csv_path;
+	const char *csv_path, *json_path;
 	bool quiet, resume;
 	bool hold; /* --hold-gains: the base scene's auto gains for every point (M-5.3) */
 	struct mg_scene unheld; /* --hold-gains: the base scene before its gains were held */
@@ -263,6 +270,7 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 	    {.name = "--jobs", .what = "a number", .value = &jobs_text},
 	    {.name = "--shard", .what = "K/N", .value = &shard},
 	    {.name = "--csv", .what = "a file name", .value = &a->csv_path},
+	    {.name = "--json", .what = "a file name", .value = &a->json_path},
 	    {.name = "--resume", .flag = &a->resume},
 	    {.name = "--hold-gains", .flag = &a->hold},
 	    {.name = "--quiet", .alias = "-q", .flag = &a->quiet},
@@ -287,6 +295,10 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 	}
 	if (a->resume && !a->csv_path) {
 		fprintf(stderr, "maglev sweep: --resume needs --csv FILE: the file to continue\n");
+		return MG_EXIT_USAGE;
+	}
+	if (a->json_path && shard) {
+		fprintf(stderr, "maglev sweep: --json is of the whole sweep: not with --shard\n");
 		return MG_EXIT_USAGE;
 	}
 	if (jobs_text && !mg_parse_jobs("sweep", jobs_text, &a->jobs))
@@ -399,9 +411,11 @@ static void write_held(FILE *f, const struct mg_scene *base)
 }
 
 /* The '#' lines after the rows: their number, the reference speeds inside the range, the
- * held gains and the notes (a swept key that changes no response: sweep_note.c). */
+ * held gains, the criteria and the sweep's answer (a whole sweep's: sweep_allowed.c) and the
+ * notes (a swept key that changes no response: sweep_note.c). */
 static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene *base,
-                      const struct grid *g, int rows, const struct mg_note_line *notes, int n_notes)
+                      const struct grid *g, int rows, const struct mg_note_line *notes, int n_notes,
+                      const struct mg_sweep_answer *answer)
 {
 	fprintf(f, MG_SWEEP_END "%d\n", rows);
 	const struct mg_param *speed = mg_param_sweep_key();
@@ -409,6 +423,9 @@ static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene
 		reference_speeds(f, base, g->speed_lo, g->speed_hi);
 	if (a->hold)
 		write_held(f, base);
+	mg_sweep_criteria_lines(f, base, a->ax, a->n_axes);
+	if (answer)
+		mg_sweep_answer_write(f, answer, a->ax, a->n_axes);
 	for (int k = 0; k < n_notes; k++) {
 		char text[512];
 		mg_note_text(&notes[k], text, sizeof text);
@@ -636,6 +653,24 @@ static int finish_sweep(const struct sweep_args *a, struct mg_out *out, struct r
 	return MG_EXIT_OK;
 }
 
+/* --json FILE: the sweep's answer (sweep_allowed.c) of a whole sweep.  An exit code. */
+static int write_json(const struct sweep_args *a, const struct mg_scene *base,
+                      const struct mg_sweep_answer *answer)
+{
+	char err[512];
+	if (!answer || !mg_sweep_answer_whole(answer)) {
+		fprintf(stderr,
+		        "maglev sweep: %s: not written: the sweep's rows are not all there\n",
+		        a->json_path);
+		return MG_EXIT_IO;
+	}
+	if (!mg_sweep_answer_json(a->json_path, answer, a->ax, a->n_axes, base, err, sizeof err)) {
+		fprintf(stderr, "maglev sweep: %s\n", err);
+		return MG_EXIT_IO;
+	}
+	return MG_EXIT_OK;
+}
+
 /*
  * Runs the shard's points that are not kept, in batches of a bounded size
  * (the memory of a sweep does not grow with its runs), the rows written in
@@ -702,14 +737,21 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	char *header = header_text(a, base, g->cars);
 	if (note && mg_sweep_note_init(note, header, g->n_runs))
 		rw.note = note;
+	struct mg_sweep_answer answer;
+	if (mg_sweep_answer_init(&answer, header, a->n_axes, g->n_runs))
+		rw.answer = &answer;
 	free(header);
 	int used = run_batches(a, base, g, &rw, batch, cap);
 	double wall = mg_now_s() - rw.t0;
 	struct mg_note_line notes[2];
 	int n_notes = find_notes(a, base, &rw, notes);
 	if (!rw.failed)
-		write_end(f, a, base, g, rw.written, notes, n_notes);
+		write_end(f, a, base, g, rw.written, notes, n_notes, rw.answer);
 	int rc = finish_sweep(a, &out, &rw, g, kept, used, wall);
+	if (rc == MG_EXIT_OK && a->json_path)
+		rc = write_json(a, base, rw.answer);
+	if (rw.answer)
+		mg_sweep_answer_free(rw.answer);
 	for (int k = 0; k < n_notes && rc == MG_EXIT_OK; k++) { /* even with --quiet */
 		char text[512];
 		mg_note_text(&notes[k], text, sizeof text);

@@ -15,7 +15,7 @@ const struct mg_criterion mg_criteria[MG_CRIT_COUNT] = {
 };
 
 /* The SI limit of criterion id in scene sc: its key's value times its per; NaN for none. */
-static double limit_of(enum mg_criterion_id id, const struct mg_scene *sc)
+double mg_criterion_limit(enum mg_criterion_id id, const struct mg_scene *sc)
 {
 	const struct mg_param *p = mg_param_find(mg_criteria[id].key);
 	double v = p ? mg_param_number(sc, p) : NAN;
@@ -68,7 +68,7 @@ static void judge_one(const struct mg_scene *sc, const struct mg_summary *sum,
 	v->present = mg_result_present(r, sc);
 	if (!v->present)
 		return;
-	v->limit = limit_of(c->id, sc);
+	v->limit = mg_criterion_limit(c->id, sc);
 	const struct mg_peak *worst = NULL;
 	int n = mg_result_count(r, sc);
 	for (int i = 0; i < n; i++) {

@@ -56,6 +56,10 @@ struct mg_judgement {
 	bool failed;   /* some criterion failed */
 };
 
+/** The SI limit of criterion id in scene sc (its key's value times its per: h0 for
+ * gap_min); NaN if none is set. */
+double mg_criterion_limit(enum mg_criterion_id id, const struct mg_scene *sc);
+
 /** Judges the summary sum of a run of scene sc by sc's [criteria] into *out; a run that
  * did not complete is not judged (out->judged false). */
 void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
