@@ -36,8 +36,9 @@ static void csv_header(FILE *f, const struct mg_axis *ax, int n_axes, const stru
 	for (int a = 0; a < n_axes; a++) /* SI, as every other column */
 		fprintf(f, ",%s [%s]", ax[a].p->name, ax[a].p->si_unit);
 	fputs(",outcome,t_stop [s],event_magnet,event_magnet_x [m],event_span", f);
-	mg_sweep_result_header(f, sc, cars);    /* results.def, sweep_file.c */
-	mg_sweep_use_header(f, sc, ax, n_axes); /* criteria.def, sweep_allowed.c */
+	mg_sweep_result_header(f, sc, cars); /* results.def, sweep_file.c */
+	/* criteria.def, sweep_allowed.c */
+	mg_sweep_use_header(f, sc, ax, n_axes);
 	fputs(",check\n", f); /* last, whatever columns come before it (sweep_file.h) */
 }
 
@@ -56,7 +57,8 @@ static void csv_row(FILE *f, int index, const struct mg_job *r, const struct mg_
 	        e->status == MG_OK ? s->steps * r->scene.run.dt : e->t, contact ? e->magnet : 0, dx,
 	        contact ? e->x : 0.0, contact ? e->span : 0);
 	mg_sweep_result_cells(f, &r->scene, s, cars); /* results.def, sweep_file.c */
-	mg_sweep_use_cells(f, &r->scene, s);          /* criteria.def, sweep_allowed.c */
+	/* criteria.def, sweep_allowed.c */
+	mg_sweep_use_cells(f, &r->scene, s);
 }
 
 /*
@@ -85,14 +87,16 @@ struct row_writer {
 	 * disk, a size limit): nothing more is written, the sweep stops, that many are kept */
 	long long good;
 	bool failed;
-	int error;                      /* the failed write's errno */
-	const struct mg_file *file;     /* the output (NULL: standard output), for that errno */
-	int kept_written;               /* of the rows kept from an earlier file */
-	struct mg_sweep_note *note;     /* the rows' watched results (sweep_note.c), or NULL */
-	struct mg_sweep_answer *answer; /* the rows' uses (sweep_allowed.c), or NULL */
+	int error;                  /* the failed write's errno */
+	const struct mg_file *file; /* the output (NULL: standard output), for that errno */
+	int kept_written;           /* of the rows kept from an earlier file */
+	struct mg_sweep_note *note; /* the rows' watched results (sweep_note.c), or NULL */
 	/* the bar over every batch: runs to do, done before this batch, since when */
 	int to_run, ran_before;
 	double t0;
+
+	/* the rows' uses (sweep_allowed.c), or NULL */
+	struct mg_sweep_answer *answer;
 };
 
 /* One row, written whole and flushed.  A write that fails stops the sweep (its runs would
