@@ -78,6 +78,8 @@ test('sweep_dist', bash, protocol : 'tap', args : [files('test_sweep_dist.sh'), 
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('sweep_gains', bash, protocol : 'tap', args : [files('test_sweep_gains.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+test('sweep_allowed', bash, protocol : 'tap', args : [files('test_sweep_allowed.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('study', bash, protocol : 'tap', args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the ladder study (seconds): Fryba's factors, the files, refusals, Ctrl-C

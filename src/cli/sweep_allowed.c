@@ -363,7 +363,8 @@ static void write_allowed(FILE *f, const struct mg_sweep_answer *a, const struct
 		if (!isnan(w->use_max))
 			fprintf(f, " (largest use %.4g %%)", 100.0 * w->use_max);
 	} else if (w->what == MG_ALLOWED_FIRST_FAILS) {
-		fprintf(f, ", the range's bottom: %s fails at the first point", g);
+		fprintf(f, ", the range's bottom: %s %s the first point", g,
+		        w->governing == MG_ALLOWED_OUTCOME ? "at" : "fails at");
 	} else if (w->interpolated) {
 		fprintf(f, ": %s reaches 100 %% between ", g);
 		say_value(f, x, l->x[w->point - 1]);
