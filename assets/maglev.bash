@@ -10,7 +10,7 @@ _maglev_options()
 	case $1 in
 	run) echo --set --csv --json --every --quiet --strict ;;
 	check) echo --set --write ;;
-	sweep) echo --set --speed --over --jobs --shard --csv --resume --hold-gains --quiet ;;
+	sweep) echo --set --speed --over --jobs --shard --csv --resume --json --hold-gains --quiet ;;
 	poles) echo --set ;;
 	modes) echo --set --csv --out ;;
 	bode) echo --set --car --magnet --rigid --from --to --points --csv --out ;;

@@ -166,7 +166,8 @@ static const struct mg_help commands[] = {
 
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
-     "[--over ...] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--hold-gains] [--quiet]",
+     "[--over ...] [--jobs N] [--shard K/N] [--csv FILE [--resume]] [--json FILE] [--hold-gains] "
+     "[--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
@@ -174,12 +175,18 @@ static const struct mg_help commands[] = {
      "current at that instant, the minimum gap, ride comfort (W_k rms and W_z at the car "
      "body's middle and ends), the largest mid-span moment, the most hogging support moment "
      "and the largest reaction, every span's peak deck acceleration, elastic deflection and "
-     "mid-span moments, every support's moments and reactions, and last a check. Line 2, before "
+     "mid-span moments, every support's moments and reactions, each criterion's use in % "
+     "(use_KEY [%], use_governing [%]: docs/model.md M-9.7), and last a check. Line 2, before "
      "the rows, names the sweep ('# maglev "
      "sweep runs=N shard=K/N id=H params=H over=... scene=...': params a hash of the resolved "
      "scene, id of that and the grid); each row's check is FNV-1a 64 of the id's 16 hex "
      "digits and the row's text before its last comma; '#' lines after the rows give their "
      "number, the analytic reference speeds inside the range, the gains --hold-gains held "
+     "the limits ('# criteria:', SI, with the column each judges), the allowed speed (or "
+     "swept key) where the first criterion first fails, interpolated on its use between the "
+     "last passing and the first failing point, a contact or divergence failing at its point "
+     "('# allowed:', one per value of the other key of two; M-9.8) and every band where each "
+     "criterion fails ('# fails:'), "
      "and a note for a swept key that changes none of the accelerations, comfort and deck "
      "results by more than 0.1 % (said on stderr too, with why: the auto gains retune with "
      "it, docs/model.md M-5.3). A run that ends in contact "
@@ -203,6 +210,9 @@ static const struct mg_help commands[] = {
                    "verified (header, identity line, field count, check, shard, swept values) "
                    "or the file is refused with the reason; only a regular file is read, "
                    "bounded; FILE.tmp.PID.N left by a killed sweep is read too"},
+      {"--json FILE", "write the sweep's answer as JSON: the axes, the limits, the allowed "
+                      "value(s), the governing criterion, the failing bands and each point's "
+                      "uses (a whole sweep: not with --shard)"},
       {"--hold-gains", "resolve the base scene's auto controller gains (Kp, Ki, a_p, a_d of "
                        "M-5.3) once and give them to every point, so that a gap, current or "
                        "mass sweep shows a fixed controller instead of one retuned at each "
