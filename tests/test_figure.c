@@ -2,7 +2,8 @@
  * The figure layer (src/figure), asserted on what it drew: the pixels of a
  * PNG where the data put them, the layout it reports (panels, legend,
  * reference labels, line width), an SVG read back as XML elsewhere
- * (test_figure_cli.sh) and a PDF's page size.
+ * (test_figure_cli.sh) and a PDF's page size; a limit's line (red, across its panel, in
+ * its range) and a failing band's shade (light red over x0..x1 only: M-9.8's plot).
  */
 #include "figure.h"
 #include "harness.h"
@@ -71,8 +72,68 @@ static bool boxes_overlap(const double *a, const double *b)
 	return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
 }
 
+/* A limit above the data and a band where it fails: the line red at its y, the range holding
+ * it, the band's pixels shaded light red (white under 15 % of (0.85, 0.15, 0.15)), the rest
+ * white. */
+static void check_limits(void)
+{
+	enum { N = 61 };
+	double x[N], y[N];
+	for (int i = 0; i < N; i++) {
+		x[i] = 100 + 10 * i; /* km/h */
+		y[i] = 2.0 * i / (N - 1);
+	}
+	struct mg_fig_series s = {NULL, x, y, N, 0, 0};
+	struct mg_fig_hline hl = {0, 2.5, "deck_acc limit 2.5 m/s^2"};
+	struct mg_fig_xband xb = {0, 300, 400};
+	struct mg_fig fig = {.xlabel = "speed [km/h]",
+	                     .panels = {{"acceleration [m/s^2]"}},
+	                     .n_panels = 1,
+	                     .series = &s,
+	                     .n_series = 1,
+	                     .hlines = &hl,
+	                     .n_hlines = 1,
+	                     .xbands = &xb,
+	                     .n_xbands = 1};
+	char err[512];
+	struct mg_fig_layout l;
+	FILE *f = tmpfile();
+	bool ok =
+	    f && mg_fig_write(
+	             &fig,
+	             &(struct mg_fig_page){
+	                 .format = MG_FIG_PNG, .file = f, .width = 800, .height = 500, .dpi = 100},
+	             &l, err, sizeof err);
+	int w = 0, h = 0;
+	unsigned char *px = ok ? read_png(f, &w, &h) : NULL;
+	if (f)
+		fclose(f);
+	if (!mg_check(px != NULL, "a PNG with a limit and a band: %s", px ? "written" : err))
+		return;
+	mg_check(l.y1[0] >= 2.5, "the panel's range holds the limit above the data (to %.3g)",
+	         l.y1[0]);
+	const unsigned char red[3] = {204, 26, 26}, shade[3] = {249, 222, 222},
+	                    white[3] = {255, 255, 255};
+	int on = 0, shaded = 0, clear = 0, n = 0;
+	for (int k = 1; k < 20; k++) { /* along the line; in and beside the band, low in the box */
+		double X = l.left + k * (l.right - l.left) / 20;
+		on += colour_near(px, w, h, X, px_y(&l, 0, 2.5), 1, red);
+		double xi = px_x(&l, 310 + 4.0 * k), xo = px_x(&l, 500 + 8.0 * k);
+		double Y = px_y(&l, 0, 0.05 * l.y1[0] + 0.95 * l.y0[0]) - 3;
+		shaded += near(at(px, w, xi, Y), shade, 6);
+		clear += near(at(px, w, xo, Y), white, 6);
+		n++;
+	}
+	mg_check(on == n, "the limit is a red line across the panel at y = 2.5 (%d of %d)", on, n);
+	mg_check(shaded >= n - 2 && clear >= n - 2,
+	         "the band 300..400 km/h shaded light red (%d of %d), 500..660 white (%d of %d)",
+	         shaded, n, clear, n);
+	free(px);
+}
+
 int main(void)
 {
+	check_limits();
 	/* two quantities of two units: a rising acceleration and a gap falling, sharing x */
 	enum { N = 41 };
 	double x[N], acc[N], acc2[N], gap[N];

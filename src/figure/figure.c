@@ -52,6 +52,11 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 			}
 		}
 	}
+	for (int h = 0; !xaxis && h < fg->n_hlines; h++) /* a limit is in its panel's range */
+		if (fg->hlines[h].panel == panel && isfinite(fg->hlines[h].y) && isfinite(*lo)) {
+			*lo = fmin(*lo, fg->hlines[h].y);
+			*hi = fmax(*hi, fg->hlines[h].y);
+		}
 	if (!isfinite(*lo)) {
 		*lo = 0.0;
 		*hi = 1.0;

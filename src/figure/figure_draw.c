@@ -206,6 +206,44 @@ static void draw_vlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig
 	}
 }
 
+/* Where a criterion fails: its x ranges shaded a light red under the curves. */
+static void draw_xbands(cairo_t *cr, const struct mg_fig *fg, const struct frame *fr)
+{
+	for (int i = 0; i < fg->n_xbands; i++) {
+		const struct mg_fig_xband *b = &fg->xbands[i];
+		if (b->panel < 0 || b->panel >= fg->n_panels || !(b->x1 >= b->x0))
+			continue;
+		double x0 = fmax(b->x0, fr->l.x0), x1 = fmin(b->x1, fr->l.x1);
+		if (!(x1 >= x0))
+			continue;
+		double X0 = fig_px_x(fr, x0), X1 = fig_px_x(fr, x1);
+		cairo_set_source_rgba(cr, 0.85, 0.15, 0.15, 0.15);
+		cairo_rectangle(cr, X0, fr->l.top[b->panel], fmax(X1 - X0, 1.0),
+		                fr->l.bottom[b->panel] - fr->l.top[b->panel]);
+		cairo_fill(cr);
+	}
+}
+
+/* A limit: a red line across its panel, its label above the line's right end. */
+static void draw_hlines(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
+                        const struct frame *fr)
+{
+	font(cr, fo, false, FS_SMALL);
+	for (int i = 0; i < fg->n_hlines; i++) {
+		const struct mg_fig_hline *h = &fg->hlines[i];
+		if (h->panel < 0 || h->panel >= fg->n_panels || !isfinite(h->y))
+			continue;
+		double Y = fig_px_y(fr, h->panel, h->y);
+		cairo_set_source_rgb(cr, 0.80, 0.10, 0.10);
+		cairo_set_line_width(cr, 1.0);
+		cairo_move_to(cr, fr->l.left, Y);
+		cairo_line_to(cr, fr->l.right, Y);
+		cairo_stroke(cr);
+		if (h->label)
+			text_at(cr, h->label, fr->l.right - 4, Y - 2, 1.0, 1.0);
+	}
+}
+
 static void draw_colorbar(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg,
                           const struct frame *fr, double vlo, double vhi)
 {
@@ -253,7 +291,9 @@ void fig_draw(cairo_t *cr, const struct fonts *fo, const struct mg_fig *fg, stru
 	}
 	for (int p = 0; p < fg->n_panels; p++)
 		draw_panel_axes(cr, fo, fg, fr, p);
+	draw_xbands(cr, fg, fr);
 	draw_vlines(cr, fo, fg, fr, row_of);
+	draw_hlines(cr, fo, fg, fr);
 	for (int s = 0; s < fg->n_series; s++)
 		draw_series(cr, fg, fr, s, vlo, vhi);
 	for (int p = 0; p < fg->n_panels; p++)

@@ -39,6 +39,19 @@ struct mg_fig_vline {
 	const char *label; /* short: "span f1, i = 2" */
 };
 
+/* A limit across one panel: a horizontal line at y (the panel's unit), labelled. */
+struct mg_fig_hline {
+	int panel;
+	double y;
+	const char *label; /* short: "deck_acc limit 5 m/s^2" */
+};
+
+/* A range of x shaded on one panel (where a criterion fails), x0 < x1 in the x axis's unit. */
+struct mg_fig_xband {
+	int panel;
+	double x0, x1;
+};
+
 struct mg_fig {
 	const char *title, *xlabel;
 	const char
@@ -49,6 +62,10 @@ struct mg_fig {
 	int n_series;
 	const struct mg_fig_vline *vlines;
 	int n_vlines;
+	const struct mg_fig_hline *hlines; /* limits, in their panel's y range */
+	int n_hlines;
+	const struct mg_fig_xband *xbands; /* shaded under the curves */
+	int n_xbands;
 	const char *colorbar; /* non-NULL: series coloured by value on a bar with this label */
 	bool xlog;            /* the x axis in decades (points at x <= 0 are left out) */
 	const char *note;     /* one line under the axes, or NULL */
