@@ -239,7 +239,7 @@ if have_figures
   figure_module = shared_module('maglev-figure',
     'src/cli/figure_entry.c',
     'src/cli/cmd_plot.c',
-    'src/cli/plot_table.c',
+    'src/cli/plot_table.c', 'src/cli/plot_limits.c',
     'src/cli/sweep_columns.c',
     cli_helper_src,
     kwargs : module_kwargs,

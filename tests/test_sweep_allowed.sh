@@ -13,6 +13,9 @@
 #    paper's MG-1) at the first point, each said in words;
 #  - merge of shards and --resume of a cut file write the one-machine file byte for byte,
 #    the '# allowed:' and '# fails:' lines with it; a shard has no '# allowed:' line;
+#  - maglev plot of the default scene over 100:700:10 draws deck_acc's limit as a red line
+#    and shades its two failing bands, whose widths in px are the '# fails:' lines' km/h at
+#    the scale their starts' distance gives, to 2 px; without those lines, neither;
 #  - a two-key sweep has one allowed line per value of the other key; --json has the
 #    allowed value, the bands and each point's uses, equal to the CSV's; --json --shard is
 #    refused.
@@ -181,6 +184,57 @@ head -n 7 "$tmp/d.csv" >"$tmp/r.csv"
 "$maglev" sweep "$scene" --speed 300:450:10 --csv "$tmp/r.csv" --resume -q
 check "--resume of a cut file: byte for byte the one-machine file, its allowed line found from kept and new rows" \
 	cmp "$tmp/r.csv" "$tmp/d.csv"
+
+# ---- plot: the limit and the failing bands, by pixels ----
+"$maglev" sweep "$scene" --speed 100:700:10 --csv "$tmp/full.csv" -q
+grep -v '^# criteria:\|^# fails:' "$tmp/full.csv" >"$tmp/bare.csv"
+if "$maglev" plot "$tmp/full.csv" --y deck_acc --dpi 100 --out "$tmp/lim.png" >"$tmp/lim.txt" 2>&1 &&
+	"$maglev" plot "$tmp/bare.csv" --y deck_acc --dpi 100 --out "$tmp/bare.png" >/dev/null 2>&1; then
+	check "plot: says the limit it drew and the bands it shaded" \
+		grep -q '^  limits: deck_acc limit 5 m/s^2 (panel 1); failing bands shaded: 2$' "$tmp/lim.txt"
+	"$py" - "$tmp/lim.png" "$tmp/bare.png" "$tmp/full.csv" "$(dirname "$0")" >"$tmp/px.txt" <<'PY'
+import re, sys
+sys.path.insert(0, sys.argv[4])
+from png_read import read_png
+near = lambda p, c, t: all(abs(p[i] - c[i]) <= t for i in range(3))
+RED, SHADE = (204, 26, 26), (249, 222, 222)   # figure_draw.c: the limit, 15 % of the red
+
+def look(path):
+    w, h, r = read_png(path)
+    lines = [y for y in range(h) if sum(near(p, RED, 40) for p in r[y]) > 0.6 * w]
+    runs = []
+    if lines:   # a row under the limit, where the curve is above it inside the bands
+        y, start = lines[0] + 12, None
+        for x in range(w):
+            if near(r[y][x], SHADE, 6):
+                start = x if start is None else start
+                last = x
+            elif start is not None and x - last > 3:
+                runs.append((start, last)); start = None
+        if start is not None:
+            runs.append((start, last))
+    return lines, runs
+
+lines, runs = look(sys.argv[1])
+bare_lines, bare_runs = look(sys.argv[2])
+bands = [tuple(map(float, m)) for m in re.findall(
+    r'^# fails: deck_acc over run\.speed from \S+ to \S+ m/s \((\S+) to (\S+) km/h\)',
+    open(sys.argv[3]).read(), re.M)]
+ok = len(runs) == 2 and len(bands) == 2 and not bare_lines and not bare_runs
+if ok:   # px per km/h from the distance of the bands' starts (296 km/h); each band's width in
+    # px is then that times its km/h to 2 px (its two anti-aliased edges, a pixel each)
+    k = (runs[1][0] - runs[0][0]) / (bands[1][0] - bands[0][0])
+    err = [abs(runs[i][1] - runs[i][0] + 1 - k * (bands[i][1] - bands[i][0])) for i in range(2)]
+    ok = max(err) <= 2
+    print('px per km/h %.4f, widths off by %.2f and %.2f px' % (k, err[0], err[1]))
+print('ok' if ok else 'bad', lines, runs, bands, bare_lines, bare_runs)
+PY
+	cat "$tmp/px.txt"
+	check "plot: a red limit line and two shaded bands in the proportions of '# fails:' (none without those lines)" \
+		grep -q '^ok' "$tmp/px.txt"
+else
+	skip "plot: the limit and the bands (maglev plot is not built here: $(head -c 200 "$tmp/lim.txt"))"
+fi
 
 # ---- two keys; refusals ----
 "$maglev" sweep "$scene" --over vehicle.gap=14:16:1 --speed 360:400:20 --csv "$tmp/x.csv" -q

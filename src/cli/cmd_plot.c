@@ -14,6 +14,7 @@
 #include "figure_cli.h"
 #include "output.h"
 #include "params.h"
+#include "plot_limits.h"
 #include "plot_table.h"
 
 #include <math.h>
@@ -41,6 +42,7 @@ struct build {
 	struct mg_fig_vline vl[MAX_REFS];
 	char vl_text[MAX_REFS][16], subtitle[600];
 	char title[300], xlabel[200], colorbar[200], note[200];
+	struct plot_limits lim; /* a sweep's limits and failing bands (plot_limits.c) */
 };
 
 /* A value an axis can hold: finite and not absurd (a range over +-1e308 overflows). */
@@ -550,6 +552,11 @@ static bool make_figure(struct build *b)
 	label_panels(b, panel);
 	titles(b);
 	reference_lines(b);
+	plot_limits_find(t, b->xi.name, b->xi.scale, b->n_y, b->yc, b->yi, panel, &b->lim);
+	b->fig.hlines = b->lim.hl;
+	b->fig.n_hlines = b->lim.n_hl;
+	b->fig.xbands = b->lim.xb;
+	b->fig.n_xbands = b->lim.n_xb;
 	if (t->n_early)
 		fprintf(
 		    stderr,
@@ -605,6 +612,8 @@ static void describe(const struct build *b, const struct mg_fig_layout *l)
 	}
 	if (f->colorbar)
 		printf("  colour bar: %s\n", f->colorbar);
+	if (b->lim.said[0])
+		printf("  %s\n", b->lim.said);
 	if (f->n_vlines)
 		printf("  reference lines: %d (%d labelled, none over another)%s%s\n", f->n_vlines,
 		       l->n_labels, f->subtitle ? "; " : "", f->subtitle ? f->subtitle : "");

@@ -431,7 +431,10 @@ static const struct mg_help commands[] = {
      "[--logx]",
      "a figure from the CSV of run (time histories) or sweep (peaks against speed)",
      "Draws the CSV of maglev run (time histories) or maglev sweep (peaks against the swept "
-     "value, the reference speeds as labelled lines; a second swept key gives a curve for each "
+     "value, the reference speeds as labelled lines, each criterion's limit as a red line on "
+     "the panel of the column it judges (or of its use_ column, at 100 %) and, on a one-key "
+     "sweep, the swept values where it fails shaded, from the file's '# criteria:' and '# "
+     "fails:' lines; a second swept key gives a curve for each "
      "of its values, on a colour bar when there are more than 8) as a PNG, SVG or PDF figure "
      "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
      "speeds in km/h) and named as the channel table names it; quantities of different "

@@ -103,6 +103,10 @@ bool table_read(const char *path, struct table *t)
 				reference_line(t, line + 2);
 			else if (strncmp(line, "# outcome: ", 11) == 0)
 				outcome_line(t, line + 11);
+			else if ((!strncmp(line, "# criteria: ", 12) ||
+			          !strncmp(line, "# fails: ", 9)) &&
+			         t->n_answer < MAX_REFS)
+				snprintf(t->answer[t->n_answer++], sizeof t->answer[0], "%s", line);
 			continue;
 		}
 		if (!len)

@@ -28,7 +28,9 @@ struct table {
 	double ref_hz[MAX_REFS], ref_ms[MAX_REFS];
 	int n_refs;
 	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
-	double outcome_t;  /* its "at t = T s", NAN if none */
+	char answer[MAX_REFS][320]; /* a sweep's '# criteria:' and '# fails:' lines (M-9.8) */
+	int n_answer;
+	double outcome_t; /* its "at t = T s", NAN if none */
 };
 
 /** Reads path whole; false after saying why ("maglev plot: PATH:LINE: ..."). */
