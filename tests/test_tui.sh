@@ -274,8 +274,41 @@ check_showing "sweep: a rise without a peak says where the first orders lie" "$t
 check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at 583 km/h)" \
 	"$tmp/sweepfull.txt" has "$tmp/sweepfull.txt" "A 583 (layout leaves 12 %)"
 
-# --- a sweep of two keys: a heat map, the values under the cursor
-tui heat scenes/default.scene <<'EOF'
+# --- the sweep's answer (docs/model.md M-9.8): the allowed speed and the failing points, the
+# same as maglev sweep finds over the same range (370.681 km/h, deck_acc), each mark where
+# its speed falls on the strip's columns (the x axis: 100 under its first, 700 over its last)
+"$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/answer.csv" -q
+check_showing "sweep: the allowed speed, as maglev sweep prints it (to 4 digits), and the marks' legend" \
+	"$tmp/sweepfull.txt" bash -c "grep -q '^# allowed: run.speed = [0-9.]* m/s (370.681 km/h): deck_acc reaches 100 %' '$tmp/answer.csv' && grep -q '│allowed v 370.7 km/h: deck_acc reaches 100 %' '$tmp/sweepfull.txt' && grep -q '│(│ marks it, ! a failing point)' '$tmp/sweepfull.txt'"
+cat >"$tmp/marks.py" <<'PY'
+import csv, sys
+screen = open(sys.argv[1], encoding='utf-8').read().split('\n')
+axis = next(l for l in screen if 'v [km/h]' in l)
+c0 = axis.index('100', 36); c1 = axis.rindex('700') + 2     # the canvas's first, last column
+w = c1 - c0 + 1
+col = lambda v: c0 + round((v - 100) / 600 * (2 * w - 1)) // 2   # braille: 2 dots a cell
+rows = [r for r in csv.reader(open(sys.argv[2])) if r and not r[0].startswith('#')]
+h = rows[0]; uses = [i for i, n in enumerate(h) if n.startswith('use_') and n != 'use_governing [%]']
+fail = {col(float(r[1]) * 3.6) for r in rows[1:] if any(float(r[i]) > 100 for i in uses)}
+bottom = screen[screen.index(axis) - 1]
+marks = {k for k, ch in enumerate(bottom) if ch == '!'}
+# the marker down both strips (a_v, a_deck: below each title and its letters' row), but
+# where the curve crosses it (a braille cell wins over it)
+titles = [k for k, l in enumerate(screen) if 'a_v [m/s^2]' in l or 'a_deck [m/s^2]' in l]
+down = [screen[k][col(370.681)] for k in range(titles[0], screen.index(axis))
+        if k not in titles and k - 1 not in titles]
+line = all(c == '│' or 0x2800 <= ord(c) <= 0x28ff for c in down) and down.count('│') >= 3
+print(sorted(marks), sorted(fail), line)
+sys.exit(not (marks == fail and line and len(fail) > 5))
+PY
+check_showing "sweep: │ at 370.7 km/h down each strip, ! under each failing point of the CSV's" \
+	"$tmp/sweepfull.txt" /usr/bin/python3 "$tmp/marks.py" "$tmp/sweepfull.txt" "$tmp/answer.csv"
+
+# --- a sweep of two keys: a heat map, the values under the cursor (the criteria off: the
+# levels alone; their marks below)
+nocrit="--set criteria.deck_acc=none --set criteria.body_acc=none --set criteria.sperling=none --set criteria.gap_min=none"
+# shellcheck disable=SC2086
+tui heat scenes/default.scene $nocrit <<'EOF'
 key w C-u
 type run.speed=100:700:20 vehicle.gap=8:14:1
 key Enter
@@ -299,6 +332,47 @@ check_showing "heat map: the coldest glyph at 100 km/h, the hottest at 700 km/h"
 	"$tmp/heat.txt" hasre "$tmp/heat.txt" "│ +11 ·+[·░▒▓]*█+$"
 check_showing "heat map: the scale says each level's lower bound and the top, with the unit" \
 	"$tmp/heat.txt" hasre "$tmp/heat.txt" "│·[0-9.]+ ░[0-9.]+ ▒[0-9.]+ ▓[0-9.]+ █[0-9.]+ to [0-9.]+ m/s\^2"
+check_showing "heat map without criteria: no cell fails, nothing allowed but everything" "$tmp/heat.txt" \
+	bash -c "! grep -q '[0-9] [·░▒▓█]*[!│]' '$tmp/heat.txt'"
+# the criteria on: each row's allowed speed and failing cells, as maglev sweep finds them
+tui heatcrit scenes/default.scene <<'EOF'
+key w C-u
+type run.speed=100:700:20 vehicle.gap=8:14:1
+key Enter
+wait
+key , , , , , , , , , , , , , , , , < < < < < < < < . . . >
+EOF
+"$maglev" sweep scenes/default.scene --over vehicle.gap=8:14:1 --speed 100:700:20 --csv "$tmp/heat.csv" -q
+cat >"$tmp/heatrow.py" <<'PY'
+import re, sys
+screen = open(sys.argv[1], encoding='utf-8').read()
+m = re.search(r'^# allowed: at vehicle\.gap = 0\.009 m \(9 mm\): run\.speed = \S+ m/s \((\S+) km/h\)',
+              open(sys.argv[2]).read(), re.M)
+sys.exit(not (m and ('│! fails, │ allowed: at gap 9, v = %.4g km/h' % float(m.group(1))) in screen))
+PY
+check_showing "heat map: the cursor's row's allowed speed, as maglev sweep's line for gap 9 mm" \
+	"$tmp/heatcrit.txt" /usr/bin/python3 "$tmp/heatrow.py" "$tmp/heatcrit.txt" "$tmp/heat.csv"
+cat >"$tmp/heatcells.py" <<'PY'
+import csv, re, sys
+screen = open(sys.argv[1], encoding='utf-8').read().split('\n')
+rows = [r for r in csv.reader(open(sys.argv[2])) if r and not r[0].startswith('#')]
+h = rows[0]; uses = [i for i, n in enumerate(h) if n.startswith('use_') and n != 'use_governing [%]']
+ok = True
+for g in range(8, 15):
+    line = next(l for l in screen if re.search(r'│ +%d [·░▒▓█!│]' % g, l))
+    cells = line.split(' %d ' % g, 1)[1][:31]
+    fails = [any(float(r[i]) > 100 for i in uses) for r in rows[1:]
+             if abs(float(r[1]) - g / 1000) < 1e-9]
+    first = fails.index(True) if True in fails else None
+    want = ''.join('!' if f else '│' if first is not None and k == first - 1 else '.'
+                   for k, f in enumerate(fails))
+    got = ''.join(c if c in '!│' else '.' for c in cells)
+    ok &= got == want
+    print(g, got, want)
+sys.exit(not ok)
+PY
+check_showing "heat map: a failing cell is '!', the last passing before it '│', row by row as the CSV" \
+	"$tmp/heatcrit.txt" /usr/bin/python3 "$tmp/heatcells.py" "$tmp/heatcrit.txt" "$tmp/heat.csv"
 
 # --- the elevation view (key 4): the settled girders and the car, read from the braille dots
 py=/usr/bin/python3

@@ -5,6 +5,7 @@
  * < > along the second) written out in full below.
  */
 #include "app.h"
+#include "sweep_answer.h"
 #include "term.h"
 #include "view_sweep.h"
 #include "views.h"
@@ -92,16 +93,44 @@ static int row_value(const struct sweep *sw, int row, int ph)
 	return sw->n2 - 1 - (int)((long)row * sw->n2 / ph);
 }
 
+/* The column that marks a row's allowed value (M-9.8) inside the range: the last of the
+ * last passing value's cells, just before the first failing one; -1 if none. */
+static int allowed_col(const struct sweep *sw, const struct sweep_answer *ans, int pw)
+{
+	if (ans->a.what != MG_ALLOWED_CROSSED || ans->a.point < 1)
+		return -1;
+	int mark = -1;
+	for (int col = 0; col < pw; col++)
+		if (col_value(sw, col, pw) == ans->a.point - 1)
+			mark = col;
+	return mark;
+}
+
 static void draw_cells(const struct tui *t, struct rect m, double lo, double hi)
 {
 	const struct sweep *sw = &t->sweep;
 	enum sweep_channel c = heat_channel(t);
+	static struct sweep_answer ans;
 	for (int row = 0; row < m.h; row++) {
 		int i2 = row_value(sw, row, m.h);
+		bool answered = sweep_answer_find(sw, i2, &ans);
+		int mark = answered ? allowed_col(sw, &ans, m.w) : -1;
 		for (int col = 0; col < m.w; col++) {
 			int i1 = col_value(sw, col, m.w), j = cell_job(sw, i1, i2);
 			bool cursor = i1 == sw->cur1 && i2 == sw->cur2;
-			if (sw->cell[i1 + sw->n1 * i2] < 0) {
+			bool fails = answered && j >= 0 && !failed(&sw->jobs[j]) && ans.fails[i1];
+			if (j >= 0 && !failed(&sw->jobs[j]) && (fails || col == mark)) {
+				/* the allowed value's column, a cell failing a criterion: their own
+				 */
+				char glyph[8];
+				unsigned g = tui_glyph(G_VLINE);
+				snprintf(glyph, sizeof glyph, "%s",
+				         fails      ? "!"
+				         : g == '|' ? "|"
+				                    : "\u2502");
+				term_put(m.y + row, m.x + col, 1, cursor ? R_SELECT : R_WARN,
+				         glyph);
+			} else if (sw->cell[i1 + sw->n1 * i2] < 0) {
 				term_cell(m.y + row, m.x + col, cursor ? R_SELECT : R_DIM, ' ');
 			} else if (j < 0) {
 				term_put(m.y + row, m.x + col, 1, cursor ? R_SELECT : R_DIM, " ");
@@ -173,6 +202,27 @@ static void draw_scale(const struct tui *t, int y, struct rect r, double lo, dou
 	term_put(y, x, r.x + r.w - x, R_DIM, p);
 }
 
+/* what '!' and the line mean, and the cursor's row's allowed value */
+static void draw_answer_legend(const struct tui *t, int y, struct rect r)
+{
+	const struct sweep *sw = &t->sweep;
+	static struct sweep_answer ans;
+	char text[300], allowed[200] = "not all run";
+	if (sweep_answer_find(sw, sw->cur2, &ans)) {
+		const struct mg_allowed *a = &ans.a;
+		snprintf(allowed, sizeof allowed, "%s %s %.4g %s (%s)", key_name(sw->key),
+		         a->what == MG_ALLOWED_PASSES ? ">="
+		         : a->interpolated            ? "="
+		                                      : "<",
+		         a->value, key_unit(sw->key),
+		         a->what == MG_ALLOWED_PASSES ? "passes" : sweep_answer_who(a));
+	}
+	snprintf(text, sizeof text, "! fails, %s allowed: at %s %g, %s",
+	         term_utf8() ? "\u2502" : "|", key_name(sw->key2), sw->from2 + sw->cur2 * sw->step2,
+	         allowed);
+	term_put(y, r.x, r.w, R_DIM, text);
+}
+
 /* the values under the cursor, in full */
 static void draw_readout(const struct tui *t, int y, struct rect r)
 {
@@ -210,7 +260,7 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	          key_unit(sw->key2));
 	double lo, hi;
 	value_range(sw, c, &lo, &hi);
-	int ph = bottom - y - 3, pw = r.w - LABEL_W; /* axis, scale, readout below */
+	int ph = bottom - y - 4, pw = r.w - LABEL_W; /* axis, scale, allowed, readout below */
 	if (ph < 1 || pw < 2)
 		return;
 	/* every value as many cells as the others (at most two rows: cells near square) */
@@ -223,6 +273,7 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	draw_axes(t, m);
 	y += ph + 1;
 	draw_scale(t, y++, r, lo, hi);
+	draw_answer_legend(t, y++, r);
 	draw_readout(t, y, r);
 }
 

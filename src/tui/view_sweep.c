@@ -7,6 +7,7 @@
 #include "canvas.h"
 #include "scene_io.h"
 #include "session.h"
+#include "sweep_answer.h"
 #include "term.h"
 #include "views.h"
 
@@ -44,7 +45,26 @@ static int family_of(const struct mg_resonance *ref, const char **kinds, int *n_
 	return (*n_kinds)++;
 }
 
-static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
+/* The sweep's answer on a strip: the allowed value a line of its own glyph, each failing
+ * point a '!' on the bottom row (sweep_answer.c, M-9.8). */
+static void answer_marks(struct canvas *cv, const struct sweep *sw, const struct sweep_answer *ans,
+                         double x0, double x1, int ph)
+{
+	int per = cv->braille ? 2 : 1;
+	if (ans->a.what == MG_ALLOWED_CROSSED) {
+		int col = (int)lround((ans->a.value - x0) / (x1 - x0) * (cv->px - 1)) / per;
+		for (int i = 1; i < ph && col >= 0 && col < cv->w; i++)
+			canvas_deco(cv, col, i, tui_glyph(G_VLINE), R_WARN);
+	}
+	for (int i = 0; i < sw->n && i < ans->n; i++) {
+		int col = (int)lround((sw->speed[i] - x0) / (x1 - x0) * (cv->px - 1)) / per;
+		if (ans->fails[i] && col >= 0 && col < cv->w && ph > 1)
+			canvas_deco(cv, col, ph - 1, '!', R_ERROR);
+	}
+}
+
+static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
+                        const struct sweep_answer *ans)
 {
 	const struct sweep *sw = &t->sweep;
 	const struct sweep_channel_info *ci = &sweep_channel_info[c];
@@ -99,6 +119,8 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r)
 	for (int col = 0; col < cv->w && col < (int)sizeof top; col++)
 		if (top[col])
 			canvas_deco(cv, col, 0, (unsigned char)top[col], R_REF);
+	if (ans)
+		answer_marks(cv, sw, ans, x0, x1, ph);
 	int px = -1, py = -1;
 	for (int i = 0; i < sw->n; i++) {
 		if (!atomic_load(&sw->jobs[i].done)) {
@@ -272,6 +294,18 @@ static void sweep_draw(struct tui *t, struct rect r)
 		sweep_heat_draw(t, y, r);
 		return;
 	}
+	/* the allowed value once every run is done: its line, and the marks' legend */
+	static struct sweep_answer ans;
+	bool answered = sweep_answer_find(sw, 0, &ans);
+	if (answered && y < bottom - 4) {
+		char text[240];
+		sweep_answer_text(&ans.a, sweep_name(sw), sweep_unit(sw), text, sizeof text);
+		size_t n = strlen(text);
+		snprintf(text + n, sizeof text - n, " (%s marks it, ! a failing point)",
+		         term_utf8() ? "\u2502" : "|");
+		y += put_wrapped(y, r.x, r.w, 2,
+		                 ans.a.what == MG_ALLOWED_PASSES ? R_NORMAL : R_WARN, text);
+	}
 	/* legend of the reference speeds below the strips: a family a line, its letter first */
 	int legend = 0;
 	char lines[8][300];
@@ -305,7 +339,7 @@ static void sweep_draw(struct tui *t, struct rect r)
 		n--;
 	for (int i = 0; i < n && body > 1; i++) {
 		int h = body / n + (i < body % n);
-		sweep_strip(t, list[i], (struct rect){y, r.x, h, r.w});
+		sweep_strip(t, list[i], (struct rect){y, r.x, h, r.w}, answered ? &ans : NULL);
 		y += h;
 	}
 	int pw = r.w - LABEL_W;
