@@ -29,6 +29,17 @@ check "as printed: MG-1's (Kp + R0 h0) Ki = 0.010 against 1.22 needed, unstable 
 	grep -q "^| MG-1 | 0.01 | 1.22 | 3.63 +- 7.98i, 3.3 +- 7.41i |" "$tmp/study/report.md"
 check "as printed: MG-1 at 400 km/h touches at 0.72 s (the speed table's range holds it)" \
 	bash -c "awk -F, 'NR > 1 && !/^#/ && \$1 > 111.1 && \$1 < 111.2 { print \$8, \$9 }' '$tmp/study/sec63_speed.csv' | grep -q '^contact 0.72'"
+# each case's allowed speed (docs/model.md M-9.8): 6 cases in each of sec. 6.3 and 6.4; the
+# published controller's contact at the first speed; MG-1 flux-gap with the bowl is the default
+# scene's, whose speed sweep over the same grid says it too
+check "report: an allowed speed for each of the 12 cases" \
+	test "$(grep -c '^- allowed speed, MG-[12], ' "$tmp/study/report.md")" -eq 12
+check "report: the published controller's allowed speed is below the range, contact at the first speed" \
+	test "$(grep -c '^- allowed speed, MG-[12], flux-pi.*: < 100 km/h: contact at the first speed$' "$tmp/study/report.md")" -eq 8
+"$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/default.csv" -q
+kmh=$(sed -n 's/^# allowed: run.speed = [0-9.]* m\/s (\([0-9.]*\) km\/h): deck_acc reaches 100 %.*/\1/p' "$tmp/default.csv")
+check "report: MG-1 flux-gap with settlement allowed to $(printf '%.1f' "$kmh") km/h (deck_acc), as maglev sweep of the default scene" \
+	grep -q "^- allowed speed, MG-1, flux-gap: $(printf '%.1f' "$kmh") km/h: deck_acc reaches 100 %" "$tmp/study/report.md"
 check "flux-gap completes every run" test "$(grep -c 'all 61 complete' "$tmp/study/report.md")" -eq 4
 check "conclusion (3) says MG-2 / MG-1 once when it is 1.000 at every speed" \
 	grep -q "MG-2 / MG-1 = 1.000 at every speed" "$tmp/study/report.md"

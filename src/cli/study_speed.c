@@ -205,6 +205,7 @@ void mg_study_speed_section(struct study *st, FILE *rep, int set)
 		}
 	fprintf(rep, "\nCSV: `%s` (one row per speed).\n\n",
 	        set == FLAT ? "sec63_speed.csv" : "sec64_settlement.csv");
+	mg_study_allowed(st, rep, set);
 }
 
 /* Spearman-free trend: the share of speed steps over which a_v,max rises. */
