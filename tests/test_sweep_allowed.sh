@@ -17,8 +17,8 @@
 #    and shades its two failing bands, whose widths in px are the '# fails:' lines' km/h at
 #    the scale their starts' distance gives, to 2 px; without those lines, neither;
 #  - a two-key sweep has one allowed line per value of the other key; --json has the
-#    allowed value, the bands and each point's uses, equal to the CSV's; --json --shard is
-#    refused.
+#    allowed value, the bands and each point's uses, equal to the CSV's; --json --shard and
+#    --json onto --csv's file are refused; no criterion set: no use column and no answer.
 # usage: test_sweep_allowed.sh MAGLEV   (run from the project root)
 set -u
 maglev=$1
@@ -240,5 +240,10 @@ fi
 "$maglev" sweep "$scene" --over vehicle.gap=14:16:1 --speed 360:400:20 --csv "$tmp/x.csv" -q
 check "two keys: one allowed line of the speed per gap (3)" \
 	test "$(grep -c '^# allowed: at vehicle.gap = 0.01[456] m ([0-9.]* mm): run.speed ' "$tmp/x.csv")" -eq 3
+check_refused "--json the same file as --csv" 2 'both name' "$maglev" sweep "$scene" --speed 300:400:50 --csv "$tmp/same" --json "$tmp/same"
+"$maglev" sweep "$scene" --speed 300:400:50 --set criteria.deck_acc=none --set criteria.body_acc=none \
+	--set criteria.sperling=none --set criteria.gap_min=none --csv "$tmp/none.csv" -q
+check "no criterion set: no use column, no criteria, allowed or fails line" \
+	bash -c "! grep -q 'use_\|^# criteria:\|^# allowed:\|^# fails:' '$tmp/none.csv'"
 check_refused "--json with --shard" 2 'not with --shard' "$maglev" sweep "$scene" --speed 300:400:50 --shard 1/2 --json "$tmp/no.json"
 finish

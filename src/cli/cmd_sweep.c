@@ -802,8 +802,8 @@ int mg_cmd_sweep(int argc, char **argv)
 		fprintf(stderr, "maglev sweep: %d of %d points are not valid scenes\n", bad,
 		        g.n_runs);
 		code = MG_EXIT_USAGE;
-	} else if (mg_refuse_input("sweep", "--csv", a.csv_path,
-	                           &(struct mg_input){a.scene.path, "the scene"}, 1, NULL)) {
+	} else if (mg_refuse_outputs("sweep", a.scene.path, "--csv", a.csv_path, "--json",
+	                             a.json_path)) {
 		code = MG_EXIT_USAGE;
 	} else if ((code = read_kept(&a, &base, &g, &kept)) == MG_EXIT_OK) {
 		code = run_and_write(&a, &base, &g, &kept);

@@ -412,8 +412,8 @@ static void write_bands(FILE *f, const struct mg_sweep_answer *a, const struct m
 void mg_sweep_answer_write(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax,
                            int n_axes)
 {
-	if (!mg_sweep_answer_whole(a))
-		return;
+	if (a->n_crit == 0 || !mg_sweep_answer_whole(a))
+		return; /* no criterion set (or a file of before the use columns): no answer */
 	int al = allowed_axis(ax, n_axes), lines = n_axes > 1 ? ax[1 - al].n : 1;
 	static struct mg_allowed w; /* its bands: not on the stack */
 	for (int j = 0; j < lines; j++) {

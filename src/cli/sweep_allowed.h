@@ -44,9 +44,9 @@ bool mg_sweep_answer_init(struct mg_sweep_answer *a, const char *header, int n_a
 void mg_sweep_answer_row(struct mg_sweep_answer *a, const char *text, size_t len);
 /** Every run has its row. */
 bool mg_sweep_answer_whole(const struct mg_sweep_answer *a);
-/** The '# allowed:' and '# fails:' lines (M-9.8): one allowed line per value of the other
- * key of a two-key sweep; the allowed is of the speed if one key is run.speed, else of the
- * last (fast) key. */
+/** The '# allowed:' and '# fails:' lines (M-9.8), of a whole sweep with a use column: one
+ * allowed line per value of the other key of a two-key sweep; the allowed is of the speed if one
+ * key is run.speed, else of the last (fast) key. */
 void mg_sweep_answer_write(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax,
                            int n_axes);
 /** `sweep --json FILE`: the axes, limits, allowed values, bands and each point's uses;
