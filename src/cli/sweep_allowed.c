@@ -137,7 +137,10 @@ bool mg_sweep_answer_init(struct mg_sweep_answer *a, const char *header, int n_a
 			a->axis_field[field - 1] = field;
 		if (field_is(p, n, "outcome"))
 			a->outcome_field = field;
-		for (int k = 0; k < MG_CRIT_COUNT && strncmp(p, "use_", 4) == 0; k++)
+		/* a header read from a shard may repeat a column: never more than the table's */
+		for (int k = 0; k < MG_CRIT_COUNT && a->n_crit < MG_CRIT_COUNT && n >= 4 &&
+		                strncmp(p, "use_", 4) == 0;
+		     k++)
 			if (field_is(p + 4, n - 4, short_name((enum mg_criterion_id)k))) {
 				a->crit[a->n_crit] = (enum mg_criterion_id)k;
 				a->use_field[a->n_crit++] = field;
