@@ -1,5 +1,5 @@
 /*
- * The sweep's answer (src/core/allowed.c, docs/model.md M-9.8) on synthetic uses whose
+ * The sweep's answer (src/core/allowed.c, docs/model.md M-9.9) on synthetic uses whose
  * crossings are worked by hand in each comment:
  *  - a range that passes throughout: allowed = the top, no band;
  *  - a range that fails at its first point: allowed = the bottom, the band from it;

@@ -125,7 +125,7 @@ for k in 1 2; do
 done
 check "merge of two shards: exit 0" exit_code 0 "$maglev" merge "$tmp/merged.csv" "$tmp/shard2.csv" "$tmp/shard1.csv"
 check "merged shards are the file one machine writes, byte for byte" cmp -s "$tmp/merged.csv" "$tmp/sw.csv"
-check "merged shards: the sweep's answer found again from the rows (M-9.8), as one machine writes it" \
+check "merged shards: the sweep's answer found again from the rows (M-9.9), as one machine writes it" \
 	bash -c "grep -q '^# allowed: run.speed ' '$tmp/merged.csv' && ! grep -q '^# allowed:' '$tmp/shard1.csv'"
 check "merge with a shard missing: exit 2" exit_code 2 "$maglev" merge "$tmp/m2.csv" "$tmp/shard1.csv"
 check "crossed sweep: 2 x 3 runs" exit_code 0 "$maglev" sweep scenes/default.scene --over vehicle.gap=15:30:15 --speed 300:500:100 --csv "$tmp/cross.csv" -q

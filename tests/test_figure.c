@@ -3,7 +3,7 @@
  * PNG where the data put them, the layout it reports (panels, legend,
  * reference labels, line width), an SVG read back as XML elsewhere
  * (test_figure_cli.sh) and a PDF's page size; a limit's line (red, across its panel, in
- * its range) and a failing band's shade (light red over x0..x1 only: M-9.8's plot).
+ * its range) and a failing band's shade (light red over x0..x1 only: M-9.9's plot).
  */
 #include "figure.h"
 #include "harness.h"

@@ -29,7 +29,7 @@ check "as printed: MG-1's (Kp + R0 h0) Ki = 0.010 against 1.22 needed, unstable 
 	grep -q "^| MG-1 | 0.01 | 1.22 | 3.63 +- 7.98i, 3.3 +- 7.41i |" "$tmp/study/report.md"
 check "as printed: MG-1 at 400 km/h touches at 0.72 s (the speed table's range holds it)" \
 	bash -c "awk -F, 'NR > 1 && !/^#/ && \$1 > 111.1 && \$1 < 111.2 { print \$8, \$9 }' '$tmp/study/sec63_speed.csv' | grep -q '^contact 0.72'"
-# each case's allowed speed (docs/model.md M-9.8): 6 cases in each of sec. 6.3 and 6.4; the
+# each case's allowed speed (docs/model.md M-9.9): 6 cases in each of sec. 6.3 and 6.4; the
 # published controller's contact at the first speed; MG-1 flux-gap with the bowl is the default
 # scene's, whose speed sweep over the same grid says it too
 check "report: an allowed speed for each of the 12 cases" \

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sweep's answer (docs/model.md sec. 9.8, src/core/allowed.c, src/cli/sweep_allowed.c):
+# The sweep's answer (docs/model.md sec. 9.9, src/core/allowed.c, src/cli/sweep_allowed.c):
 #  - Fryba's moving constant force on one undamped simple span (vehicle.model = force, one
 #    load point), only criteria.deflection_ratio set: the speed where L/u_d crosses the
 #    limit, found here from the modal series of the beam's own parameters (numpy), is the
@@ -112,7 +112,7 @@ check "force on one span: allowed speed within the interpolation error of Fryba'
 check "force on one span: allowed speed = the linear crossing on the same grid to 1e-4 ($got against $linear m/s)" \
 	awk -v g="$got" -v l="$linear" 'BEGIN { d = g / l - 1; exit !((d < 0 ? -d : d) < 1e-4) }'
 check "force on one span: governed by deflection_ratio, said in words" \
-	grep -q '^# allowed: run.speed = [0-9.]* m/s ([0-9.]* km/h): deflection_ratio reaches 100 % between 100 m/s (360 km/h) and 102.778 m/s (370 km/h) (M-9.8)$' "$tmp/fs.csv"
+	grep -q '^# allowed: run.speed = [0-9.]* m/s ([0-9.]* km/h): deflection_ratio reaches 100 % between 100 m/s (360 km/h) and 102.778 m/s (370 km/h) (M-9.9)$' "$tmp/fs.csv"
 check "force on one span: use_deflection_ratio = 3000 elastic_1 / 25 m, every row" "$py" -c "
 import csv, sys
 rows = [r for r in csv.reader(open('$tmp/fs.csv')) if r and not r[0].startswith('#')]
@@ -158,16 +158,16 @@ sys.exit(not (al['governing'] == 'deck_acc' and al['case'] == 'crossed' and len(
 # ---- the whole range passes; fails at the first point; contact ----
 "$maglev" sweep "$scene" --speed 300:360:20 --csv "$tmp/p.csv" -q
 check "passes throughout: allowed >= the range's top, in words" \
-	grep -q "^# allowed: run.speed >= 100 m/s (360 km/h), the range's top: every point passes (largest use [0-9.]* %) (M-9.8)$" "$tmp/p.csv"
+	grep -q "^# allowed: run.speed >= 100 m/s (360 km/h), the range's top: every point passes (largest use [0-9.]* %) (M-9.9)$" "$tmp/p.csv"
 check "passes throughout: no failing band" grep -qx '# fails: none over run.speed' "$tmp/p.csv"
 "$maglev" sweep "$scene" --set 'criteria.deck_acc=1 m/s^2' --speed 300:360:20 --csv "$tmp/f.csv" -q
 check "fails at the first point: allowed < the range's bottom, in words" \
-	grep -qx "# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: deck_acc fails at the first point (M-9.8)" "$tmp/f.csv"
+	grep -qx "# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: deck_acc fails at the first point (M-9.9)" "$tmp/f.csv"
 check "fails at the first point: its band from the range's first point to its last" \
 	grep -q "^# fails: deck_acc over run.speed from 83.3333 to 100 m/s (300 to 360 km/h), from the range's first point, to the range's last point$" "$tmp/f.csv"
 "$maglev" sweep "$tmp/scenes/yau2009-mg1.scene" --speed 300:400:50 --csv "$tmp/y.csv" -q
 check "contact (MG-1) fails as its outcome at the point, not interpolated" \
-	bash -c "grep -qx \"# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: contact at the first point (M-9.8)\" '$tmp/y.csv' && grep -q '^# fails: contact over run.speed from 83.3333 to 111.111 m/s (300 to 400 km/h), at the points' '$tmp/y.csv'"
+	bash -c "grep -qx \"# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: contact at the first point (M-9.9)\" '$tmp/y.csv' && grep -q '^# fails: contact over run.speed from 83.3333 to 111.111 m/s (300 to 400 km/h), at the points' '$tmp/y.csv'"
 check "contact: its use cells are empty (not judged)" bash -c \
 	"awk -F, '/^[0-9]/ { for (i = NF - 5; i < NF; i++) if (\$i != \"\") bad = 1 } END { exit bad }' '$tmp/y.csv'"
 

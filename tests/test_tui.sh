@@ -274,7 +274,7 @@ check_showing "sweep: a rise without a peak says where the first orders lie" "$t
 check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at 583 km/h)" \
 	"$tmp/sweepfull.txt" has "$tmp/sweepfull.txt" "A 583 (layout leaves 12 %)"
 
-# --- the sweep's answer (docs/model.md M-9.8): the allowed speed and the failing points, the
+# --- the sweep's answer (docs/model.md M-9.9): the allowed speed and the failing points, the
 # same as maglev sweep finds over the same range (370.681 km/h, deck_acc), each mark where
 # its speed falls on the strip's columns (the x axis: 100 under its first, 700 over its last)
 "$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/answer.csv" -q

@@ -185,7 +185,7 @@ static const struct mg_help commands[] = {
      "the limits ('# criteria:', SI, with the column each judges), the allowed speed (or "
      "swept key) where the first criterion first fails, interpolated on its use between the "
      "last passing and the first failing point, a contact or divergence failing at its point "
-     "('# allowed:', one per value of the other key of two; M-9.8) and every band where each "
+     "('# allowed:', one per value of the other key of two; M-9.9) and every band where each "
      "criterion fails ('# fails:'), "
      "and a note for a swept key that changes none of the accelerations, comfort and deck "
      "results by more than 0.1 % (said on stderr too, with why: the auto gains retune with "

@@ -1,4 +1,4 @@
-/* A sweep's limits and failing bands on the panels of maglev plot (plot_limits.h, M-9.8). */
+/* A sweep's limits and failing bands on the panels of maglev plot (plot_limits.h, M-9.9). */
 #include "plot_limits.h"
 
 #include <math.h>

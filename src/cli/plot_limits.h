@@ -1,6 +1,6 @@
 /*
  * The limits and failing bands a sweep's file gives (its '# criteria:' and '# fails:' lines,
- * docs/model.md sec. 9.8) on the panels of maglev plot: a limit line on each panel showing a
+ * docs/model.md sec. 9.9) on the panels of maglev plot: a limit line on each panel showing a
  * column a criterion judges (its value column or its use_ column, at 100 %), and the swept
  * values where that criterion fails shaded there.
  */

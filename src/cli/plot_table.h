@@ -28,7 +28,7 @@ struct table {
 	double ref_hz[MAX_REFS], ref_ms[MAX_REFS];
 	int n_refs;
 	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
-	char answer[MAX_REFS][320]; /* a sweep's '# criteria:' and '# fails:' lines (M-9.8) */
+	char answer[MAX_REFS][320]; /* a sweep's '# criteria:' and '# fails:' lines (M-9.9) */
 	int n_answer;
 	double outcome_t; /* its "at t = T s", NAN if none */
 };

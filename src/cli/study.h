@@ -69,7 +69,7 @@ bool mg_study_speed_csv(struct study *st, int set, const char *name);
 bool mg_study_compare_csv(struct study *st, const char *name, bool departure);
 /** Sec. 6.3 or 6.4's table in the report. */
 void mg_study_speed_section(struct study *st, FILE *rep, int set);
-/** The allowed speed of each vehicle and law of set (study_allowed.c, M-9.8) in report.md. */
+/** The allowed speed of each vehicle and law of set (study_allowed.c, M-9.9) in report.md. */
 void mg_study_allowed(struct study *st, FILE *rep, int set);
 /** The paper's conclusions (1)-(5), each beside what the two controllers' runs give. */
 void mg_study_conclusions(struct study *st, FILE *rep);

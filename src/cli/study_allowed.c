@@ -1,5 +1,5 @@
 /*
- * maglev study yau2009: each case's allowed speed in report.md (docs/model.md M-9.8), by
+ * maglev study yau2009: each case's allowed speed in report.md (docs/model.md M-9.9), by
  * the core (allowed.c) from each speed's verdict (mg_criteria_judge) under its scene's
  * [criteria].
  */
@@ -63,7 +63,7 @@ static void case_allowed(struct study *st, int v, int l, int set, char *buf, siz
 
 void mg_study_allowed(struct study *st, FILE *rep, int set)
 {
-	fprintf(rep, "Allowed speed of each case (docs/model.md M-9.8: where the first criterion "
+	fprintf(rep, "Allowed speed of each case (docs/model.md M-9.9: where the first criterion "
 	             "of its scene's [criteria] first fails, interpolated on its use between the "
 	             "speeds, or where a run first does not complete):\n\n");
 	for (int v = 0; v < N_VEH; v++)

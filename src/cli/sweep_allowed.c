@@ -1,5 +1,5 @@
 /*
- * The sweep's answer in its file (sweep_allowed.h, docs/model.md sec. 9.8): the use columns
+ * The sweep's answer in its file (sweep_allowed.h, docs/model.md sec. 9.9): the use columns
  * from each run's verdict (mg_criteria_judge), the '# criteria:' lines, and the '# allowed:'
  * and '# fails:' lines from the rows as written (or read back by --resume and merge).
  */
@@ -379,7 +379,7 @@ static void write_allowed(FILE *f, const struct mg_sweep_answer *a, const struct
 		fputs(", the last point passing ", f);
 		say_value(f, x, l->x[w->point - 1]);
 	}
-	fputs(" (M-9.8)\n", f);
+	fputs(" (M-9.9)\n", f);
 }
 
 static void write_bands(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax, int al,

@@ -1,5 +1,5 @@
 /*
- * The sweep's answer in its file (docs/model.md sec. 9.8): per-criterion use columns, the
+ * The sweep's answer in its file (docs/model.md sec. 9.9): per-criterion use columns, the
  * '# criteria:' lines (each limit, SI, with the column it judges), and the '# allowed:' and
  * '# fails:' lines after the rows, found from the rows' text by the core (allowed.c) so that
  * `maglev sweep`, its --resume and `maglev merge` write the same bytes; `sweep --json`.
@@ -44,7 +44,7 @@ bool mg_sweep_answer_init(struct mg_sweep_answer *a, const char *header, int n_a
 void mg_sweep_answer_row(struct mg_sweep_answer *a, const char *text, size_t len);
 /** Every run has its row. */
 bool mg_sweep_answer_whole(const struct mg_sweep_answer *a);
-/** The '# allowed:' and '# fails:' lines (M-9.8), of a whole sweep with a use column: one
+/** The '# allowed:' and '# fails:' lines (M-9.9), of a whole sweep with a use column: one
  * allowed line per value of the other key of a two-key sweep; the allowed is of the speed if one
  * key is run.speed, else of the last (fast) key. */
 void mg_sweep_answer_write(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax,

@@ -1,4 +1,4 @@
-/* The sweep's answer: the allowed value and the failing bands along one axis (M-9.8). */
+/* The sweep's answer: the allowed value and the failing bands along one axis (M-9.9). */
 #include "allowed.h"
 
 #include <math.h>
@@ -29,7 +29,7 @@ static const char *outcome_at(const struct mg_allowed_points *p, int i)
 	return p->outcome ? p->outcome[i] : NULL;
 }
 
-/* The band's lower edge, failing from point first of criterion k (M-9.8). */
+/* The band's lower edge, failing from point first of criterion k (M-9.9). */
 static double lower_edge(const struct mg_allowed_points *p, int first, int k, bool *interp)
 {
 	*interp = false;

@@ -1,4 +1,4 @@
-/* The sweep's answer in the explorer (sweep_answer.h, docs/model.md M-9.8). */
+/* The sweep's answer in the explorer (sweep_answer.h, docs/model.md M-9.9). */
 #include "sweep_answer.h"
 
 #include "criteria.h"

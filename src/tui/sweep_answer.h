@@ -1,5 +1,5 @@
 /*
- * The sweep's answer in the explorer (docs/model.md sec. 9.8): along the first key, at one
+ * The sweep's answer in the explorer (docs/model.md sec. 9.9): along the first key, at one
  * value of the second, the allowed value where the first criterion first fails and which
  * points fail, by the core (allowed.c) from each run's verdict (mg_criteria_judge).
  */

@@ -93,7 +93,7 @@ static int row_value(const struct sweep *sw, int row, int ph)
 	return sw->n2 - 1 - (int)((long)row * sw->n2 / ph);
 }
 
-/* The column that marks a row's allowed value (M-9.8) inside the range: the last of the
+/* The column that marks a row's allowed value (M-9.9) inside the range: the last of the
  * last passing value's cells, just before the first failing one; -1 if none. */
 static int allowed_col(const struct sweep *sw, const struct sweep_answer *ans, int pw)
 {

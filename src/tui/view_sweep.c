@@ -46,7 +46,7 @@ static int family_of(const struct mg_resonance *ref, const char **kinds, int *n_
 }
 
 /* The sweep's answer on a strip: the allowed value a line of its own glyph, each failing
- * point a '!' on the bottom row (sweep_answer.c, M-9.8). */
+ * point a '!' on the bottom row (sweep_answer.c, M-9.9). */
 static void answer_marks(struct canvas *cv, const struct sweep *sw, const struct sweep_answer *ans,
                          double x0, double x1, int ph)
 {

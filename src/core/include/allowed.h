@@ -1,7 +1,7 @@
 /*
- * The sweep's answer (docs/model.md sec. 9.8): along one axis of points (ascending values
+ * The sweep's answer (docs/model.md sec. 9.9): along one axis of points (ascending values
  * of a swept key) and each criterion's use at each point, the allowed value, where the
- * first criterion first fails, interpolated on its use (M-9.8), the criterion that governs
+ * first criterion first fails, interpolated on its use (M-9.9), the criterion that governs
  * it, and every band where each criterion fails.  A point whose run did not complete fails
  * as its outcome, at the point.  Pure: no I/O, the caller owns every array.  SI.
  */
@@ -37,7 +37,7 @@ struct mg_fail_band {
 	int crit;            /* the criterion (its column of use), or MG_ALLOWED_OUTCOME */
 	const char *outcome; /* an outcome's band: the first point's outcome name, or NULL */
 	int first, last;     /* the failing points, 0-based */
-	double lo, hi;       /* SI: each edge interpolated to use = 1 (M-9.8) between the
+	double lo, hi;       /* SI: each edge interpolated to use = 1 (M-9.9) between the
 	                        passing and the failing point; at the point itself where it is
 	                        not (an outcome, a neighbour with no use, the range's end) */
 	bool from_first;     /* fails from the range's first point (lo = x[0]) */
@@ -58,11 +58,11 @@ struct mg_allowed {
 };
 
 /** The allowed value, its governing criterion and the failing bands of points p into *out
- * (docs/model.md M-9.8).  p->n >= 1; p->x ascending. */
+ * (docs/model.md M-9.9).  p->n >= 1; p->x ascending. */
 void mg_allowed_find(const struct mg_allowed_points *p, struct mg_allowed *out);
 
 /** The edge where use crosses 1 between points at x0 (use u0) and x1 (use u1), one of them
- * failing (> 1) and the other not: linear in the use (M-9.8); an infinite use sits at its
+ * failing (> 1) and the other not: linear in the use (M-9.9); an infinite use sits at its
  * own point's side. */
 double mg_allowed_edge(double x0, double u0, double x1, double u1);
 
