@@ -28,6 +28,7 @@ c_tests = {
   'vbi' : ['unit', 120],
   'moments' : ['unit', 120],
   'accel' : ['unit', 120],
+  'allowed' : ['unit', 60],
   'convergence' : ['slow', 300],
   'speeds' : ['slow', 300],
 }
@@ -84,6 +85,8 @@ test('sweep_gains', bash, protocol : 'tap', args : [files('test_sweep_gains.sh')
 # the table on a terminal (a pseudo-terminal of script(1)) against the CSV of the same sweep
 test('sweep_table', bash, protocol : 'tap', args : [files('test_sweep_table.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
+test('sweep_allowed', bash, protocol : 'tap', args : [files('test_sweep_allowed.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
 test('study', bash, protocol : 'tap', args : [files('test_study.sh'), maglev],
   suite : 'slow', workdir : meson.project_source_root(), timeout : 300)
 # the ladder study (seconds): Fryba's factors, the files, refusals, Ctrl-C

@@ -126,4 +126,14 @@ awk '/completed/ { printf "%d %s %s %s %s %s\n", $1, $3, $4, $5, $7, $8 }' "$tmp
 	>"$tmp/seeds_got"
 check_showing "each row's a_deck, a_v, h_min are the CSV's X_k, its use the governing one on them" \
 	"$tmp/seeds_got" diff "$tmp/seeds_want" "$tmp/seeds_got"
+# ---- the sweep's answer (M-9.9) under the rows: the CSV's '# allowed:' and '# fails:' lines ----
+check "300:500:10 on a terminal: exit 0" on_tty "$maglev" sweep "$tmp/s.scene" --speed 300:500:10 --quiet
+"$maglev" sweep "$tmp/s.scene" --speed 300:500:10 --quiet --csv "$tmp/ans.csv"
+awk '/^(allowed|fails): / { if (s != "") print s; s = $0; next } /^  / && s != "" { sub(/^  /, " "); s = s $0; next }
+	{ if (s != "") print s; s = "" } END { if (s != "") print s }' "$tmp/tty" >"$tmp/ans_got"
+sed -n 's/^# \(allowed\|fails\): /\1: /p' "$tmp/ans.csv" >"$tmp/ans_want"
+check_showing "the allowed speed and the failing bands, as the CSV's lines say them" "$tmp/ans_got" \
+	bash -c "[ -s '$tmp/ans_want' ] && diff '$tmp/ans_want' '$tmp/ans_got'"
+check_showing "... 370.681 km/h, deck_acc governing" "$tmp/ans_got" \
+	grep -q '^allowed: run.speed = 102.967 m/s (370.681 km/h): deck_acc reaches 100 %' "$tmp/ans_got"
 finish

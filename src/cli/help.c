@@ -178,7 +178,7 @@ static const struct mg_help commands[] = {
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
      "[--over ...] [--seeds N] [--jobs N] [--shard K/N]\n"
-     "[--csv FILE [--resume]] [--hold-gains] [--quiet]",
+     "[--csv FILE [--resume]] [--json FILE] [--hold-gains] [--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
@@ -186,12 +186,18 @@ static const struct mg_help commands[] = {
      "current at that instant, the minimum gap, ride comfort (W_k rms and W_z at the car "
      "body's middle and ends), the largest mid-span moment, the most hogging support moment "
      "and the largest reaction, every span's peak deck acceleration, elastic deflection and "
-     "mid-span moments, every support's moments and reactions, and last a check. Line 2, before "
+     "mid-span moments, every support's moments and reactions, each criterion's use in % "
+     "(use_KEY [%], use_governing [%]: docs/model.md M-9.7), and last a check. Line 2, before "
      "the rows, names the sweep ('# maglev "
      "sweep runs=N shard=K/N id=H params=H over=... scene=...': params a hash of the resolved "
      "scene, id of that and the grid); each row's check is FNV-1a 64 of the id's 16 hex "
      "digits and the row's text before its last comma; '#' lines after the rows give their "
      "number, the analytic reference speeds inside the range, the gains --hold-gains held "
+     "the limits ('# criteria:', SI, with the column each judges), the allowed speed (or "
+     "swept key) where the first criterion first fails, interpolated on its use between the "
+     "last passing and the first failing point, a contact or divergence failing at its point "
+     "('# allowed:', one per value of the other key of two; M-9.9) and every band where each "
+     "criterion fails ('# fails:'), "
      "and a note for a swept key that changes none of the accelerations, comfort and deck "
      "results by more than 0.1 % (said on stderr too, with why: the auto gains retune with "
      "it, docs/model.md M-5.3). A run that ends in contact "
@@ -228,6 +234,9 @@ static const struct mg_help commands[] = {
                    "verified (header, identity line, field count, check, shard, swept values) "
                    "or the file is refused with the reason; only a regular file is read, "
                    "bounded; FILE.tmp.PID.N left by a killed sweep is read too"},
+      {"--json FILE", "write the sweep's answer as JSON: the axes, the limits, the allowed "
+                      "value(s), the governing criterion, the failing bands and each point's "
+                      "uses (a whole sweep: not with --shard)"},
       {"--hold-gains", "resolve the base scene's auto controller gains (Kp, Ki, a_p, a_d of "
                        "M-5.3) once and give them to every point, so that a gap, current or "
                        "mass sweep shows a fixed controller instead of one retuned at each "
@@ -453,7 +462,10 @@ static const struct mg_help commands[] = {
      "[--logx]",
      "a figure from the CSV of run (time histories) or sweep (peaks against speed)",
      "Draws the CSV of maglev run (time histories) or maglev sweep (peaks against the swept "
-     "value, the reference speeds as labelled lines; a second swept key gives a curve for each "
+     "value, the reference speeds as labelled lines, each criterion's limit as a red line on "
+     "the panel of the column it judges (or of its use_ column, at 100 %) and, on a one-key "
+     "sweep, the swept values where it fails shaded, from the file's '# criteria:' and '# "
+     "fails:' lines; a second swept key gives a curve for each "
      "of its values, on a colour bar when there are more than 8) as a PNG, SVG or PDF figure "
      "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
      "speeds in km/h) and named as the channel table names it; quantities of different "

@@ -31,7 +31,9 @@ struct table {
 	                      .scene), "" if the file has none */
 	char sets[256];    /* its run's --set overrides, "run.speed=300km/h, ...", or "" */
 	char outcome[300]; /* a run's "# outcome: " line when it did not complete, else "" */
-	double outcome_t;  /* its "at t = T s", NAN if none */
+	char answer[MAX_REFS][320]; /* a sweep's '# criteria:' and '# fails:' lines (M-9.9) */
+	int n_answer;
+	double outcome_t; /* its "at t = T s", NAN if none */
 };
 
 /** Reads path whole; false after saying why ("maglev plot: PATH:LINE: ..."). */

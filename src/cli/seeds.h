@@ -53,6 +53,9 @@ void mg_sweep_seeds_header(FILE *f, const struct mg_scene *sc, int cars);
 /** A point's cells of those columns from its n rails' jobs (in seed order; statistics of the
  * rails that completed; a signed peak by its magnitude; an empty cell for none). */
 void mg_sweep_seeds_cells(FILE *f, const struct mg_job *jobs, int n, int cars);
+/** A point's cells of the use columns (mg_sweep_use_header): the verdict on its n rails'
+ * characteristic values (mg_criteria_judge_ensemble, M-9.8), empty if a rail was cut. */
+void mg_sweep_seeds_use_cells(FILE *f, const struct mg_job *jobs, int n);
 /** The job whose outcome the row gives: the first rail that did not complete, else the
  * first. */
 const struct mg_job *mg_sweep_seeds_outcome(const struct mg_job *jobs, int n);

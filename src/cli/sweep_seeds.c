@@ -5,6 +5,7 @@
 #include "results.h"
 #include "stats.h"
 #include "sweep.h"
+#include "sweep_allowed.h"
 #include "sweep_file.h"
 
 #include <math.h>
@@ -94,4 +95,23 @@ uint64_t mg_sweep_seeds_id(uint64_t id, int n)
 	char text[32];
 	int len = snprintf(text, sizeof text, "seeds=%d", n);
 	return mg_fnv1a(id, text, (size_t)len);
+}
+
+void mg_sweep_seeds_use_cells(FILE *f, const struct mg_job *jobs, int n)
+{
+	const struct mg_scene *sc = &jobs[0].scene;
+	double *values = malloc((size_t)n * MG_CRIT_COUNT * sizeof *values);
+	struct mg_judgement j = {.judged = false, .governing = -1};
+	char basis[160];
+	bool completed = true;
+	for (int k = 0; k < n; k++)
+		completed = completed && jobs[k].sum.event.status == MG_OK;
+	for (int k = 0; values && k < n; k++)
+		mg_criteria_values(&jobs[k].scene, &jobs[k].sum,
+		                   values + (size_t)k * MG_CRIT_COUNT);
+	if (values)
+		mg_criteria_judge_ensemble(sc, values, n, NULL, basis, sizeof basis, &j);
+	free(values);
+	j.judged = j.judged && completed; /* a cut rail: the row's outcome is the result */
+	mg_sweep_use_judged(f, sc, &j);
 }

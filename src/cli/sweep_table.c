@@ -6,6 +6,8 @@
  */
 #include "sweep_table.h"
 
+#include "sweep_allowed.h"
+
 #include "output.h"
 #include "params.h"
 #include "stats.h"
@@ -226,8 +228,52 @@ void mg_sweep_table_rails(struct mg_sweep_table *t, const struct mg_job *jobs, i
 	free(x);
 }
 
-void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns)
+/* text (one line, no newline) at most MG_TABLE_WIDTH - 1 columns a line, broken at blanks,
+ * its next lines indented by two. */
+static void put_wrapped(FILE *f, const char *text, size_t n)
 {
+	int at = 0, room = MG_TABLE_WIDTH - 1;
+	for (size_t i = 0; i < n;) {
+		while (i < n && text[i] == ' ')
+			i++;
+		size_t w = 0;
+		while (i + w < n && text[i + w] != ' ')
+			w++;
+		if (w == 0)
+			break;
+		if (at > 0 && at + 1 + (int)w > room) {
+			fputs("\n  ", f);
+			at = 2;
+		} else if (at > 0) {
+			fputc(' ', f);
+			at++;
+		}
+		fprintf(f, "%.*s", (int)w, text + i);
+		at += (int)w;
+		i += w;
+	}
+	fputc('\n', f);
+}
+
+void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns,
+                        const struct mg_sweep_answer *answer)
+{
+	/* the sweep's answer (M-9.9), the file's '# allowed:' and '# fails:' lines as text */
+	char *text = NULL;
+	size_t len = 0;
+	FILE *m = answer && mg_sweep_answer_whole(answer) ? open_memstream(&text, &len) : NULL;
+	if (m) {
+		mg_sweep_answer_write(m, answer, t->ax, t->n_axes);
+		fclose(m);
+		for (char *line = text; line && *line;) {
+			char *end = strchr(line, '\n');
+			size_t n = end ? (size_t)(end - line) : strlen(line);
+			size_t skip = strncmp(line, "# ", 2) == 0 ? 2 : 0;
+			put_wrapped(t->f, line + skip, n - skip);
+			line += n + (end ? 1 : 0);
+		}
+	}
+	free(text);
 	fprintf(t->f,
 	        "%d rows; use: the governing criterion's value against its limit (M-9.7),\n"
 	        "over 100 %% fails. The CSV (%d columns, SI): --csv FILE, or --csv - or a pipe.\n",

@@ -47,6 +47,10 @@ void mg_sweep_table_row(struct mg_sweep_table *t, int index, const struct mg_sce
 void mg_sweep_table_rails(struct mg_sweep_table *t, const struct mg_job *jobs, int n);
 /** The lines after the rows: how many, what the use is, and how to get the CSV (csv_columns:
  * its width). */
-void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns);
+struct mg_sweep_answer;
+/** ... and, answer non-NULL and whole, the sweep's answer (M-9.9): the allowed value and
+ * the failing bands, the CSV's '# allowed:' and '# fails:' lines without their '# '. */
+void mg_sweep_table_end(struct mg_sweep_table *t, int csv_columns,
+                        const struct mg_sweep_answer *answer);
 
 #endif

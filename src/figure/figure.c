@@ -62,6 +62,11 @@ static void data_range(const struct mg_fig *fg, int panel, bool xaxis, double *l
 			}
 		}
 	}
+	for (int h = 0; !xaxis && h < fg->n_limits; h++) /* a limit is in its panel's range */
+		if (fg->limits[h].panel == panel && isfinite(fg->limits[h].y) && isfinite(*lo)) {
+			*lo = fmin(*lo, fg->limits[h].y);
+			*hi = fmax(*hi, fg->limits[h].y);
+		}
 	if (!isfinite(*lo)) {
 		*lo = 0.0;
 		*hi = 1.0;

@@ -58,6 +58,10 @@ struct mg_judgement {
 	                      characteristic values of 20 rails", mg_criteria_judge_values) */
 };
 
+/** The SI limit of criterion id in scene sc (its key's value times its per: h0 for
+ * gap_min); NaN if none is set. */
+double mg_criterion_limit(enum mg_criterion_id id, const struct mg_scene *sc);
+
 /** Judges the summary sum of a run of scene sc by sc's [criteria] into *out; a run that
  * did not complete is not judged (out->judged false). */
 void mg_criteria_judge(const struct mg_scene *sc, const struct mg_summary *sum,
