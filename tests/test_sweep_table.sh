@@ -126,6 +126,9 @@ awk '/completed/ { printf "%d %s %s %s %s %s\n", $1, $3, $4, $5, $7, $8 }' "$tmp
 	>"$tmp/seeds_got"
 check_showing "each row's a_deck, a_v, h_min are the CSV's X_k, its use the governing one on them" \
 	"$tmp/seeds_got" diff "$tmp/seeds_want" "$tmp/seeds_got"
+check "sweep --seeds: the CSV's use_governing is the governing use on the X_k columns" bash -c \
+	"awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) { split(\$i, w, \" \"); c[w[1]] = i } next } /^#/ { next }
+	{ printf \"%.1f\\n\", \$c[\"use_governing\"] }' '$tmp/seeds.csv' | diff - <(awk '{ print \$5 }' '$tmp/seeds_want')"
 # ---- the sweep's answer (M-9.9) under the rows: the CSV's '# allowed:' and '# fails:' lines ----
 check "300:500:10 on a terminal: exit 0" on_tty "$maglev" sweep "$tmp/s.scene" --speed 300:500:10 --quiet
 "$maglev" sweep "$tmp/s.scene" --speed 300:500:10 --quiet --csv "$tmp/ans.csv"
