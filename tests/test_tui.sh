@@ -188,7 +188,7 @@ for peak in "car body acceleration" "frame acceleration" "minimum gap" "largest 
 		sed -E 's/.* ([-0-9.e+]+ (m\/s\^2|mm|A)) +([0-9.]+) +([0-9.]+).*/\1 \3 \4/')
 	check_showing "save: maglev run gives the explorer's $peak ($want)" "$tmp/save.txt" test -n "$want" -a "$want" = "$got"
 done
-check_showing "peaks view: mid-span peaks by span" "$tmp/save.txt" hasre "$tmp/save.txt" '^9 +[0-9.]+ +[0-9.]+'
+check_showing "peaks view: mid-span peaks by span" "$tmp/save.txt" hasre "$tmp/save.txt" '^8 +[0-9.]+ +[0-9.]+'
 
 # --- open a scene file; a file that does not read leaves the scene as it was
 tui open_file scenes/default.scene <<EOF
@@ -344,7 +344,7 @@ key /
 type controller.ki
 key Enter
 EOF
-check_showing "80x24: ki's resolved value is shown, shortened to fit" "$tmp/ki80.txt" hasre "$tmp/ki80.txt" '^>ki +\= 5\.655 V\*m/\(A\*s\)'
+check_showing "80x24: ki's resolved value is shown, shortened to fit" "$tmp/ki80.txt" hasre "$tmp/ki80.txt" '^>ki +(auto )?= 5\.655 V\*m/\(A\*s\)'
 tui pin80 scenes/default.scene <<'EOF'
 wait
 key c

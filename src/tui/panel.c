@@ -49,6 +49,30 @@ static void param_show(const struct tui *t, const struct mg_param *p, char *buf,
 		snprintf(buf, len, "auto = %.4g %s", v, p->si_unit);
 }
 
+/* What of p's value fits in w columns: all of it (true), else what auto stands for, shortened
+ * ("= 5.655 V*m/(A*s)", "auto = 5.655"), else "auto", else cut with a sign of it. */
+static bool fit_value(const struct tui *t, const struct mg_param *p, char *shown, size_t len, int w)
+{
+	char value[PARAM_TEXT];
+	mg_param_get_text(&t->scene, p, value, sizeof value);
+	param_show(t, p, shown, len);
+	if ((int)strlen(shown) <= w)
+		return true;
+	double av;
+	if (is_auto(t, p) && auto_value(t, p, &av)) {
+		snprintf(shown, len, "= %.4g %s", av, p->si_unit);
+		if ((int)strlen(shown) > w)
+			snprintf(shown, len, "auto = %.4g", av);
+	}
+	if ((int)strlen(shown) > w)
+		snprintf(shown, len, "%s", value); /* "auto" alone */
+	if ((int)strlen(shown) > w && w > 1) {
+		shown[w - 1] = '\0';
+		strcat(shown, term_utf8() ? "\u2026" : ">");
+	}
+	return false;
+}
+
 static void keep_visible(struct tui *t, int h)
 {
 	if (h < 1)
@@ -63,10 +87,24 @@ static void keep_visible(struct tui *t, int h)
 		t->top = 0;
 }
 
+/* The name column: as wide as the longest name of the rows shown, so no name is cut; only a
+ * panel too narrow to keep 8 columns of value beside it cuts them (and says so). */
+static int name_width(const struct tui *t, struct rect r)
+{
+	int w = 1;
+	for (int row = t->top; row < t->top + r.h && row < t->n_rows; row++)
+		if (t->row_param[row] >= 0) {
+			int n = (int)strlen(mg_params[t->row_param[row]].key);
+			w = n > w ? n : w;
+		}
+	int most = r.w - 2 - 8;
+	return w < most ? w : most > 1 ? most : 1;
+}
+
 void params_draw(struct tui *t, struct rect r)
 {
 	keep_visible(t, r.h);
-	int keyw = 14;
+	int keyw = name_width(t, r);
 	for (int i = 0; i < r.h && t->top + i < t->n_rows; i++) {
 		int row = t->top + i, y = r.y + i;
 		if (t->row_param[row] < 0) {
@@ -75,7 +113,6 @@ void params_draw(struct tui *t, struct rect r)
 		}
 		const struct mg_param *p = &mg_params[t->row_param[row]];
 		char value[PARAM_TEXT], base[PARAM_TEXT];
-		param_show(t, p, value, sizeof value);
 		bool selected = row == t->sel;
 		enum term_role role = selected ? R_SELECT : R_NORMAL;
 		term_fill(y, r.x, r.w, role, ' ');
@@ -87,26 +124,29 @@ void params_draw(struct tui *t, struct rect r)
 		         selected  ? ">"
 		         : changed ? "*"
 		                   : " ");
-		term_put(y, r.x + 1, keyw, role, p->key);
+		if ((int)strlen(p->key) > keyw && keyw > 1) { /* cut, and said */
+			term_put(y, r.x + 1, keyw - 1, role, p->key);
+			term_put(y, r.x + keyw, 1, role, term_utf8() ? "\u2026" : ">");
+		} else {
+			term_put(y, r.x + 1, keyw, role, p->key);
+		}
 		int vx = r.x + 2 + keyw, vw = r.w - 2 - keyw;
 		if (selected && t->mode == MODE_EDIT) {
 			le_draw(&t->edit, y, vx, vw);
 			continue;
 		}
 		char shown[PARAM_TEXT];
-		param_show(t, p, shown, sizeof shown);
-		double av;
-		if ((int)strlen(shown) > vw && is_auto(t, p) && auto_value(t, p, &av)) {
-			/* what auto stands for, shortened until it fits: "= 5.655 V*m/(A*s)" */
-			snprintf(shown, sizeof shown, "= %.4g %s", av, p->si_unit);
-			if ((int)strlen(shown) > vw)
-				snprintf(shown, sizeof shown, "auto = %.4g", av);
-		}
-		if ((int)strlen(shown) > vw)
-			snprintf(shown, sizeof shown, "%s", value); /* "auto" alone */
-		if ((int)strlen(shown) > vw && vw > 1) {
-			shown[vw - 1] = '\0';
-			strcat(shown, term_utf8() ? "\u2026" : ">");
+		/* a value cut at the column fits whole where its own name is shorter: it moves left
+		 */
+		int own = r.w - 3 - (int)strlen(p->key);
+		if (!fit_value(t, p, shown, sizeof shown, vw) && own > vw) {
+			fit_value(t, p, shown, sizeof shown, own);
+			int n = (int)strlen(shown) < own ? (int)strlen(shown)
+			                                 : own; /* "…" is 3 bytes */
+			if (n > vw) {
+				vw = n;
+				vx = r.x + r.w - n;
+			}
 		}
 		term_put(y, vx, vw, selected ? R_SELECT : changed ? R_WARN : R_NORMAL, shown);
 	}

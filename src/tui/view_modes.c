@@ -31,6 +31,7 @@ struct modes_state {
 	struct mg_pole poles[MAX_POLES];
 	int n_poles;
 	enum mg_status st;
+	int scroll; /* lines of the pole list scrolled away */
 };
 
 static struct modes_state *state(struct tui *t)
@@ -164,9 +165,24 @@ static void pole_line(const struct mg_scene *sc, const struct mg_pole *p, int y,
 	}
 }
 
+/* The pole list's lines: each oscillation (one line a pair), the real poles' heading (-1),
+ * each real pole; their count. */
+static int pole_lines(const struct modes_state *cache, int *line)
+{
+	int n = 0;
+	for (int i = 0; i < cache->n_poles; i++)
+		if (cache->poles[i].im > 0.0)
+			line[n++] = i;
+	line[n++] = -1;
+	for (int i = 0; i < cache->n_poles; i++)
+		if (cache->poles[i].im == 0.0)
+			line[n++] = i;
+	return n;
+}
+
 /* The closed-loop poles: the oscillations (f_n, zeta), then the real poles (their rates); for a
- * train, the whole train's with each pole's cars. */
-static void draw_poles(const struct modes_state *cache, struct rect r)
+ * train, the whole train's with each pole's cars.  A list longer than the rows scrolls (j k). */
+static void draw_poles(struct modes_state *cache, struct rect r)
 {
 	const struct mg_scene *sc = &cache->scene;
 	bool train = sc->train.cars > 1;
@@ -181,17 +197,21 @@ static void draw_poles(const struct modes_state *cache, struct rect r)
 		term_putf(r.y + 1, r.x, r.w, R_DIM, "%8s %6s  %s", "f_n [Hz]", "zeta",
 		          "moves most");
 	}
-	int y = r.y + 2;
-	for (int i = 0; i < cache->n_poles && y < r.y + r.h; i++)
-		if (cache->poles[i].im > 0.0) /* one line a pair */
-			pole_line(sc, &cache->poles[i], y++, r);
-	if (y < r.y + r.h && train)
-		term_putf(y++, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "Re 1/s", "", "", "real poles");
-	else if (y < r.y + r.h)
-		term_putf(y++, r.x, r.w, R_DIM, "%8s %6s  %s", "Re [1/s]", "", "real poles");
-	for (int i = 0; i < cache->n_poles && y < r.y + r.h; i++)
-		if (cache->poles[i].im == 0.0)
-			pole_line(sc, &cache->poles[i], y++, r);
+	static int line[MAX_POLES + 1];
+	int total = pole_lines(cache, line);
+	struct rect list = {r.y + 2, r.x, r.h - 2, r.w};
+	struct tui_list l = tui_list_fit(list, total, &cache->scroll);
+	tui_list_marks(list, l, total, "line", "lines");
+	for (int k = 0; k < l.shown; k++) {
+		int i = line[l.first + k], y = l.y + k;
+		if (i >= 0)
+			pole_line(sc, &cache->poles[i], y, r);
+		else if (train)
+			term_putf(y, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "Re 1/s", "", "",
+			          "real poles");
+		else
+			term_putf(y, r.x, r.w, R_DIM, "%8s %6s  %s", "Re [1/s]", "", "real poles");
+	}
 }
 
 static void modes_draw(struct tui *t, struct rect r)
@@ -202,6 +222,20 @@ static void modes_draw(struct tui *t, struct rect r)
 	draw_poles(state(t), (struct rect){r.y, r.x + lw + 1, r.h, r.w - lw - 1});
 }
 
+static bool modes_key(struct tui *t, int key)
+{
+	int *scroll = &state(t)->scroll;
+	switch (key) {
+	case TK_UP:
+	case 'k': --*scroll; return true;
+	case TK_DOWN:
+	case 'j': ++*scroll; return true;
+	case TK_PGUP: *scroll -= 10; return true;
+	case TK_PGDN: *scroll += 10; return true;
+	}
+	return false;
+}
+
 static void modes_finish(struct tui *t)
 {
 	mg_girder_destroy(state(t)->g);
@@ -210,6 +244,8 @@ static void modes_finish(struct tui *t)
 const struct view_ops view_modes = {
     .name = "modes",
     .state_size = sizeof(struct modes_state),
+    .keys = "j k Up Down scroll the poles; PgUp PgDn a page",
     .draw = modes_draw,
+    .key = modes_key,
     .finish = modes_finish,
 };

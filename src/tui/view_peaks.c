@@ -194,14 +194,12 @@ static void peaks_draw(struct tui *t, struct rect r)
 	else /* the largest mid-span moment (M-6.9), where no pinned run takes the room */
 		snprintf(head + n, sizeof head - (size_t)n, " %13s", "M_max [kN*m]");
 	term_put(y++, r.x, r.w, R_HEADER, head);
-	int rows = bottom - y;
 	const struct mg_peaks *sp = &live.peaks, *sq = pin ? &pl.peaks : NULL; /* the spans' */
-	struct peaks_state *ps = state(t);
-	if (ps->scroll > sp->n_spans - rows)
-		ps->scroll = sp->n_spans - rows;
-	if (ps->scroll < 0)
-		ps->scroll = 0;
-	for (int j = ps->scroll; j < sp->n_spans && y < bottom; j++) {
+	struct rect list = {y, r.x, bottom - y, r.w};
+	struct tui_list l = tui_list_fit(list, sp->n_spans, &state(t)->scroll);
+	tui_list_marks(list, l, sp->n_spans, "span", "spans");
+	y = l.y;
+	for (int j = l.first; j < l.first + l.shown; j++) {
 		const struct mg_peak *u = &sp->span_deflection[j], *e = &sp->span_elastic[j];
 		const struct mg_peak *a = &sp->span_deck_acc[j];
 		char line[200];

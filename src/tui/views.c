@@ -84,6 +84,45 @@ void tui_plot_header(struct rect r, char *title, size_t len, const char *key, co
 	term_put(r.y, r.x + r.w - pl, pl, R_NORMAL, peak);
 }
 
+/* ---- a list taller than its rows: the rows shown and what is not ---- */
+
+struct tui_list tui_list_fit(struct rect r, int total, int *scroll)
+{
+	struct tui_list l = {0, total, r.y};
+	if (total <= r.h || r.h < 3) {
+		*scroll = 0;
+		l.shown = total < r.h ? total : r.h;
+		return l;
+	}
+	/* the last scroll shows the last item on the last row, a marker on the first */
+	int most = total - r.h + 1;
+	if (*scroll > most)
+		*scroll = most;
+	if (*scroll < 0)
+		*scroll = 0;
+	l.first = *scroll;
+	int rows = r.h - (l.first > 0);
+	l.y = r.y + (l.first > 0);
+	l.shown = total - l.first > rows ? rows - 1 : total - l.first;
+	return l;
+}
+
+void tui_list_marks(struct rect r, struct tui_list l, int total, const char *one, const char *many)
+{
+	char line[160];
+	int below = total - l.first - l.shown;
+	if (l.first > 0) {
+		snprintf(line, sizeof line, "-- %d %s above: k or PgUp --", l.first,
+		         l.first == 1 ? one : many);
+		term_put(r.y, r.x, r.w, R_WARN, line);
+	}
+	if (below > 0) {
+		snprintf(line, sizeof line, "-- %d more %s: j or PgDn --", below,
+		         below == 1 ? one : many);
+		term_put(l.y + l.shown, r.x, r.w, R_WARN, line);
+	}
+}
+
 const struct view_ops *const views[VIEW_COUNT] = {
     [VIEW_RUN] = &view_run,   [VIEW_PEAKS] = &view_peaks, [VIEW_SWEEP] = &view_sweep,
     [VIEW_ELEV] = &view_elev, [VIEW_LOOP] = &view_loop,   [VIEW_MODES] = &view_modes,

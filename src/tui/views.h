@@ -33,6 +33,18 @@ void tui_pad_range(double *lo, double *hi, double empty_lo);
 /** A plot's top line: title left, peak right; the title shortens to "key [unit]" to fit. */
 void tui_plot_header(struct rect r, char *title, size_t len, const char *key, const char *unit,
                      const char *peak);
+/** What of a list shows in its rows: from item first, shown items, the first on row y. */
+struct tui_list {
+	int first, shown, y;
+};
+/**
+ * A list of total items in the rows of r, scrolled by *scroll (clamped here):
+ * where it does not fit, the first row says how many are above (once
+ * scrolled) and the row below the last shown how many more there are.
+ */
+struct tui_list tui_list_fit(struct rect r, int total, int *scroll);
+/** Draws the markers of tui_list_fit's l: "-- 3 more spans: j or PgDn --" (one, many: "span"). */
+void tui_list_marks(struct rect r, struct tui_list l, int total, const char *one, const char *many);
 /* The width of a plot's left labels (values, names), in columns. */
 enum { LABEL_W = 8 };
 

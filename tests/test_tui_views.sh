@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The explorer's views at 80x24 and 100x32 (issue 25): what does not fit says
+# that it continues, names are whole, trains say their car in the plots and
+# switch it without a rerun, continuous girders drawn as they are.  Each case
+# drives `maglev tui` by a key script and asserts lines of the dumped text.
+# usage: test_tui_views.sh MAGLEV   (run from the project root)
+set -u
+maglev=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+. "$(dirname "$0")/lib.sh"
+export LC_ALL=C.UTF-8
+unset NO_COLOR
+hasre() { grep -Eq -- "$2" "$1"; } # dump matches the extended regex
+
+tui() { # NAME [ARGS...] < script: the final screen in $tmp/NAME.txt
+	local name=$1
+	shift
+	cat >"$tmp/$name.keys"
+	"$maglev" tui "$@" --script "$tmp/$name.keys" --dump "$tmp/$name.txt" 2>"$tmp/$name.err"
+	local rc=$?
+	if [ $rc -ne 0 ]; then bad "$name: exit status $rc" "$tmp/$name.err"; fi
+}
+
+# --- the peak table's spans: 12 spans, 8 shown at 80x24, the rest said below, then above
+tui peaks scenes/default.scene <<'EOF'
+wait
+key 2
+wait
+EOF
+check_showing "peaks 80x24: the spans not shown are said (4 more spans: j or PgDn)" "$tmp/peaks.txt" \
+	hasre "$tmp/peaks.txt" '^-- 4 more spans: j or PgDn --'
+tui peaks_j scenes/default.scene <<'EOF'
+wait
+key 2
+wait
+key j
+key j
+EOF
+check_showing "peaks 80x24, scrolled by 2: the 2 spans above said" "$tmp/peaks_j.txt" \
+	hasre "$tmp/peaks_j.txt" '^-- 2 spans above: k or PgUp --'
+check_showing "peaks 80x24, scrolled by 2: the 3 spans below said" "$tmp/peaks_j.txt" \
+	hasre "$tmp/peaks_j.txt" '^-- 3 more spans: j or PgDn --'
+check_showing "peaks 80x24, scrolled by 2: spans 3 to 9 shown, not 2 or 10" "$tmp/peaks_j.txt" \
+	bash -c "grep -Eq '^3 +[0-9.]+ ' '$tmp/peaks_j.txt' && grep -Eq '^9 +[0-9.]+ ' '$tmp/peaks_j.txt' && ! grep -Eq '^(2|10) +[0-9.]+ ' '$tmp/peaks_j.txt'"
+tui peaks_end scenes/default.scene <<'EOF'
+wait
+key 2
+wait
+key PgDn
+EOF
+check_showing "peaks 80x24, at the end: span 12 shown, nothing said below" "$tmp/peaks_end.txt" \
+	bash -c "grep -Eq '^12 +[0-9.]+ ' '$tmp/peaks_end.txt' && ! grep -q 'more spans' '$tmp/peaks_end.txt'"
+
+# --- the pole list of the modes view (6): longer than its rows at 80x24
+tui poles scenes/default.scene <<'EOF'
+wait
+key 6
+EOF
+check_showing "modes 80x24: the poles not shown are said" "$tmp/poles.txt" \
+	hasre "$tmp/poles.txt" ' -- [0-9]+ more lines: j or PgDn --$'
+tui poles_end scenes/default.scene <<'EOF'
+wait
+key 6
+key PgDn
+EOF
+check_showing "modes 80x24, at the end: the lines above said, none below" "$tmp/poles_end.txt" \
+	bash -c "grep -Eq ' -- [0-9]+ lines above: k or PgUp --$' '$tmp/poles_end.txt' && ! grep -q 'more lines' '$tmp/poles_end.txt'"
+
+# --- the parameter panel: names whole at 80 and 100 columns
+for size in 80x24 100x32; do
+	tui "names$size" scenes/default.scene --size "$size" <<'EOF'
+wait
+EOF
+	check_showing "panel $size: support_stiffness and support_rotation whole" "$tmp/names$size.txt" \
+		bash -c "grep -Eq '^ support_stiffness( |$)' '$tmp/names$size.txt' && grep -Eq '^ support_rotation( |$)' '$tmp/names$size.txt'"
+	tui "coupler$size" scenes/default.scene --size "$size" <<'EOF'
+wait
+key /
+type train.coupler_damping
+key Enter
+EOF
+	check_showing "panel $size: coupler_stiffness and coupler_damping whole" "$tmp/coupler$size.txt" \
+		bash -c "grep -Eq '^ coupler_stiffness ' '$tmp/coupler$size.txt' && grep -Eq '^>coupler_damping ' '$tmp/coupler$size.txt'"
+done
+finish
