@@ -83,4 +83,28 @@ EOF
 	check_showing "panel $size: coupler_stiffness and coupler_damping whole" "$tmp/coupler$size.txt" \
 		bash -c "grep -Eq '^ coupler_stiffness ' '$tmp/coupler$size.txt' && grep -Eq '^>coupler_damping ' '$tmp/coupler$size.txt'"
 done
+# --- a train: the plots say their car; ] shows car 2 of the last run, no run again
+tui train1 scenes/default.scene --set train.cars=3 <<'EOF'
+wait
+EOF
+check_showing "train: each car's plot says car 1 in its title line" "$tmp/train1.txt" \
+	hasre "$tmp/train1.txt" '│a_v \[m/s\^2\] car 1 '
+tui train2 scenes/default.scene --set train.cars=3 <<'EOF'
+wait
+key ]
+key ,
+key ,
+key ,
+EOF
+check_showing "train, ]: the plots' titles say car 2" "$tmp/train2.txt" \
+	hasre "$tmp/train2.txt" '│a_v \[m/s\^2\] car 2 .* at [0-9.]+ s$'
+check_showing "train, ]: no run started (the status is still run 1's)" "$tmp/train2.txt" \
+	bash -c "grep -q '^run 1 completed' '$tmp/train2.txt' && ! grep -Eq '^run [2-9]' '$tmp/train2.txt'"
+read -r shown at < <(sed -nE 's/.*│a_v \[m\/s\^2\] car 2 +([-0-9.e+]+) at ([0-9.]+) s$/\1 \2/p' "$tmp/train2.txt")
+"$maglev" run scenes/default.scene --set train.cars=3 --csv "$tmp/train.csv" >/dev/null 2>&1
+read -r want car1 < <(awk -F, -v t="${at:-nan}" 'NR == 1 { for (i = 1; i <= NF; i++) {
+		if ($i ~ /^car2_body_acc /) c2 = i; if ($i ~ /^car1_body_acc /) c1 = i }; next }
+	/^#/ { next } ($1 - t) ^ 2 < 1e-10 { printf "%.4g %.4g\n", $c2, $c1; exit }' "$tmp/train.csv")
+check_showing "train, ]: a_v at the cursor ($shown at ${at:-?} s) is maglev run --csv's car2_body_acc (${want:-none}), not car 1's (${car1:-none})" \
+	"$tmp/train2.txt" test -n "${want:-}" -a "${shown:-x}" = "${want:-y}" -a "${want:-}" != "${car1:-}"
 finish

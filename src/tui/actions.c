@@ -385,8 +385,8 @@ static void act_rerun(struct tui *t)
 	t->edit_run = t->run ? t->run->id : 0;
 }
 
-/* [ and ]: the car of a train whose channels and peaks are shown; the run starts again
- * to sample it (its samples hold one car's channels). */
+/* [ and ]: the car of a train whose channels and peaks are shown; a run samples every car,
+ * so the last run (and the pinned one) show it at once, with no rerun. */
 static void pick_car(struct tui *t, int step)
 {
 	int cars = t->scene.train.cars;
@@ -396,7 +396,10 @@ static void pick_car(struct tui *t, int step)
 	}
 	t->car = ((t->car + step) % cars + cars) % cars;
 	tui_message(t, R_GOOD, "showing car %d of %d", t->car + 1, cars);
-	act_rerun(t);
+	if (t->run)
+		run_show_car(t->run, t->car);
+	if (t->pinned && t->pinned != t->run)
+		run_show_car(t->pinned, t->car);
 }
 
 static void act_car_next(struct tui *t)

@@ -65,7 +65,8 @@ struct tui_run *run_create(const struct mg_scene *scene, int id, int car)
 	if (!r)
 		return NULL;
 	r->id = id;
-	r->car = car < 0 ? 0 : car >= scene->train.cars ? scene->train.cars - 1 : car;
+	r->cars = scene->train.cars < 1 ? 1 : scene->train.cars;
+	r->car = car < 0 ? 0 : car >= r->cars ? r->cars - 1 : car;
 	r->scene = *scene;
 	mg_derive(scene, &r->derived);
 	int steps = r->derived.n_steps + 1;
@@ -73,7 +74,8 @@ struct tui_run *run_create(const struct mg_scene *scene, int id, int car)
 	if (r->stride < 1)
 		r->stride = 1;
 	r->cap = steps / r->stride + 2;
-	r->s = malloc((size_t)r->cap * sizeof *r->s);
+	r->all = malloc((size_t)r->cap * (size_t)r->cars * sizeof *r->all);
+	r->s = r->all ? r->all + (size_t)r->car * (size_t)r->cap : NULL;
 	/* pictures at 60 a simulated second (smoother than a video), at most MAX_PICTURES: each
 	 * is a profile of PIC_POINTS deflections, which on girders costs a mode shape each */
 	r->pic_every = (steps + MAX_PICTURES - 1) / MAX_PICTURES;
@@ -89,8 +91,8 @@ struct tui_run *run_create(const struct mg_scene *scene, int id, int car)
 	       hi = r->derived.route + r->derived.train_length;
 	r->pic_x0 = lo;
 	r->pic_dx = (hi - lo) / (PIC_POINTS - 1);
-	if (!r->s || !r->pic) {
-		free(r->s);
+	if (!r->all || !r->pic) {
+		free(r->all);
 		free(r->pic);
 		free(r);
 		return NULL;
@@ -109,7 +111,7 @@ void run_destroy(struct tui_run *r)
 	if (!r)
 		return;
 	pthread_mutex_destroy(&r->lock);
-	free(r->s);
+	free(r->all);
 	free(r->pic);
 	free(r);
 }
@@ -119,6 +121,13 @@ void run_read_live(struct tui_run *r, struct run_live *out)
 	pthread_mutex_lock(&r->lock);
 	*out = r->live;
 	pthread_mutex_unlock(&r->lock);
+	memcpy(out->ch, out->car_ch[r->car], sizeof out->ch);
+}
+
+void run_show_car(struct tui_run *r, int car)
+{
+	r->car = car < 0 ? 0 : car >= r->cars ? r->cars - 1 : car;
+	r->s = r->all + (size_t)r->car * (size_t)r->cap;
 }
 
 /* What the worker keeps while it runs. */
@@ -189,16 +198,20 @@ static bool on_step(const struct mg_sim *sim, void *user)
 	struct tui_run *r = w->r;
 	struct sample s;
 	atomic_store(&r->preparing, false);
-	take_sample(sim, r->car, &s);
 	mg_peaks_update(&w->live.peaks, sim);
-	for (int c = 0; c < CH_COUNT; c++)
-		offer(&w->live.ch[c], s.v[c], channel_info[c].minimum, &s);
+	int n = atomic_load_explicit(&r->n, memory_order_relaxed);
+	bool keep = w->step % r->stride == 0 && n < r->cap;
+	for (int car = 0; car < r->cars; car++) { /* every car's: [ ] shows another at once */
+		take_sample(sim, car, &s);
+		for (int c = 0; c < CH_COUNT; c++)
+			offer(&w->live.car_ch[car][c], s.v[c], channel_info[c].minimum, &s);
+		if (keep)
+			r->all[(size_t)car * (size_t)r->cap + (size_t)n] = s;
+	}
 	w->live.steps = w->step;
 	w->live.t = s.t;
 	w->live.x = s.x;
-	int n = atomic_load_explicit(&r->n, memory_order_relaxed);
-	if (w->step % r->stride == 0 && n < r->cap) {
-		r->s[n] = s;
+	if (keep) {
 		atomic_store_explicit(&r->n, n + 1, memory_order_release);
 		if (n == 1)
 			r->first_sample = mg_now_s();

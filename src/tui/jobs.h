@@ -90,7 +90,8 @@ struct ch_peak {
 /* What the UI may read of a run in progress, under the run's lock. */
 struct run_live {
 	struct mg_peaks peaks;       /* exactly as mg_run() folds them */
-	struct ch_peak ch[CH_COUNT]; /* every step, not only the sampled ones */
+	struct ch_peak ch[CH_COUNT]; /* the car shown's: every step, not only the sampled ones */
+	struct ch_peak car_ch[MG_MAX_CARS][CH_COUNT]; /* each car's (run_read_live fills ch) */
 	int steps;
 	double t, x; /* the last step: s, m */
 };
@@ -99,12 +100,14 @@ enum run_state { RUN_RUNNING, RUN_PAUSED, RUN_DONE, RUN_CANCELLED, RUN_FAILED };
 
 struct tui_run {
 	int id;
-	int car;               /* the car its samples follow (0-based) */
+	int car;               /* the car shown (0-based): s and ch are its (run_show_car) */
+	int cars;              /* the cars sampled: every car of the train */
 	struct mg_scene scene; /* checked */
 	struct mg_derived derived;
-	int stride;       /* every stride-th step is sampled */
-	int cap;          /* samples allocated */
-	struct sample *s; /* s[0 .. n-1] are written */
+	int stride;         /* every stride-th step is sampled */
+	int cap;            /* samples allocated */
+	struct sample *s;   /* the car shown's samples: s[0 .. n-1] are written */
+	struct sample *all; /* every car's: car c's from all + c * cap */
 	atomic_int n;
 	int pic_every;         /* every pic_every-th step is pictured */
 	int pic_cap;           /* pictures allocated */
@@ -125,9 +128,11 @@ struct tui_run {
 	struct runner *runner;
 };
 
-/** A run of a checked scene whose samples follow car (clamped to its cars), not started.
- * NULL on allocation failure. */
+/** A run of a checked scene, not started, that samples every car and shows car (clamped to
+ * its cars).  NULL on allocation failure. */
 struct tui_run *run_create(const struct mg_scene *scene, int id, int car);
+/** Shows another car of the run (clamped to its cars): its samples and peaks, no rerun. */
+void run_show_car(struct tui_run *r, int car);
 void run_destroy(struct tui_run *r);
 /** Copies the live part under the lock. */
 void run_read_live(struct tui_run *r, struct run_live *out);

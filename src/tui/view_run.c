@@ -181,6 +181,33 @@ static struct ch_peak channel_peak(const struct run_live *live, int c)
 	    .v = k->value, .t = k->at.t, .x = k->at.x_front, .span = j + 1, .set = true};
 }
 
+/* A train's strip says whose it is in its title: "a_v [m/s^2] car 2 of 3: car body
+ * acceleration", where that does not fit "a_v [m/s^2] car 2", then the peak without its word
+ * ("-3.836 at 0.328 s span 1"); the speed, the train's, says none. */
+static void car_title(const struct tui_run *run, int c, int w, char *title, size_t tl, char *peak,
+                      size_t pl)
+{
+	const struct channel_info *ci = &channel_info[c];
+	if (run->cars < 2 || mg_channels[ci->id].per != MG_PER_CAR)
+		return;
+	snprintf(title, tl, "%s [%s] car %d of %d: %s", ci->key, ci->unit, run->car + 1, run->cars,
+	         ci->label);
+	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+		return;
+	snprintf(title, tl, "%s [%s] car %d", ci->key, ci->unit, run->car + 1);
+	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+		return;
+	char word[200];
+	const char *v = strchr(peak, ' ');
+	if (v && (strncmp(peak, "peak ", 5) == 0 || strncmp(peak, "min ", 4) == 0)) {
+		snprintf(word, sizeof word, "%s", v + 1);
+		char *comma = strstr(word, ", span");
+		if (comma)
+			memmove(comma, comma + 1, strlen(comma));
+		snprintf(peak, pl, "%s", word);
+	}
+}
+
 static void draw_strip(struct tui *t, int c, struct rect r, const struct run_live *live,
                        const struct run_live *pin_live)
 {
@@ -213,6 +240,7 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 		if ((int)(strlen(title) + strlen(peak) + strlen(d)) + 2 <= r.w)
 			strcat(peak, d);
 	}
+	car_title(run, c, r.w, title, sizeof title, peak, sizeof peak);
 	tui_plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
