@@ -308,15 +308,18 @@ wait
 key 4
 EOF
 check_showing "elevation: its tab is the active one" "$tmp/elev.txt" hasre "$tmp/elev.txt" '4 elev +5 loop +6 modes +\? help'
-check_showing "elevation: the readout states the magnification" "$tmp/elev.txt" \
-	hasre "$tmp/elev.txt" '^t 2\.925 s +x 325\.0 m +span 12 +vertical x[0-9.]+ \(1 dot [0-9.]+ mm\)'
+check_showing "elevation: the readout, and the scales under it" "$tmp/elev.txt" \
+	hasre "$tmp/elev.txt" '^t 2\.925 s +x 325\.0 m +span 12 +keys'
 check_showing "elevation: the route's ends on its axis" "$tmp/elev.txt" hasre "$tmp/elev.txt" '^-25 m +x along the route.* 325 m$'
 mm=$("$py" tests/tui_elev.py "$tmp/elev.txt" readout mm)
+settled=$("$py" tests/tui_elev.py "$tmp/elev.txt" readout settled)
 d0=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 0)
-d6=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 150)
-# the bowl settles support 6 (x = 150 m) by 0.1 m, support 0 not at all: 100 mm / (mm a dot)
-check_showing "elevation: the girder over the most settled pier is $((d6 - d0)) dots lower than over pier 0 (100 mm at $mm mm a dot, +-1.5)" \
-	"$tmp/elev.txt" awk -v d="$((d6 - d0))" -v mm="$mm" 'BEGIN { p = 100 / mm; exit !(d > p - 1.5 && d < p + 1.5) }'
+d6=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 145)
+# the bowl settles support 6 (x = 150 m) by 100 mm, support 5 by 50 (1 - cos(150 deg)) =
+# 93.30 mm (docs/model.md sec. 2.2), support 0 not at all: 5 m before support 6 (clear of its
+# joint) the static line is 98.66 mm down, in dots of the settled line
+check_showing "elevation: the girder 5 m before the most settled pier is $((d6 - d0)) dots lower than over pier 0 (98.66 mm at $settled mm a dot, +-1.5)" \
+	"$tmp/elev.txt" awk -v d="$((d6 - d0))" -v mm="$settled" 'BEGIN { p = 98.66 / mm; exit !(d > p - 1.5 && d < p + 1.5) }'
 tui elev_mid scenes/default.scene <<'EOF'
 wait
 key 4

@@ -107,4 +107,69 @@ read -r want car1 < <(awk -F, -v t="${at:-nan}" 'NR == 1 { for (i = 1; i <= NF; 
 	/^#/ { next } ($1 - t) ^ 2 < 1e-10 { printf "%.4g %.4g\n", $c2, $c1; exit }' "$tmp/train.csv")
 check_showing "train, ]: a_v at the cursor ($shown at ${at:-?} s) is maglev run --csv's car2_body_acc (${want:-none}), not car 1's (${car1:-none})" \
 	"$tmp/train2.txt" test -n "${want:-}" -a "${shown:-x}" = "${want:-y}" -a "${want:-}" != "${car1:-}"
+# --- continuous girders: joints (a gap in the deck) only where girders meet, bearings by kind
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
+tui cont1 scenes/default.scene <<'EOF'
+wait
+key 4
+EOF
+tui cont3 scenes/default.scene --set guideway.continuous=3 <<'EOF'
+wait
+key 4
+EOF
+# a dot column is 350 m / 159 = 2.2 m: 52.2 m is one column past support 2 (x = 50 m)
+simple=$("$py" tests/tui_elev.py "$tmp/cont1.txt" dots 52.2)
+over=$("$py" tests/tui_elev.py "$tmp/cont3.txt" dots 52.2)
+joint=$("$py" tests/tui_elev.py "$tmp/cont3.txt" dots 77.2)
+check_showing "elevation, simple spans: a joint at support 2 (no deck a column past it: $simple dots)" \
+	"$tmp/cont1.txt" test "$simple" -eq 0
+check_showing "elevation, 3 spans a girder: the deck runs on over support 2 ($over dots a column past it)" \
+	"$tmp/cont3.txt" test "$over" -gt 0
+check_showing "elevation, 3 spans a girder: a joint at support 3, where girders meet ($joint dots)" \
+	"$tmp/cont3.txt" test "$joint" -eq 0
+tui cont1_route scenes/default.scene <<'EOF'
+wait
+EOF
+tui cont3_route scenes/default.scene --set guideway.continuous=3 <<'EOF'
+wait
+EOF
+check_showing "route strip, simple spans: a joint at every support" "$tmp/cont1_route.txt" \
+	hasre "$tmp/cont1_route.txt" '│route +┬──┬──┬─┬──┬──┬──┬─┬──┬──┬──┬─┬──'
+check_showing "route strip, 3 spans a girder: joints at supports 0 3 6 9 12, crossed supports between" \
+	"$tmp/cont3_route.txt" hasre "$tmp/cont3_route.txt" '│route +┬──┼──┼─┬──┼──┼──┬─┼──┼──┬──┼─┼──'
+tui bearings scenes/default.scene --set guideway.continuous=4 \
+	--set 'guideway.support_rotation=rigid,0,0,0,500MN*m/rad,0,0,0,rigid,0,0,0,rigid' <<'EOF'
+wait
+key 4
+EOF
+count() { grep -o "$2" "$1" | wc -l; }
+# each glyph once more in the legend on the readout line
+check_showing "elevation: bearings as they are: 3 clamped, 1 restrained, 9 pinned" "$tmp/bearings.txt" \
+	test "$(count "$tmp/bearings.txt" █)" -eq 4 -a "$(count "$tmp/bearings.txt" ◆)" -eq 2 -a "$(count "$tmp/bearings.txt" ▲)" -eq 10
+check_showing "elevation: the bearings drawn are named on the readout line" "$tmp/bearings.txt" \
+	hasre "$tmp/bearings.txt" '^t .* keys \+ - , \. W ▲ pinned ◆ restrained █ clamped'
+tui elastic scenes/default.scene --set guideway.support_stiffness=2000MN/m <<'EOF'
+wait
+key 4
+EOF
+check_showing "elevation: 13 elastic bearings (guideway.support_stiffness), named once" "$tmp/elastic.txt" \
+	test "$(count "$tmp/elastic.txt" ≀)" -eq 14 -a "$(grep -c '≀ elastic' "$tmp/elastic.txt")" -eq 1
+
+# --- the elevation's two scales: stated, fixed while the run plays
+tui elev_play scenes/default.scene <<EOF
+wait
+key 4
+key P
+key r
+sleep 1200
+dump $tmp/elev_early.txt
+wait
+EOF
+early=$(sed -n 4p "$tmp/elev_early.txt")
+late=$(sed -n 4p "$tmp/elev_play.txt")
+check_showing "elevation: the scales' line says mm a dot of the settled line and of the motion about it" \
+	"$tmp/elev_play.txt" hasre "$tmp/elev_play.txt" '^1 dot: settled line 5 mm, motion about it 0\.5 mm \(\+ -\)'
+check_showing "elevation: the scales while it plays (t $(sed -nE 's/^t ([0-9.]+) s.*/\1/p' "$tmp/elev_early.txt") s) are the run's end's ($early)" \
+	"$tmp/elev_early.txt" test -n "$early" -a "$early" = "$late" -a "$(grep -c '^t 2.925 s' "$tmp/elev_early.txt")" -eq 0
 finish

@@ -4,16 +4,22 @@ braille dots of its canvas (between the readout line, which starts with
 the readout's numbers.  Prints what is asked:
   deck X        the topmost dot row at route position X (m), in dots
   car_front     x (m) of the front magnet's mark (the car's front end)
-  readout KEY   the readout's t, x or mm (mm per dot)"""
+  dots X        how many dots the column at route position X (m) has
+  readout KEY   the readout's t, x, settled (mm a dot of the settled line) or mm
+                (mm a dot of the motion about it)"""
 import re
 import sys
 
 lines = open(sys.argv[1], encoding="utf-8").read().split("\n")
-top = next(i for i, l in enumerate(lines) if l.startswith("t ") and "vertical x" in l)
+top = next(i for i, l in enumerate(lines) if re.match(r"t [0-9.]+ s +x ", l))
 axis = next(i for i, l in enumerate(lines) if "x along the route" in l)
 readout = lines[top]
-m = re.match(r"t ([0-9.]+) s +x ([-0-9.]+) m .*\(1 dot ([0-9.e+-]+) mm\)", readout)
-values = {"t": float(m.group(1)), "x": float(m.group(2)), "mm": float(m.group(3))}
+m = re.match(r"t ([0-9.]+) s +x ([-0-9.]+) m ", readout)
+s = re.match(r"1 dot: .*settled line[^0-9]* ([0-9.e+-]+) mm.* motion about it[^0-9]* ([0-9.e+-]+) mm",
+             lines[top + 1])
+values = {"t": float(m.group(1)), "x": float(m.group(2)), "settled": float(s.group(1)),
+          "mm": float(s.group(2))}
+top += 1  # the scales' line: the canvas starts under it
 ax = re.findall(r"(-?[0-9.]+) m", lines[axis])
 x0, x1 = float(ax[0]), float(ax[-1])
 px = 2 * 80
@@ -36,6 +42,9 @@ what = sys.argv[2]
 if what == "deck":
     c = column(float(sys.argv[3]))
     print(min(y for (x, y) in dots if x == c))
+elif what == "dots":
+    c = column(float(sys.argv[3]))
+    print(sum(1 for (x, y) in dots if x == c))
 elif what == "car_front":
     # the magnets are marked by a glyph under the frame (view_elev.c), the front
     # one (magnet 1) at the car's front end: the rightmost mark's cell, in x

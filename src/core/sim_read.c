@@ -77,6 +77,13 @@ void mg_sim_deflection(const struct mg_sim *s, double x, double *u, double *u_x)
 		*u_x = usx + udx;
 }
 
+double mg_sim_static_deflection(const struct mg_sim *s, double x)
+{
+	double us, usx;
+	sim_static_line(s, x, &us, &usx);
+	return us;
+}
+
 const struct mg_frame *mg_sim_frame(const struct mg_sim *s)
 {
 	return &s->frame;

@@ -219,6 +219,9 @@ static bool on_step(const struct mg_sim *sim, void *user)
 	int np = atomic_load_explicit(&r->n_pic, memory_order_relaxed);
 	bool last = w->step >= r->derived.n_steps; /* the end is always pictured */
 	if ((w->step % r->pic_every == 0 || last) && np < r->pic_cap) {
+		for (int i = 0; np == 0 && i < PIC_POINTS; i++) /* it does not move: once */
+			r->u_static[i] =
+			    (float)mg_sim_static_deflection(sim, r->pic_x0 + i * r->pic_dx);
 		take_picture(sim, r, &r->pic[np]);
 		atomic_store_explicit(&r->n_pic, np + 1, memory_order_release);
 	}

@@ -109,10 +109,11 @@ struct tui_run {
 	struct sample *s;   /* the car shown's samples: s[0 .. n-1] are written */
 	struct sample *all; /* every car's: car c's from all + c * cap */
 	atomic_int n;
-	int pic_every;         /* every pic_every-th step is pictured */
-	int pic_cap;           /* pictures allocated */
-	double pic_x0, pic_dx; /* the pictures' profile: x0 + i dx, m */
-	struct picture *pic;   /* pic[0 .. n_pic-1] are written */
+	int pic_every;              /* every pic_every-th step is pictured */
+	int pic_cap;                /* pictures allocated */
+	double pic_x0, pic_dx;      /* the pictures' profile: x0 + i dx, m */
+	float u_static[PIC_POINTS]; /* the static line U there (m, down), with the first picture */
+	struct picture *pic;        /* pic[0 .. n_pic-1] are written */
 	atomic_int n_pic;
 	atomic_int state; /* enum run_state */
 	pthread_mutex_t lock;

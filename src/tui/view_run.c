@@ -94,10 +94,19 @@ static void draw_route(struct tui *t, int y, int x, int w, const struct tui_run 
 		return;
 	for (int i = 0; i < pw; i++)
 		term_cell(y, px + i, R_REF, tui_glyph(G_HLINE));
+	/* a joint (girders meet, or the route ends) as ever; a support a girder runs on over
+	 * (guideway.continuous > 1) crossed by it */
+	bool joint[MG_MAX_SPANS + 1] = {false};
+	for (int g = 0; g < mg_girder_count(s); g++) {
+		int first, count;
+		mg_girder_spans(s, g, &first, &count);
+		joint[first - 1] = joint[first - 1 + count] = true;
+	}
 	for (int j = 0; j <= s->guideway.n_spans; j++) {
 		int c = (int)lround((mg_support_x(s, j) - start) / (end - start) * (pw - 1));
+		unsigned over = term_utf8() ? 0x253c : '#'; /* ┼ */
 		if (c >= 0 && c < pw)
-			term_cell(y, px + c, R_REF, tui_glyph(G_SUPPORT));
+			term_cell(y, px + c, R_REF, joint[j] ? tui_glyph(G_SUPPORT) : over);
 	}
 	int m = marker_sample(t, r);
 	if (m < 0)

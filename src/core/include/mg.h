@@ -672,6 +672,9 @@ int mg_sim_span_under(const struct mg_sim *sim, int car);
 double mg_sim_midspan_static(const struct mg_sim *sim, int span);
 /** The guideway's deflection U + u_d (m, down) and its slope at route position x now. */
 void mg_sim_deflection(const struct mg_sim *sim, double x, double *u, double *u_x);
+/** The static line U (m, down) of the settled supports at route position x (sec. 2.2, M-6.6):
+ * the part of mg_sim_deflection that does not move. */
+double mg_sim_static_deflection(const struct mg_sim *sim, double x);
 
 /* ---- bending moments, shears and reactions (src/core/moments.c, M-6.9) ---- */
 
