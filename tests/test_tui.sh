@@ -386,12 +386,12 @@ key 5
 wait
 EOF
 "$maglev" bode default --set controller.gap_gain=10 --set controller.rate_gain=0 >"$tmp/bode5.txt"
-g1=$(sed -n '/open loop L(s)/,/^$/p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   x\([0-9.]*\) .* at \([0-9.]*\) Hz.*/\1 at \2/p')
-g2=$(sed -n '/every magnet/,$p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   x\([0-9.]*\) .* at \([0-9.]*\) Hz.*/\1 at \2/p')
-check_showing "loop view: magnet 1's gain margin is maglev bode's (x$g1 Hz)" "$tmp/loop5.txt" has "$tmp/loop5.txt" "gain margin x$g1 Hz"
-check_showing "loop view: every loop's margin is maglev bode's (x$g2 Hz)" "$tmp/loop5.txt" has "$tmp/loop5.txt" "every loop: up x$g2 Hz"
+g1=$(sed -n '/open loop L(s)/,/^$/p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   \(x[0-9.]* ([-+0-9.]* dB) at [0-9.]* Hz\).*/\1/p')
+g2=$(sed -n '/every magnet/,$p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   \(x[0-9.]* ([-+0-9.]* dB) at [0-9.]* Hz\).*/\1/p')
+check_showing "loop view: magnet 1's gain margin is maglev bode's ($g1)" "$tmp/loop5.txt" test -n "$g1" -a "$(grep -cF "gain margin $g1" "$tmp/loop5.txt")" -eq 1
+check_showing "loop view: every loop's margin is maglev bode's ($g2)" "$tmp/loop5.txt" test -n "$g2" -a "$(grep -cF "every loop together: gain margin $g2" "$tmp/loop5.txt")" -eq 1
 check_showing "loop view: a Bode plot and a root locus in braille" "$tmp/loop5.txt" \
-	bash -c "grep -q 'gain \[dB\] and phase \[deg\]' '$tmp/loop5.txt' && grep -q 'locus of every loop (k)' '$tmp/loop5.txt' && grep -q $'\xe2\xa3' '$tmp/loop5.txt'"
+	bash -c "grep -q 'gain \[dB\] and phase \[deg\]' '$tmp/loop5.txt' && grep -q 'every loop (k)' '$tmp/loop5.txt' && grep -q $'\xe2\xa3' '$tmp/loop5.txt'"
 tui loop5r scenes/default.scene --set controller.gap_gain=10 --set controller.rate_gain=0 <<'EOF'
 wait
 key 5
@@ -400,7 +400,7 @@ key g
 wait
 EOF
 kcr=$("$maglev" tune default --method poles | sed -n 's/.*K_cr = \([0-9.]*\) 1\/m.*/\1/p' | head -1)
-up=$(sed -n 's/.*every loop: up x\([0-9.]*\) at.*/\1/p' "$tmp/loop5r.txt")
+up=$(sed -n 's/.*every loop together: gain margin x\([0-9.]*\) .*/\1/p' "$tmp/loop5r.txt")
 check_showing "loop view, rigid (g): the locus crosses the axis at x$up = tune's K_cr $kcr / 10 (4 digits)" "$tmp/loop5r.txt" \
 	awk -v u="$up" -v k="$kcr" 'BEGIN { exit !(u * 10 / k > 0.9995 && u * 10 / k < 1.0005) }'
 check_showing "loop view, rigid: says so" "$tmp/loop5r.txt" has "$tmp/loop5r.txt" "rigid guideway (g)"

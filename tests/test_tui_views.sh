@@ -172,4 +172,31 @@ check_showing "elevation: the scales' line says mm a dot of the settled line and
 	"$tmp/elev_play.txt" hasre "$tmp/elev_play.txt" '^1 dot: settled line 5 mm, motion about it 0\.5 mm \(\+ -\)'
 check_showing "elevation: the scales while it plays (t $(sed -nE 's/^t ([0-9.]+) s.*/\1/p' "$tmp/elev_early.txt") s) are the run's end's ($early)" \
 	"$tmp/elev_early.txt" test -n "$early" -a "$early" = "$late" -a "$(grep -c '^t 2.925 s' "$tmp/elev_early.txt")" -eq 0
+# --- the loop view (5): the margins in maglev bode's words, the locus's axes, ticks and legend
+tui loop scenes/default.scene <<'EOF'
+wait
+key 5
+wait
+EOF
+"$maglev" bode scenes/default.scene >"$tmp/bode.txt" 2>&1
+check_showing "loop: magnet 1's gain margin as maglev bode says it (none: the phase never reaches -180 deg where |L| < 1)" \
+	"$tmp/loop.txt" bash -c "grep -q 'gain margin   none: the phase never reaches -180 deg where |L| < 1' '$tmp/bode.txt' && grep -q '^stable; gain margin none: the phase never reaches -180 deg where |L| < 1' '$tmp/loop.txt'"
+check_showing "loop: its lower margin as maglev bode says it (none: any smaller gain holds)" "$tmp/loop.txt" \
+	hasre "$tmp/loop.txt" '^  lower margin none: any smaller gain holds; phase margin 97\.7 deg at 5\.52 Hz$'
+check_showing "loop: every loop's gain margin as maglev bode says it (none: stable up to x1000)" \
+	"$tmp/loop.txt" bash -c "grep -q 'gain margin   none: stable up to x1000' '$tmp/bode.txt' && grep -q '^every loop together: gain margin none: stable up to x1000' '$tmp/loop.txt'"
+check_showing "loop: every loop's lower margin with its dB and what happens there, as maglev bode" \
+	"$tmp/loop.txt" bash -c "grep -q 'lower margin  x0.003683 (-48.68 dB) at 0.2466 Hz' '$tmp/bode.txt' && grep -q '^  lower margin x0.003683 (-48.68 dB) at 0.2466 Hz: a pole pair oscillates there' '$tmp/loop.txt'"
+check_showing "locus: both axes named in 1/s, the imaginary one in Hz too" "$tmp/loop.txt" \
+	bash -c "grep -Eq ' Im 1/s .* Hz$' '$tmp/loop.txt' && grep -Eq ' Re 1/s +-?[0-9]' '$tmp/loop.txt'"
+# each imaginary tick: w [1/s] on the left, w / 2 pi [Hz] on the right, to the 2 digits shown
+ticks=$(sed -nE 's/.* (-?[0-9.]+) +[^ ]*(┼|·) +(-?[0-9.]+)$/\1 \3/p; s/.* (-?[0-9.]+) [^0-9]*┼ +(-?[0-9.]+)$/\1 \2/p' "$tmp/loop.txt" | sort -u)
+check_showing "locus: the imaginary axis's ticks agree in 1/s and Hz ($(echo $ticks | tr '\n' ' '))" "$tmp/loop.txt" \
+	awk -v t="$ticks" 'BEGIN { n = split(t, a, /[ \n]/); if (n < 4) exit 1
+		for (i = 1; i < n; i += 2) { w = a[i]; f = a[i + 1]; e = w / (2 * 3.14159265) - f
+			if (e * e > (0.05 * (f < 0 ? -f : f) + 0.05) ^ 2) exit 1 }; exit 0 }'
+check_showing "locus: the real axis has ticks between its ends (-100, 0)" "$tmp/loop.txt" \
+	hasre "$tmp/loop.txt" 'Re 1/s +-100 +0$'
+check_showing "locus: the nominal poles in a glyph of their own, named in a legend" "$tmp/loop.txt" \
+	bash -c "test \$(grep -o '●' '$tmp/loop.txt' | wc -l) -ge 5 && grep -q '● nominal (x1)  ⠂ x0.01..100' '$tmp/loop.txt'"
 finish

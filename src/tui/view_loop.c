@@ -5,7 +5,8 @@
  * plant; gain in dB over phase in degrees against log
  * f, the crossovers marked); right, the root locus of every loop's gain
  * scaled together from x0.01 to x100, or (k) of Kp, Ki, a_p or a_d alone
- * (the closed-loop poles near the imaginary axis, the nominal ones marked,
+ * (the closed-loop poles near the imaginary axis, the nominal ones in a glyph
+ * of their own, both axes in 1/s with ticks, the imaginary one in Hz too, a legend,
  * the gain where the rightmost crosses the axis named); above, the margins.  It is
  * computed on a worker thread after every edit; g switches the girder's
  * modes in and out of the plant.
@@ -66,12 +67,78 @@ static void refresh(struct tui *t)
 	}
 }
 
-static void say_gain(char *buf, size_t len, const char *what, double g, double f, bool up)
+/* A gain margin in maglev bode's words (src/cli/cmd_bode.c): "none: stable up to x1000" for
+ * every loop (the locus's range), why there is none for one loop, else the factor, in dB,
+ * and what happens at it. */
+static void say_gain(char *buf, size_t len, const char *what, double g, double f, bool up, bool all,
+                     bool brief)
 {
 	if (up ? isinf(g) : g == 0.0)
-		snprintf(buf, len, "%s none", what);
+		snprintf(buf, len, "%s none: %s", what,
+		         all  ? (up ? "stable up to x1000" : "stable down to x0.001")
+		         : up ? "the phase never reaches -180 deg where |L| < 1"
+		              : "any smaller gain holds");
+	else if (brief) /* what happens there left to maglev bode */
+		snprintf(buf, len, "%s x%.4g (%+.2f dB) at %.4g Hz", what, g, 20.0 * log10(g), f);
 	else
-		snprintf(buf, len, "%s x%.4g at %.4g Hz", what, g, f);
+		snprintf(buf, len, "%s x%.4g (%+.2f dB) at %.4g Hz: a pole %s", what, g,
+		         20.0 * log10(g), f,
+		         f > 0.0 ? "pair oscillates there" : "crosses the origin");
+}
+
+/* Phrases on lines from y, as many on a line as fit ("; " between), at most lines lines;
+ * the next free row. */
+static int put_phrases(int y, struct rect r, enum term_role role, char (*ph)[200], int n, int lines)
+{
+	char line[400] = "";
+	int used = 0;
+	for (int i = 0; i < n && used < lines; i++) {
+		if (line[0] && (int)(strlen(line) + 2 + strlen(ph[i])) > r.w) {
+			term_put(y + used++, r.x, r.w, role, line);
+			snprintf(line, sizeof line, "  %s", ph[i]);
+		} else if (line[0]) {
+			strcat(line, "; ");
+			strcat(line, ph[i]);
+		} else {
+			snprintf(line, sizeof line, "%s", ph[i]);
+		}
+	}
+	if (line[0] && used < lines)
+		term_put(y + used++, r.x, r.w, role, line);
+	return y + used;
+}
+
+/* The margins as maglev bode gives them: magnet 1's loop, then every loop together. */
+static int margin_lines(const struct loop_job *lj, int y, struct rect r)
+{
+	char ph[4][200];
+	snprintf(ph[0], sizeof ph[0], "%s", lj->one.stable ? "stable" : "UNSTABLE");
+	/* each phrase whole on its line: the brief form where the whole one does not fit */
+	for (int brief = 0; brief < 2; brief++) {
+		say_gain(ph[1], sizeof ph[1], "gain margin", lj->one.gain_up, lj->one.f_up, true,
+		         false, brief);
+		say_gain(ph[2], sizeof ph[2], "lower margin", lj->one.gain_down, lj->one.f_down,
+		         false, false, brief);
+		if ((int)strlen(ph[1]) + 8 <= r.w && (int)strlen(ph[2]) + 2 <= r.w)
+			break;
+	}
+	if (isinf(lj->one.phase))
+		snprintf(ph[3], sizeof ph[3], "phase margin none: |L| never crosses 1");
+	else
+		snprintf(ph[3], sizeof ph[3], "phase margin %.1f deg at %.3g Hz", lj->one.phase,
+		         lj->one.f_phase);
+	y = put_phrases(y, r, lj->one.stable ? R_NORMAL : R_ERROR, ph, 4, 3);
+	for (int brief = 0; brief < 2; brief++) {
+		char every[160];
+		say_gain(every, sizeof every, "gain margin", lj->all.gain_up, lj->all.f_up, true,
+		         true, brief);
+		snprintf(ph[0], sizeof ph[0], "every loop together: %s", every);
+		say_gain(ph[1], sizeof ph[1], "lower margin", lj->all.gain_down, lj->all.f_down,
+		         false, true, brief);
+		if ((int)strlen(ph[0]) <= r.w && (int)strlen(ph[1]) + 2 <= r.w)
+			break;
+	}
+	return put_phrases(y, r, lj->all.stable ? R_NORMAL : R_ERROR, ph, 2, 2);
 }
 
 /* A frame's axis labels: the value at the top and the bottom, in the label column. */
@@ -128,41 +195,108 @@ static void bode_curve(struct tui *t, struct rect r, const double *v, double ref
 	side_labels(r, hi, lo, unit);
 }
 
-/* The root locus: every gain's poles (dots), the nominal ones on top, the imaginary axis. */
+/* The root locus's window: the slow poles (under 30 Hz) of every gain, and both axes. */
+static void locus_window(const struct loop_job *lj, double *re_lo, double *re_hi, double *im_hi)
+{
+	double w_max = 2.0 * MG_PI * 30.0;
+	*re_lo = *re_hi = 0.0;
+	*im_hi = 1.0;
+	for (int g = 0; g < LOCUS_GAINS; g++)
+		for (int i = 0; i < lj->n; i++) {
+			double a = lj->re[g * lj->n + i], b = lj->im[g * lj->n + i];
+			if (hypot(a, b) > w_max)
+				continue;
+			*re_lo = fmin(*re_lo, a);
+			*re_hi = fmax(*re_hi, a);
+			*im_hi = fmax(*im_hi, fabs(b));
+		}
+	tui_pad_range(re_lo, re_hi, -1.0);
+	*im_hi *= 1.1;
+}
+
+/* The imaginary axis's ticks, in 1/s left of the plot and in Hz (Im / 2 pi, the damped
+ * frequency) right of it, its name above them; the plot's rows are r.y .. r.y + rows - 1. */
+static void im_ticks(struct canvas *cv, struct rect r, int rows, int zc, double im_hi, int rw)
+{
+	int per = cv->braille ? 4 : 3;
+	term_put(r.y, r.x, LABEL_W - 1, R_DIM, "Im 1/s");
+	term_put(r.y, r.x + r.w - rw, rw, R_DIM, "Hz");
+	double step = tui_round_step(2.0 * im_hi / fmax(1.0, rows / 3.0));
+	for (double v = -floor(im_hi / step) * step; v <= im_hi; v += step) {
+		int cy = (int)lround((im_hi - v) / (2.0 * im_hi) * (cv->py - 1)) / per;
+		if (cy < 1 || cy >= rows) /* row 0 holds the names */
+			continue;
+		double vv = fabs(v) < 1e-9 * step ? 0.0 : v;
+		term_putf(r.y + cy, r.x, LABEL_W - 1, R_DIM, "%6.3g", vv);
+		term_putf(r.y + cy, r.x + r.w - rw, rw, R_DIM, "%.2g", vv / (2.0 * MG_PI));
+		canvas_deco(cv, zc, cy, term_utf8() ? 0x253c : '+', R_REF);
+	}
+}
+
+/* The real axis's ticks under the plot, in 1/s, its name in the label column. */
+static void re_ticks(struct canvas *cv, int y, int x, double lo, double hi, int zy)
+{
+	term_put(y, x, LABEL_W - 1, R_DIM, "Re 1/s");
+	int px = x + LABEL_W, left = 0;
+	double step = tui_round_step((hi - lo) / fmax(1.0, cv->w / 8.0));
+	for (double v = ceil(lo / step) * step; v <= hi; v += step) {
+		char lab[32];
+		snprintf(lab, sizeof lab, "%.3g", fabs(v) < 1e-9 * step ? 0.0 : v);
+		int c = (int)lround((v - lo) / (hi - lo) * (cv->w - 1)), lw = (int)strlen(lab);
+		int from = c - lw / 2;
+		if (from < left || from + lw > cv->w)
+			continue;
+		term_put(y, px + from, lw, R_DIM, lab);
+		canvas_deco(cv, c, zy, term_utf8() ? 0x253c : '+', R_REF);
+		left = from + lw + 1;
+	}
+}
+
+/* The root locus: every gain's poles (dots), the nominal ones (x1) in a glyph of their own
+ * over them, both axes in 1/s with ticks (the imaginary one in Hz too), a legend. */
 static void locus(struct tui *t, struct rect r)
 {
 	const struct loop_job *lj = &state(t)->job;
 	int n = lj->n, mid = LOCUS_GAINS / 2; /* gains[mid] = 1 */
-	/* the window: the slow poles (under 30 Hz) of every gain, and the axis */
-	double w_max = 2.0 * MG_PI * 30.0, re_lo = 0.0, re_hi = 0.0, im_hi = 1.0;
-	for (int g = 0; g < LOCUS_GAINS; g++)
-		for (int i = 0; i < n; i++) {
-			double a = lj->re[g * n + i], b = lj->im[g * n + i];
-			if (hypot(a, b) > w_max)
-				continue;
-			re_lo = fmin(re_lo, a);
-			re_hi = fmax(re_hi, a);
-			im_hi = fmax(im_hi, fabs(b));
-		}
-	tui_pad_range(&re_lo, &re_hi, -1.0);
-	im_hi *= 1.1;
+	double re_lo, re_hi, im_hi;
+	locus_window(lj, &re_lo, &re_hi, &im_hi);
+	int rw = 5; /* the Hz column */
+	struct rect plot = {r.y, r.x + LABEL_W, r.h - 2, r.w - LABEL_W - rw - 1};
+	if (plot.h < 3 || plot.w < 8)
+		return;
 	struct canvas *cv = &t->canvas;
-	canvas_init(cv, r.w - LABEL_W, r.h - 1, term_utf8());
+	canvas_init(cv, plot.w, plot.h, term_utf8());
+	int per = cv->braille ? 4 : 3;
 	int zc = (int)lround((0.0 - re_lo) / (re_hi - re_lo) * (cv->w - 1));
+	int zy = (int)lround(0.5 * (cv->py - 1)) / per;
 	for (int y = 0; y < cv->h; y++)
 		canvas_deco(cv, zc, y, tui_glyph(G_REF), R_REF);
+	for (int c = 0; c < cv->w; c += 2)
+		canvas_deco(cv, c, zy, tui_glyph(G_ZERO), R_DIM);
 	for (int g = 0; g < LOCUS_GAINS; g++)
 		for (int i = 0; i < n; i++) {
 			double a = lj->re[g * n + i], b = lj->im[g * n + i];
 			int x = (int)lround((a - re_lo) / (re_hi - re_lo) * (cv->px - 1));
 			int y = (int)lround((im_hi - b) / (2.0 * im_hi) * (cv->py - 1));
-			canvas_dot(cv, g == mid ? 0 : 1, x, y);
+			if (g != mid)
+				canvas_dot(cv, 1, x, y);
 		}
-	canvas_draw(cv, r.y, r.x + LABEL_W);
-	side_labels((struct rect){r.y, r.x, r.h - 1, r.w}, im_hi / (2.0 * MG_PI),
-	            -im_hi / (2.0 * MG_PI), "Im Hz");
-	term_putf(r.y + r.h - 1, r.x + LABEL_W, r.w - LABEL_W, R_DIM, "Re %.3g .. %.3g 1/s", re_lo,
-	          re_hi);
+	im_ticks(cv, r, plot.h, zc, im_hi, rw);
+	re_ticks(cv, r.y + plot.h, r.x, re_lo, re_hi, zy);
+	canvas_draw(cv, plot.y, plot.x);
+	unsigned nominal = term_utf8() ? 0x25cf : 'O'; /* ● */
+	for (int i = 0; i < n; i++) {
+		double a = lj->re[mid * n + i], b = lj->im[mid * n + i];
+		int cx = (int)lround((a - re_lo) / (re_hi - re_lo) * (cv->w - 1));
+		int cy = (int)lround((im_hi - b) / (2.0 * im_hi) * (cv->py - 1)) / per;
+		if (cx >= 0 && cx < cv->w && cy >= 0 && cy < cv->h)
+			term_cell(plot.y + cy, plot.x + cx, R_MARKER, nominal);
+	}
+	char legend[160];
+	snprintf(legend, sizeof legend, "%s nominal (x1)  %s x0.01..100",
+	         term_utf8() ? "\u25cf" : "O", term_utf8() ? "\u2802" : ".");
+	term_put(r.y + r.h - 1, r.x + r.w - (int)strlen(legend) + (term_utf8() ? 4 : 0),
+	         (int)strlen(legend), R_DIM, legend); /* right-aligned: the Bode's axis is left */
 }
 
 static void loop_draw(struct tui *t, struct rect r)
@@ -197,20 +331,7 @@ static void loop_draw(struct tui *t, struct rect r)
 			          mg_status_str(lj->st));
 		return;
 	}
-	char a[64], b[64], c[64], d[64];
-	say_gain(a, sizeof a, "gain margin", lj->one.gain_up, lj->one.f_up, true);
-	say_gain(b, sizeof b, "lower", lj->one.gain_down, lj->one.f_down, false);
-	if (isinf(lj->one.phase))
-		snprintf(c, sizeof c, "phase margin none");
-	else
-		snprintf(c, sizeof c, "phase margin %.1f deg at %.3g Hz", lj->one.phase,
-		         lj->one.f_phase);
-	term_putf(r.y + 1, r.x, r.w, lj->one.stable ? R_NORMAL : R_ERROR, "%s, %s; %s; %s", a, b, c,
-	          lj->one.stable ? "stable" : "UNSTABLE");
-	say_gain(a, sizeof a, "every loop: up", lj->all.gain_up, lj->all.f_up, true);
-	say_gain(d, sizeof d, "down", lj->all.gain_down, lj->all.f_down, false);
-	term_putf(r.y + 2, r.x, r.w, lj->all.stable ? R_NORMAL : R_ERROR, "%s, %s", a, d);
-	int top = r.y + 3, h = r.h - 4, lw = r.w * 11 / 20;
+	int top = margin_lines(lj, r.y + 1, r), h = r.y + r.h - 1 - top, lw = r.w * 11 / 20;
 	if (h < 4)
 		return;
 	double marks[3] = {lj->one.f_up, lj->one.f_down, lj->one.f_phase};
@@ -229,6 +350,9 @@ static void loop_draw(struct tui *t, struct rect r)
 	else
 		snprintf(lt, sizeof lt, "locus of %s (k): axis at x%.3g",
 		         loop_gain_name(lj->locus_gain), lj->cross);
+	if ((int)strlen(lt) > r.w - lw - 1 && !isnan(lj->cross)) /* shorter, whole */
+		snprintf(lt, sizeof lt, "locus, %s (k): axis x%.3g", loop_gain_name(lj->locus_gain),
+		         lj->cross);
 	term_put(top, r.x + lw + 1, r.w - lw - 1, R_DIM, lt);
 	locus(t, (struct rect){top + 1, r.x + lw + 1, h, r.w - lw - 1});
 }
