@@ -191,8 +191,8 @@ static struct ch_peak channel_peak(const struct run_live *live, int c)
 }
 
 /* A train's strip says whose it is in its title: "a_v [m/s^2] car 2 of 3: car body
- * acceleration", where that does not fit "a_v [m/s^2] car 2", then the peak without its word
- * ("-3.836 at 0.328 s span 1"); the speed, the train's, says none. */
+ * acceleration", where that does not fit "a_v [m/s^2] car 2", then a span channel's peak
+ * without its instant ("peak -3.836, span 1"); the speed, the train's, says none. */
 static void car_title(const struct tui_run *run, int c, int w, char *title, size_t tl, char *peak,
                       size_t pl)
 {
@@ -206,15 +206,11 @@ static void car_title(const struct tui_run *run, int c, int w, char *title, size
 	snprintf(title, tl, "%s [%s] car %d", ci->key, ci->unit, run->car + 1);
 	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
 		return;
-	char word[200];
-	const char *v = strchr(peak, ' ');
-	if (v && (strncmp(peak, "peak ", 5) == 0 || strncmp(peak, "min ", 4) == 0)) {
-		snprintf(word, sizeof word, "%s", v + 1);
-		char *comma = strstr(word, ", span");
-		if (comma)
-			memmove(comma, comma + 1, strlen(comma));
-		snprintf(peak, pl, "%s", word);
-	}
+	/* then the peak without its instant: "peak -1.851, span 11" (the cursor's keeps it) */
+	char *at = strstr(peak, " at "), *end = at ? strstr(at, " s") : NULL;
+	if (at && end && strstr(peak, ", span"))
+		memmove(at, end + 2, strlen(end + 2) + 1);
+	(void)pl;
 }
 
 static void draw_strip(struct tui *t, int c, struct rect r, const struct run_live *live,
