@@ -89,6 +89,8 @@ wait
 EOF
 check_showing "train: each car's plot says car 1 in its title line" "$tmp/train1.txt" \
 	hasre "$tmp/train1.txt" '│a_v \[m/s\^2\] car 1 '
+check_showing "train, 80 columns: a span channel's title keeps its car (its peak without the instant)" \
+	"$tmp/train1.txt" hasre "$tmp/train1.txt" '│a_deck \[m/s\^2\] car 1 +peak -?[0-9.]+, span [0-9]+$'
 tui train2 scenes/default.scene --set train.cars=3 <<'EOF'
 wait
 key ]
