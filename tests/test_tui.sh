@@ -188,7 +188,7 @@ for peak in "car body acceleration" "frame acceleration" "minimum gap" "largest 
 		sed -E 's/.* ([-0-9.e+]+ (m\/s\^2|mm|A)) +([0-9.]+) +([0-9.]+).*/\1 \3 \4/')
 	check_showing "save: maglev run gives the explorer's $peak ($want)" "$tmp/save.txt" test -n "$want" -a "$want" = "$got"
 done
-check_showing "peaks view: mid-span peaks by span" "$tmp/save.txt" hasre "$tmp/save.txt" '^9 +[0-9.]+ +[0-9.]+'
+check_showing "peaks view: mid-span peaks by span" "$tmp/save.txt" hasre "$tmp/save.txt" '^8 +[0-9.]+ +[0-9.]+'
 
 # --- open a scene file; a file that does not read leaves the scene as it was
 tui open_file scenes/default.scene <<EOF
@@ -382,15 +382,18 @@ wait
 key 4
 EOF
 check_showing "elevation: its tab is the active one" "$tmp/elev.txt" hasre "$tmp/elev.txt" '4 elev +5 loop +6 modes +\? help'
-check_showing "elevation: the readout states the magnification" "$tmp/elev.txt" \
-	hasre "$tmp/elev.txt" '^t 2\.925 s +x 325\.0 m +span 12 +vertical x[0-9.]+ \(1 dot [0-9.]+ mm\)'
+check_showing "elevation: the readout, and the scales under it" "$tmp/elev.txt" \
+	hasre "$tmp/elev.txt" '^t 2\.925 s +x 325\.0 m +span 12 +keys'
 check_showing "elevation: the route's ends on its axis" "$tmp/elev.txt" hasre "$tmp/elev.txt" '^-25 m +x along the route.* 325 m$'
 mm=$("$py" tests/tui_elev.py "$tmp/elev.txt" readout mm)
+settled=$("$py" tests/tui_elev.py "$tmp/elev.txt" readout settled)
 d0=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 0)
-d6=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 150)
-# the bowl settles support 6 (x = 150 m) by 0.1 m, support 0 not at all: 100 mm / (mm a dot)
-check_showing "elevation: the girder over the most settled pier is $((d6 - d0)) dots lower than over pier 0 (100 mm at $mm mm a dot, +-1.5)" \
-	"$tmp/elev.txt" awk -v d="$((d6 - d0))" -v mm="$mm" 'BEGIN { p = 100 / mm; exit !(d > p - 1.5 && d < p + 1.5) }'
+d6=$("$py" tests/tui_elev.py "$tmp/elev.txt" deck 145)
+# the bowl settles support 6 (x = 150 m) by 100 mm, support 5 by 50 (1 - cos(150 deg)) =
+# 93.30 mm (docs/model.md sec. 2.2), support 0 not at all: 5 m before support 6 (clear of its
+# joint) the static line is 98.66 mm down, in dots of the settled line
+check_showing "elevation: the girder 5 m before the most settled pier is $((d6 - d0)) dots lower than over pier 0 (98.66 mm at $settled mm a dot, +-1.5)" \
+	"$tmp/elev.txt" awk -v d="$((d6 - d0))" -v mm="$settled" 'BEGIN { p = 98.66 / mm; exit !(d > p - 1.5 && d < p + 1.5) }'
 tui elev_mid scenes/default.scene <<'EOF'
 wait
 key 4
@@ -418,7 +421,7 @@ key /
 type controller.ki
 key Enter
 EOF
-check_showing "80x24: ki's resolved value is shown, shortened to fit" "$tmp/ki80.txt" hasre "$tmp/ki80.txt" '^>ki +\= 5\.655 V\*m/\(A\*s\)'
+check_showing "80x24: ki's resolved value is shown, shortened to fit" "$tmp/ki80.txt" hasre "$tmp/ki80.txt" '^>ki +(auto )?= 5\.655 V\*m/\(A\*s\)'
 tui pin80 scenes/default.scene <<'EOF'
 wait
 key c
@@ -457,12 +460,12 @@ key 5
 wait
 EOF
 "$maglev" bode default --set controller.gap_gain=10 --set controller.rate_gain=0 >"$tmp/bode5.txt"
-g1=$(sed -n '/open loop L(s)/,/^$/p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   x\([0-9.]*\) .* at \([0-9.]*\) Hz.*/\1 at \2/p')
-g2=$(sed -n '/every magnet/,$p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   x\([0-9.]*\) .* at \([0-9.]*\) Hz.*/\1 at \2/p')
-check_showing "loop view: magnet 1's gain margin is maglev bode's (x$g1 Hz)" "$tmp/loop5.txt" has "$tmp/loop5.txt" "gain margin x$g1 Hz"
-check_showing "loop view: every loop's margin is maglev bode's (x$g2 Hz)" "$tmp/loop5.txt" has "$tmp/loop5.txt" "every loop: up x$g2 Hz"
+g1=$(sed -n '/open loop L(s)/,/^$/p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   \(x[0-9.]* ([-+0-9.]* dB) at [0-9.]* Hz\).*/\1/p')
+g2=$(sed -n '/every magnet/,$p' "$tmp/bode5.txt" | sed -n 's/.*gain margin   \(x[0-9.]* ([-+0-9.]* dB) at [0-9.]* Hz\).*/\1/p')
+check_showing "loop view: magnet 1's gain margin is maglev bode's ($g1)" "$tmp/loop5.txt" test -n "$g1" -a "$(grep -cF "gain margin $g1" "$tmp/loop5.txt")" -eq 1
+check_showing "loop view: every loop's margin is maglev bode's ($g2)" "$tmp/loop5.txt" test -n "$g2" -a "$(grep -cF "every loop together: gain margin $g2" "$tmp/loop5.txt")" -eq 1
 check_showing "loop view: a Bode plot and a root locus in braille" "$tmp/loop5.txt" \
-	bash -c "grep -q 'gain \[dB\] and phase \[deg\]' '$tmp/loop5.txt' && grep -q 'locus of every loop (k)' '$tmp/loop5.txt' && grep -q $'\xe2\xa3' '$tmp/loop5.txt'"
+	bash -c "grep -q 'gain \[dB\] and phase \[deg\]' '$tmp/loop5.txt' && grep -q 'every loop (k)' '$tmp/loop5.txt' && grep -q $'\xe2\xa3' '$tmp/loop5.txt'"
 tui loop5r scenes/default.scene --set controller.gap_gain=10 --set controller.rate_gain=0 <<'EOF'
 wait
 key 5
@@ -471,7 +474,7 @@ key g
 wait
 EOF
 kcr=$("$maglev" tune default --method poles | sed -n 's/.*K_cr = \([0-9.]*\) 1\/m.*/\1/p' | head -1)
-up=$(sed -n 's/.*every loop: up x\([0-9.]*\) at.*/\1/p' "$tmp/loop5r.txt")
+up=$(sed -n 's/.*every loop together: gain margin x\([0-9.]*\) .*/\1/p' "$tmp/loop5r.txt")
 check_showing "loop view, rigid (g): the locus crosses the axis at x$up = tune's K_cr $kcr / 10 (4 digits)" "$tmp/loop5r.txt" \
 	awk -v u="$up" -v k="$kcr" 'BEGIN { exit !(u * 10 / k > 0.9995 && u * 10 / k < 1.0005) }'
 check_showing "loop view, rigid: says so" "$tmp/loop5r.txt" has "$tmp/loop5r.txt" "rigid guideway (g)"

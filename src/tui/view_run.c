@@ -94,10 +94,19 @@ static void draw_route(struct tui *t, int y, int x, int w, const struct tui_run 
 		return;
 	for (int i = 0; i < pw; i++)
 		term_cell(y, px + i, R_REF, tui_glyph(G_HLINE));
+	/* a joint (girders meet, or the route ends) as ever; a support a girder runs on over
+	 * (guideway.continuous > 1) crossed by it */
+	bool joint[MG_MAX_SPANS + 1] = {false};
+	for (int g = 0; g < mg_girder_count(s); g++) {
+		int first, count;
+		mg_girder_spans(s, g, &first, &count);
+		joint[first - 1] = joint[first - 1 + count] = true;
+	}
 	for (int j = 0; j <= s->guideway.n_spans; j++) {
 		int c = (int)lround((mg_support_x(s, j) - start) / (end - start) * (pw - 1));
+		unsigned over = term_utf8() ? 0x253c : '#'; /* ┼ */
 		if (c >= 0 && c < pw)
-			term_cell(y, px + c, R_REF, tui_glyph(G_SUPPORT));
+			term_cell(y, px + c, R_REF, joint[j] ? tui_glyph(G_SUPPORT) : over);
 	}
 	int m = marker_sample(t, r);
 	if (m < 0)
@@ -181,6 +190,29 @@ static struct ch_peak channel_peak(const struct run_live *live, int c)
 	    .v = k->value, .t = k->at.t, .x = k->at.x_front, .span = j + 1, .set = true};
 }
 
+/* A train's strip says whose it is in its title: "a_v [m/s^2] car 2 of 3: car body
+ * acceleration", where that does not fit "a_v [m/s^2] car 2", then a span channel's peak
+ * without its instant ("peak -3.836, span 1"); the speed, the train's, says none. */
+static void car_title(const struct tui_run *run, int c, int w, char *title, size_t tl, char *peak,
+                      size_t pl)
+{
+	const struct channel_info *ci = &channel_info[c];
+	if (run->cars < 2 || mg_channels[ci->id].per != MG_PER_CAR)
+		return;
+	snprintf(title, tl, "%s [%s] car %d of %d: %s", ci->key, ci->unit, run->car + 1, run->cars,
+	         ci->label);
+	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+		return;
+	snprintf(title, tl, "%s [%s] car %d", ci->key, ci->unit, run->car + 1);
+	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+		return;
+	/* then the peak without its instant: "peak -1.851, span 11" (the cursor's keeps it) */
+	char *at = strstr(peak, " at "), *end = at ? strstr(at, " s") : NULL;
+	if (at && end && strstr(peak, ", span"))
+		memmove(at, end + 2, strlen(end + 2) + 1);
+	(void)pl;
+}
+
 static void draw_strip(struct tui *t, int c, struct rect r, const struct run_live *live,
                        const struct run_live *pin_live)
 {
@@ -213,6 +245,7 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 		if ((int)(strlen(title) + strlen(peak) + strlen(d)) + 2 <= r.w)
 			strcat(peak, d);
 	}
+	car_title(run, c, r.w, title, sizeof title, peak, sizeof peak);
 	tui_plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
