@@ -84,7 +84,8 @@ static void help_draw(struct tui *t, struct rect r)
 	    "Stability line: poles of the vehicle linearised at rest on a rigid",
 	    "guideway (docs/model.md sec. 8). Quitting stops a render in progress.",
 	    "Sweep view: each reference speed is a dotted line lettered by its family",
-	    "(the legend below the strips); '*' marks one column where two families meet.",
+	    "(the legend below the strips); '*' marks one column where two families meet;",
+	    "a legend line ending '+3' has 3 more orders than its width shows.",
 	};
 	int n = 0;
 	const struct binding *list[64];

@@ -146,6 +146,32 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
 		term_putf(r.y + ph, r.x, LABEL_W - 1, R_DIM, "%7.3g", lo);
 }
 
+/* A legend line "A span f1 6.48 Hz (f L/i): 583 292 194 146 117" cut to w columns at a
+ * whole speed, the speeds left out counted at its end ("... 146 +1"). */
+static void fit_speeds(char *line, int w)
+{
+	int n = (int)strlen(line);
+	if (n <= w)
+		return;
+	const char *colon = strchr(line, ':');
+	int first = colon ? (int)(colon - line) + 1 : 0, total = 0;
+	for (int i = first; i < n; i++)
+		total += line[i] == ' ';
+	for (int cut = n; cut > first; cut--) {
+		if (line[cut] != ' ' && line[cut] != '\0')
+			continue;
+		int kept = 0;
+		for (int i = first; i < cut; i++)
+			kept += line[i] == ' ';
+		char tail[16];
+		int t = snprintf(tail, sizeof tail, " +%d", total - kept);
+		if (cut + t <= w) {
+			memcpy(line + cut, tail, (size_t)t + 1);
+			return;
+		}
+	}
+}
+
 /* A family's short name: "span f1" for "span passing = span f1", "magnets f1" for the magnets'. */
 static const char *family_short(const char *kind)
 {
@@ -354,8 +380,17 @@ static void sweep_draw(struct tui *t, struct rect r)
 	y++;
 	if (show_legend)
 		term_put(y++, r.x, r.w, R_REF, "reference speeds [km/h] by letter, i = 1, 2, ...:");
-	for (int j = 0; j < show_legend && y < bottom; j++)
+	for (int j = 0; j < show_legend && y < bottom; j++) {
+		fit_speeds(lines[j], r.w);
 		term_put(y++, r.x, r.w, R_NORMAL, lines[j]);
+	}
+	if (show_legend < legend && y < bottom) {
+		char more[96];
+		snprintf(more, sizeof more, "-- %d more famil%s: a taller terminal shows %s --",
+		         legend - show_legend, legend - show_legend == 1 ? "y" : "ies",
+		         legend - show_legend == 1 ? "it" : "them");
+		term_put(y++, r.x, r.w, R_WARN, more);
+	}
 	if (nopeak_len && y < bottom)
 		put_wrapped(y, r.x, r.w, bottom - y, R_DIM, nopeak);
 }
