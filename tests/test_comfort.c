@@ -238,8 +238,10 @@ static void check_sperling(void)
 		mg_comfort_add(c, a);
 	}
 	mg_comfort_result(c, &r);
-	mg_check_rel(r.sperling[MG_COMFORT_MID], sperling_tone(0.3, 0.5), 1e-9,
-	             "W_z 0.3 m/s^2 at 0.5 Hz (lowest line kept)");
+	/* a line stands for its bin f +- 1/(2T) and counts by the part of it inside 0.5..30 Hz
+	 * (M-9.3c): a tone exactly at 0.5 Hz counts half its energy, a_b^2 = a^2 / 2 */
+	mg_check_rel(r.sperling[MG_COMFORT_MID], sperling_tone(0.3 * sqrt(0.5), 0.5), 1e-9,
+	             "W_z 0.3 m/s^2 at 0.5 Hz (the edge: half its bin, half its energy)");
 	mg_check_rel(r.sperling[MG_COMFORT_FRONT], sperling_tone(0.1, 12.35), 1e-9,
 	             "W_z 0.1 m/s^2 at 12.35 Hz (247 periods)");
 	double w1 = sperling_tone(0.3, 2.0), w2 = sperling_tone(0.15, 8.0);
@@ -368,14 +370,15 @@ static void check_sperling_length(void)
  */
 static double direct_wz(const double *x, int n, double dt)
 {
-	double T = n * dt, energy[60] = {0}, moment[60] = {0};
-	long k_lo = (long)ceil(0.5 * T * (1.0 - 1e-12)),
-	     k_hi = (long)floor(30.0 * T * (1.0 + 1e-12));
-	if (k_lo < 1)
-		k_lo = 1;
-	if (k_hi > (n - 1) / 2)
-		k_hi = (n - 1) / 2;
-	for (long k = k_lo; k <= k_hi; k++) {
+	/* bands: [0, 0.5) for lines whose bin reaches above 0.5 Hz, then 0.5 Hz wide from
+	 * 0.5 to 30 Hz, then (30, ...) for those reaching below 30 Hz (M-9.3c) */
+	double T = n * dt, energy[62] = {0}, moment[62] = {0};
+	for (long k = 1; k <= (n - 1) / 2; k++) {
+		double f = (double)k / T, bin_lo = f - 0.5 / T, bin_hi = f + 0.5 / T;
+		double inside = fmin(bin_hi, 30.0) - fmax(bin_lo, 0.5); /* Hz of its bin in range */
+		if (inside <= 0.0)
+			continue;
+		double share = fmin(1.0, inside * T);
 		long double re = 0.0L, im = 0.0L;
 		for (long i = 0; i < n; i++) {
 			long double ph = 2.0L * 3.14159265358979323846264338327950288L *
@@ -383,15 +386,15 @@ static double direct_wz(const double *x, int n, double dt)
 			re += (long double)x[i] * cosl(ph);
 			im -= (long double)x[i] * sinl(ph);
 		}
-		double a2 = (double)(4.0L * (re * re + im * im) / ((long double)n * n)) * 1e4;
-		double f = (double)k / T;
-		int b = (int)floor((f - 0.5) / 0.5 + 1e-9);
-		b = b < 0 ? 0 : b > 59 ? 59 : b;
+		double a2 =
+		    share * (double)(4.0L * (re * re + im * im) / ((long double)n * n)) * 1e4;
+		int b = f < 0.5 ? 0 : f > 30.0 ? 61 : 1 + (int)floor((f - 0.5) / 0.5 + 1e-9);
+		b = b > 60 && f <= 30.0 ? 60 : b;
 		energy[b] += a2;
 		moment[b] += a2 * f;
 	}
 	double sum = 0.0;
-	for (int b = 0; b < 60; b++)
+	for (int b = 0; b < 62; b++)
 		if (energy[b] > 0.0) {
 			double w = sqrt(energy[b]) * mg_sperling_weight(moment[b] / energy[b]);
 			sum += w * w * w;
@@ -429,6 +432,44 @@ static void check_sperling_direct(void)
 	}
 }
 
+/*
+ * W_z moves continuously with the record's length (M-9.3c).  A half-sine over the whole
+ * record (the passage of a bowl: most of its energy in the lowest lines) plus a 3 Hz tone,
+ * records of 1.980 to 2.020 s at dt = 1 ms: as T crosses 2 s the first line k = 1 crosses
+ * 0.5 Hz.  With a hard cut there W_z jumped by a fifth in one step; by the lines' bins it
+ * changes by less than 0.5 % a millisecond of record (the signal's own change is
+ * smaller still).
+ */
+static void check_sperling_continuous(void)
+{
+	const double dt = 1e-3;
+	double prev = NAN, worst = 0.0;
+	int at = 0;
+	for (int n = 1980; n <= 2020; n++) {
+		double T = n * dt;
+		struct mg_comfort *c = mg_comfort_create(dt, n);
+		for (int i = 0; i < n; i++) {
+			double t = i * dt,
+			       a = 0.6 * sin(PI * t / T) + 0.05 * sin(2.0 * PI * 3.0 * t);
+			const double x[MG_COMFORT_POINTS] = {a, a, a};
+			mg_comfort_add(c, x);
+		}
+		struct mg_comfort_result r;
+		mg_comfort_result(c, &r);
+		mg_comfort_destroy(c);
+		double w = r.sperling[MG_COMFORT_MID];
+		if (isfinite(prev) && fabs(w - prev) / prev > worst) {
+			worst = fabs(w - prev) / prev;
+			at = n;
+		}
+		prev = w;
+	}
+	mg_check(worst < 5e-3,
+	         "W_z continuous in the record's length across T = 2 s: largest step %.2g %% "
+	         "(at n = %d)",
+	         100.0 * worst, at);
+}
+
 int main(void)
 {
 	check_table();
@@ -437,6 +478,7 @@ int main(void)
 	check_sperling_blocks();
 	check_sperling_length();
 	check_sperling_direct();
+	check_sperling_continuous();
 	check_bookkeeping();
 	return mg_check_done();
 }

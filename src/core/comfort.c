@@ -257,10 +257,27 @@ void mg_comfort_add(struct mg_comfort *c, const double a[MG_COMFORT_POINTS])
  *   W_z^10 = sum_b W_zb^10 = sum_b (a_b B(f_b))^3.
  */
 #define SPERLING_BAND 0.5 /* Hz */
-#define SPERLING_BANDS 60 /* (30 - 0.5) / 0.5 + 1 */
+/* (30 - 0.5) / 0.5 + 1 bands from 0.5 Hz, and one each side for the lines whose bins only
+ * reach into the range (line_share): a band of their own, not merged into the edge's */
+#define SPERLING_BANDS 62
 
 /* FFTW's planner is not thread-safe (its executor is): sweeps plan from many threads. */
 static pthread_mutex_t planner = PTHREAD_MUTEX_INITIALIZER;
+
+/*
+ * The share of line k (f = k/T) inside Sperling's range (M-9.3c): the line stands for the
+ * bin [f - 1/(2T), f + 1/(2T)] of the record's spectrum, and counts by the part of its bin
+ * inside 0.5..30 Hz.  A hard cut at 0.5 Hz made W_z jump when a run's record length T
+ * crossed 1/(0.5 Hz) = 2 s and its first line crossed the cut (11 % in 1 km/h); by the bin
+ * it moves continuously with T, and a line whose whole bin is inside counts whole.
+ */
+static double line_share(long k, double T)
+{
+	double lo = k + 0.5 - SPERLING_F_MIN * T, hi = SPERLING_F_MAX * T - (k - 0.5);
+	lo = lo < 0.0 ? 0.0 : lo > 1.0 ? 1.0 : lo;
+	hi = hi < 0.0 ? 0.0 : hi > 1.0 ? 1.0 : hi;
+	return lo * hi;
+}
 
 /* The bands' energy and first moment of one point's record (n samples, stride 3). */
 static void bands_of(const double *x, int n, double T, double *in, fftw_complex *out,
@@ -271,13 +288,17 @@ static void bands_of(const double *x, int n, double T, double *in, fftw_complex 
 		in[i] = x[(size_t)i * MG_COMFORT_POINTS];
 	fftw_execute_dft_r2c(plan, in, out);
 	for (long k = k_lo; k <= k_hi; k++) {
-		double f = (double)k / T;
-		int band = (int)floor((f - SPERLING_F_MIN) / SPERLING_BAND + 1e-9);
-		band = band < 0 ? 0 : band >= SPERLING_BANDS ? SPERLING_BANDS - 1 : band;
+		double f = (double)k / T, w = line_share(k, T);
+		int band = f < SPERLING_F_MIN ? 0
+		           : f > SPERLING_F_MAX
+		               ? SPERLING_BANDS - 1
+		               : 1 + (int)floor((f - SPERLING_F_MIN) / SPERLING_BAND + 1e-9);
+		band =
+		    band >= SPERLING_BANDS - 1 && f <= SPERLING_F_MAX ? SPERLING_BANDS - 2 : band;
 		double x2 = out[k][0] * out[k][0] + out[k][1] * out[k][1];
 		double a2 = 4.0 * x2 / ((double)n * n) * 1e4; /* a_k^2, (cm/s^2)^2 */
-		energy[band] += a2;
-		moment[band] += a2 * f;
+		energy[band] += w * a2;
+		moment[band] += w * a2 * f;
 	}
 }
 
@@ -289,8 +310,9 @@ static bool sperling(const struct mg_comfort *c, double out[MG_COMFORT_POINTS],
 	double energy[MG_COMFORT_POINTS][SPERLING_BANDS] = {{0.0}};
 	double moment[MG_COMFORT_POINTS][SPERLING_BANDS] = {{0.0}};
 	/* k/T in [f_min, f_max] and below Nyquist; the nudge keeps an exact k at the ends */
-	long k_lo = (long)ceil(SPERLING_F_MIN * T * (1.0 - 1e-12));
-	long k_hi = (long)floor(SPERLING_F_MAX * T * (1.0 + 1e-12));
+	/* every line whose bin reaches into 0.5..30 Hz (line_share) */
+	long k_lo = (long)ceil(SPERLING_F_MIN * T - 0.5);
+	long k_hi = (long)floor(SPERLING_F_MAX * T + 0.5);
 	if (k_lo < 1)
 		k_lo = 1;
 	if (k_hi > (n - 1) / 2)
