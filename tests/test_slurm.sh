@@ -156,12 +156,13 @@ array=$(sed -n 's/.*array job \([0-9]*\).*/\1/p' "$tmp/c.out")
 merge=$(sed -n 's/.*the merge as job \([0-9]*\).*/\1/p' "$tmp/c.out")
 task2_running() { timeout 5 squeue -h -o '%i %T' | grep -qx "${array}_2 RUNNING"; }
 rows2() { grep -c '^[0-9]' "$tmp/c/sweep.csv.shard-2-of-4.csv" 2>/dev/null; }
-if wait_for task2_running 60; then
-	sleep 1 # it has finished some runs, not all: SIGTERM writes those
+# cancelled once its first batch of rows is in its file (rows come 32 a batch): on a busy
+# machine a fixed wait could cancel it before any row, or after its last
+if wait_for task2_running 120 && wait_for '[ "$(rows2)" -ge 1 ]' 120; then
 	scancel "${array}_2"
-	ok "task 2 cancelled while it ran"
+	ok "task 2 cancelled while it ran, with $(rows2) rows written"
 else
-	bad "task 2 cancelled while it ran (it was never seen running)"
+	bad "task 2 cancelled while it ran (it was never seen running with rows written)"
 fi
 check "after the cancel, the array and the merge still end (afterany: no DependencyNeverSatisfied)" \
 	queue_drains 120
