@@ -8,8 +8,10 @@
  * median wall time per run and per step, the set-up share (mg_sim_create:
  * rail table, modes, modal constants), and each case's ratio to the default
  * one, per run and per step.  Never asserts a time: it fails only if a run
- * does not complete.  `bench NAME...` runs only the named cases (ratios
- * only with paper among them).
+ * does not complete.  Also the residual evaluations per step (each step's
+ * Newton corrections + 1, M-7.3): the count most of a step's work scales
+ * with.  `bench NAME...` runs only the named cases (ratios only with paper
+ * among them).
  */
 #include "harness.h"
 #include "mg.h"
@@ -36,8 +38,9 @@ static int by_value(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* One whole run; *setup gets the time spent in mg_sim_create.  Steps, or -1. */
-static int run(const struct mg_scene *scene, double *setup)
+/* One whole run; *setup gets the time spent in mg_sim_create, *evaluations the residual
+ * evaluations of its steps (each step's corrections + 1, M-7.3).  Steps, or -1. */
+static int run(const struct mg_scene *scene, double *setup, long *evaluations)
 {
 	double t0 = now_s();
 	enum mg_status st;
@@ -49,8 +52,10 @@ static int run(const struct mg_scene *scene, double *setup)
 	mg_peaks_init(&peaks, scene);
 	mg_peaks_update(&peaks, sim);
 	int steps = 0;
+	*evaluations = 0;
 	while ((st = mg_sim_step(sim)) == MG_OK || st == MG_DONE) {
 		steps++;
+		*evaluations += mg_sim_frame(sim)->iterations + 1;
 		mg_peaks_update(&peaks, sim);
 		if (st == MG_DONE)
 			break;
@@ -103,6 +108,7 @@ static const struct bench_case {
 struct result {
 	double med, min, setup;
 	int steps;
+	long evaluations; /* residual evaluations of one run */
 };
 
 static bool measure(const struct bench_case *c, struct result *r)
@@ -112,7 +118,7 @@ static bool measure(const struct bench_case *c, struct result *r)
 	double wall[REPEATS], setup[REPEATS];
 	for (int i = 0; i < REPEATS; i++) {
 		double t0 = now_s();
-		r->steps = run(&scene, &setup[i]);
+		r->steps = run(&scene, &setup[i], &r->evaluations);
 		wall[i] = now_s() - t0;
 		if (r->steps <= 0) {
 			fprintf(stderr, "%s (%s): the run did not complete\n", c->name, c->what);
@@ -159,6 +165,8 @@ int main(int argc, char **argv)
 		    "  %d steps; per run: min %.2f ms, median %.2f ms (set-up %.2f ms); per step: "
 		    "median %.0f ns\n",
 		    r.steps, 1e3 * r.min, 1e3 * r.med, 1e3 * r.setup, 1e9 * step);
+		printf("  residual evaluations: %ld, %.3f per step\n", r.evaluations,
+		       (double)r.evaluations / r.steps);
 		if (ratio)
 			printf("  vs paper: %.2fx per run, %.2fx per step\n", r.med / base.med,
 			       step / (base.med / base.steps));
