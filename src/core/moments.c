@@ -569,7 +569,7 @@ static void extreme(struct mg_sections *out, int gi, double m, double at)
 }
 
 /* Each observed girder's largest and smallest moment over its spans' ends, middles and
- * eighths, and where (M-6.9). */
+ * eighths, and where (M-6.9); out's mid-span and support moments taken first. */
 static void girder_extremes(const struct mg_sim *s, const struct sim_sections *x, const bool *seen,
                             struct mg_sections *out)
 {
@@ -581,9 +581,15 @@ static void girder_extremes(const struct mg_sim *s, const struct sim_sections *x
 			continue;
 		int gi = x->girder_of[j];
 		double x0 = s->support_x[j - 1], l = x->len[j];
+		/* the span's first end is the moment over support j - 1, taken there already; so
+		 * is the last span's last end (the same row_moment(), the same bits) */
 		extreme(out, gi, out->mid_moment[j - 1], x0 + 0.5 * l);
-		extreme(out, gi, x->hinge[j - 1] ? 0.0 : row_moment(x, j, ROW_M0, 0.0), x0);
-		extreme(out, gi, x->hinge[j] ? 0.0 : row_moment(x, j, ROW_ML, l), x0 + l);
+		extreme(out, gi, out->support_moment[j - 1], x0);
+		extreme(out, gi,
+		        j == x->N     ? out->support_moment[j]
+		        : x->hinge[j] ? 0.0
+		                      : row_moment(x, j, ROW_ML, l),
+		        x0 + l);
 		for (int i = 1; i <= 7; i++)
 			if (i != 4)
 				extreme(out, gi, row_moment(x, j, ROW_E1 + i - 1, i * l / 8.0),
