@@ -25,6 +25,11 @@ m_dep = cc.find_library('m')
 threads_dep = dependency('threads')
 inih_dep = dependency('inih')
 lapacke_dep = dependency('lapacke')
+# The core reaches LAPACKE through a table bound on first use (src/core/lapack.c,
+# dlopen of liblapacke.so.3): its headers only, no link, so the program does not
+# map liblapacke, liblapack, libblas and libgfortran unless a command solves with them
+lapacke_headers_dep = lapacke_dep.partial_dependency(compile_args : true, includes : true)
+dl_dep = dependency('dl', required : false)
 fftw_dep = dependency('fftw3') # Sperling's spectrum (src/core/comfort.c)
 
 # The walls between the layers, as Box2D draws them: each layer's public
@@ -85,11 +90,12 @@ core_lib = static_library('mgcore',
   'src/core/girder_section.c',
   'src/core/moments.c',
   'src/core/jacobian.c',
+  'src/core/lapack.c',
   include_directories : [core_inc, core_private_inc],
   implicit_include_directories : false,
-  dependencies : [m_dep, lapacke_dep, fftw_dep, threads_dep])
+  dependencies : [m_dep, lapacke_headers_dep, fftw_dep, threads_dep, dl_dep])
 core_dep = declare_dependency(link_with : core_lib, include_directories : core_inc,
-  dependencies : [m_dep, lapacke_dep, fftw_dep, threads_dep])
+  dependencies : [m_dep, fftw_dep, threads_dep, dl_dep])
 
 scene_inc = include_directories('src/scene/include')
 scene_lib = static_library('mgscene',
@@ -146,8 +152,7 @@ render_cli_deps = []
 # the command line's helpers, in the program and in the renderer module
 cli_helper_src = files('src/cli/args.c', 'src/cli/output.c', 'src/cli/csv_in.c')
 module_dir = get_option('prefix') / get_option('libdir') / 'maglev'
-dl_dep = dependency('dl', required : false)
-# what the two modules (render, figure) are built with: the program's version, one
+# what the three modules (render, figure, tui) are built with: the program's version, one
 # exported symbol, every library they need resolved and kept to themselves
 module_kwargs = {
   'name_prefix' : '',
@@ -256,10 +261,19 @@ figure_c_args = ['-DMG_HAVE_FIGURES=@0@'.format(have_figures ? 1 : 0)]
 
 # ---- terminal explorer (src/tui: maglev tui) ----
 tui_dep = dependency('ncursesw', required : get_option('tui'))
-tui_cli = []
 if tui_dep.found()
   subdir('src/tui')
-  tui_cli = [tui_lib_dep]
+  # like the figures, a module opened on first use (src/cli/tui_module.h): only
+  # `maglev tui` (and `maglev` alone on a terminal) maps libncursesw
+  tui_module = shared_module('maglev-tui',
+    'src/cli/tui_entry.c',
+    'src/cli/cmd_tui.c',
+    cli_helper_src,
+    kwargs : module_kwargs,
+    dependencies : [scene_dep, tui_lib_dep],
+  )
+  render_cli_src = files('src/cli/render_load.c')
+  render_cli_deps = [dl_dep]
 endif
 tui_c_args = ['-DMG_HAVE_TUI=@0@'.format(tui_dep.found() ? 1 : 0)]
 
@@ -299,23 +313,23 @@ maglev = executable('maglev',
   'src/cli/cmd_merge.c',
   'src/cli/csv_in.c',
   render_cli_src,
-  tui_dep.found() ? files('src/cli/cmd_tui.c') : [],
   # figure.h for the figures bode and modes build (its types only: the code is the module's)
   include_directories : [include_directories('src/cli')] + (have_figures ? [figure_inc] : []),
   implicit_include_directories : false,
   c_args : ['-DMG_VERSION="@0@"'.format(meson.project_version()),
     '-DMG_MODULE_DIR="@0@"'.format(module_dir)] + render_c_args + figure_c_args + tui_c_args,
-  dependencies : [scene_dep, threads_dep] + render_cli_deps + tui_cli,
+  dependencies : [scene_dep, threads_dep] + render_cli_deps,
   install : true)
 
 # The walls on the built code (tests/check_symbols.py): no library calls a
 # function of a layer above or beside it, even one declared by hand without
 # its header (a tui file calling mg_cmd_run would link into maglev); the core
-# calls nothing outside libc, libm, pthread, LAPACKE and FFTW.
+# calls nothing outside libc, libm, pthread and FFTW (LAPACKE only through
+# its table, src/core/lapack.c: a direct call is refused).
 # The cli's own symbols are in the object files of the program and of the
 # modules, in meson's folder beside each (NAME.p): a custom_target cannot be
 # given extracted objects, so it is given the folder and depends on the target.
-wall_system = 'libc.so.6,libm.so.6,libpthread.so.0,liblapacke.so,libfftw3.so'
+wall_system = 'libc.so.6,libm.so.6,libpthread.so.0,libfftw3.so'
 wall_libs = ['core', core_lib, 'scene', scene_lib]
 wall_cli = [maglev]
 if have_render
@@ -328,6 +342,7 @@ if have_figures
 endif
 if tui_dep.found()
   wall_libs += ['tui', tui_lib]
+  wall_cli += tui_module
 endif
 foreach t : wall_cli
   wall_libs += ['cli', t.full_path() + '.p']
@@ -362,7 +377,7 @@ install_data('assets/maglev.bash',
 # the core and the command line build anywhere.
 summary({
   'command line (maglev run, check, poles, params)' : true,
-  'terminal explorer (-Dtui)' : tui_dep.found() ? 'built (maglev tui; ncursesw)' : 'not built',
+  'terminal explorer (-Dtui)' : tui_dep.found() ? 'built (maglev tui; ncursesw, maglev-tui.so)' : 'not built',
   'offscreen renderer (-Drender)' : not have_render ? 'not built' : 'built (maglev render; @0@)'.format(
     ' and '.join(gl_names)),
   'shaders checked (glslangValidator)' : have_render and glslang.found(),

@@ -7,11 +7,12 @@ and still link.  Every symbol a layer leaves undefined must be defined by the
 layer itself, by a layer it may use (check_layers.ALLOWED) or outside maglev;
 one defined by a layer above or beside it (the command line's mg_cmd_*, the
 explorer's, the renderer's) fails.  The core may call nothing outside the C
-library, libm, pthread, LAPACKE and FFTW (--system), besides the names C
+library, libm, pthread and FFTW (--system; LAPACKE it binds on first use,
+src/core/lapack.c, so a direct call is refused), besides the names C
 reserves for the compiler's own runtime ("__x", "_X": __muldc3, __asan_*).
 
-The command line is an executable and two modules (render, figure): their
-own object files are the cli layer's.
+The command line is an executable and three modules (render, figure, tui):
+their own object files are the cli layer's.
 
 usage: check_symbols.py [--cc CC ... --] [--system LIB,LIB,...] STAMP LAYER FILE...
   FILE is a static library, an object file or a folder of object files; a

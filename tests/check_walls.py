@@ -25,7 +25,8 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 # meson's target -> the layer it is (tests/check_layers.py ALLOWED)
 LAYER = {'mgcore': 'core', 'mgscene': 'scene', 'mgrender': 'render', 'mgfigure': 'figure',
-         'mgtui': 'tui', 'maglev': 'cli', 'maglev-render': 'cli', 'maglev-figure': 'cli'}
+         'mgtui': 'tui', 'maglev': 'cli', 'maglev-render': 'cli', 'maglev-figure': 'cli',
+         'maglev-tui': 'cli'}
 
 # (target, include line, must compile?)
 INCLUDES = [
@@ -59,7 +60,10 @@ INCLUDES = [
     ('mgrender', '"world_impl.h"', True),
     ('maglev', '"mg.h"', True),
     ('maglev', '"scene_io.h"', True),
-    ('maglev', '"tui.h"', True),
+    # the explorer is its module's (maglev-tui.so): the program never sees tui.h
+    ('maglev', '"tui.h"', False),
+    ('maglev-tui', '"tui.h"', True),
+    ('maglev-tui', '"app.h"', False),
     ('maglev-render', '"movie.h"', True),
     ('maglev-figure', '"figure.h"', True),
     ('mgtui', '"mg.h"', True),
@@ -79,6 +83,10 @@ CALLS = [
     ('mgcore', 'int mg_scene_load(const char *p, const void *s, int n, void *sc, void *d);',
      'mg_scene_load(0, 0, 0, 0, 0)', False),
     ('mgcore', 'int gzflush(void *f, int how);', 'gzflush(0, 0)', False),  # zlib
+    # LAPACKE only through the table bound on first use (src/core/lapack.c)
+    ('mgcore', 'int LAPACKE_dgeev(int l, char a, char b, int n, double *m, int lda, double *wr, '
+     'double *wi, double *vl, int ldvl, double *vr, int ldvr);',
+     'LAPACKE_dgeev(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0)', False),
     ('mgtui', 'const void *mg_params(void);', '(mg_params() != 0)', True),
     ('mgrender', 'int mg_scene_load(const char *p, const void *s, int n, void *sc, void *d);',
      'mg_scene_load(0, 0, 0, 0, 0)', True),

@@ -39,7 +39,8 @@ foreach name, how : c_tests
   # test_beam tests the modal integrator's internals: the core's private header
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : name in ['beam', 'guideway', 'train', 'girder_shapes', 'supports', 'moments', 'accel'] ? core_private_inc : [],
-    link_with : harness, dependencies : [scene_dep])
+    # lapacke: the tests' own independent checks (dgeev, dsygv); the core binds it on use
+    link_with : harness, dependencies : [scene_dep, lapacke_dep])
   test(name, exe, protocol : 'tap', suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
 endforeach
 

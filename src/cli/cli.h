@@ -82,7 +82,7 @@ int mg_cmd_merge(int argc, char **argv);
 int mg_cmd_tune(int argc, char **argv);
 int mg_cmd_study(int argc, char **argv);
 int mg_cmd_scenes(int argc, char **argv);
-int mg_cmd_tui(int argc, char **argv); /* cmd_tui.c, when the explorer is built */
+int mg_cmd_tui(int argc, char **argv); /* cmd_tui.c, in maglev-tui.so (tui_module.h) */
 
 void mg_usage(FILE *f);
 

@@ -8,6 +8,9 @@
 #if MG_HAVE_FIGURES
 #include "figure_module.h"
 #endif
+#if MG_HAVE_TUI
+#include "tui_module.h"
+#endif
 
 #include <errno.h>
 #include <locale.h>
@@ -59,7 +62,7 @@ static const struct command {
     {"plot", NULL, "figures (needs cairo, libcairo2-dev: meson setup -Dfigures=enabled)"},
 #endif
 #if MG_HAVE_TUI
-    {"tui", mg_cmd_tui, NULL},
+    {"tui", mg_cmd_tui_lazy, NULL},
 #else
     {"tui", NULL, "terminal explorer (needs ncursesw: meson setup -Dtui=enabled)"},
 #endif
@@ -94,7 +97,7 @@ static int dispatch(int argc, char **argv)
 #if MG_HAVE_TUI
 		/* in a terminal, no command opens the explorer on the default scene */
 		if (isatty(STDIN_FILENO) && isatty(STDOUT_FILENO))
-			return mg_cmd_tui(argc, argv);
+			return mg_cmd_tui_lazy(argc, argv);
 #endif
 		mg_usage(stderr);
 		return MG_EXIT_USAGE;

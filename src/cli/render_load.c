@@ -1,12 +1,13 @@
 /*
- * Opening the renderer and figure modules on first use (render_module.h,
- * figure_module.h).  Each exports one table whose first two members are its
- * ABI and the maglev version it was built for.
+ * Opening the renderer, figure and explorer modules on first use
+ * (render_module.h, figure_module.h, tui_module.h).  Each exports one table whose first two members
+ * are its ABI and the maglev version it was built for.
  */
 #include "cli.h"
 #include "figure_module.h"
 #include "output.h"
 #include "render_module.h"
+#include "tui_module.h"
 
 #include <dlfcn.h>
 #include <elf.h>
@@ -171,10 +172,15 @@ static void explain(const char *cmd, const struct module_kind *k, const char *pa
 	fprintf(stderr, "maglev %s: cannot load the %s %s: %s\n", cmd, k->what, path, why);
 	static const struct {
 		const char *lib, *package;
-	} libs[] = {{"libOSMesa", "libosmesa6"},        {"libEGL", "libegl1"},
-	            {"libpng", "libpng16-16"},          {"libfreetype", "libfreetype6"},
-	            {"libcairo", "libcairo2"},          {"libpixman", "libpixman-1-0"},
-	            {"libfontconfig", "libfontconfig1"}};
+	} libs[] = {{"libOSMesa", "libosmesa6"},
+	            {"libEGL", "libegl1"},
+	            {"libpng", "libpng16-16"},
+	            {"libfreetype", "libfreetype6"},
+	            {"libcairo", "libcairo2"},
+	            {"libpixman", "libpixman-1-0"},
+	            {"libfontconfig", "libfontconfig1"},
+	            {"libncursesw", "libncursesw6"},
+	            {"libtinfo", "libtinfo6"}};
 	for (size_t i = 0; i < sizeof libs / sizeof libs[0]; i++)
 		if (strstr(why, libs[i].lib)) {
 			fprintf(stderr, "  install its library: apt-get install %s\n",
@@ -267,5 +273,16 @@ int mg_figure_write_lazy(const struct mg_figure_request *req)
 {
 	const struct mg_figure_module *m = module_open(&figure_kind, req->cmd);
 	return m ? m->figure(req) : figure_kind.failure;
+}
+#endif
+
+#if MG_HAVE_TUI
+static struct module_kind tui_kind = {
+    "maglev-tui.so", "mg_tui_module", "explorer", MG_TUI_ABI, NULL, MG_EXIT_IO};
+
+int mg_cmd_tui_lazy(int argc, char **argv)
+{
+	const struct mg_tui_module *m = module_open(&tui_kind, "tui");
+	return m ? m->tui(argc, argv) : tui_kind.failure;
 }
 #endif

@@ -9,10 +9,10 @@
  * so that v_k = u_k closes it again (A + B C is the closed loop's matrix).
  */
 #include "control.h"
+#include "lapack.h"
 #include "mg.h"
 
 #include <complex.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,6 +245,8 @@ static enum mg_status sys_make(const struct mg_scene *scene, const struct mg_loo
                                struct loop_sys *s)
 {
 	memset(s, 0, sizeof *s);
+	if (!mg_lapack()) /* L(j w) is solved by LAPACK's zgesv */
+		return MG_ERR_NO_LAPACK;
 	struct plant p; /* its girder's modes found once, not again for the size */
 	enum mg_status st = plant_of(scene, loop, &p);
 	if (st != MG_OK)
@@ -273,12 +275,11 @@ static bool sys_eval(struct loop_sys *s, double w, double complex *out)
 	int n = s->n;
 	for (int i = 0; i < n; i++) {
 		for (int j = 0; j < n; j++)
-			s->m[(size_t)i * n + j] =
-			    lapack_make_complex_double(-s->a[(size_t)i * n + j], 0.0);
-		s->m[(size_t)i * n + i] = lapack_make_complex_double(-s->a[(size_t)i * n + i], w);
-		s->x[i] = lapack_make_complex_double(s->b[i], 0.0);
+			s->m[(size_t)i * n + j] = CMPLX(-s->a[(size_t)i * n + j], 0.0);
+		s->m[(size_t)i * n + i] = CMPLX(-s->a[(size_t)i * n + i], w);
+		s->x[i] = CMPLX(s->b[i], 0.0);
 	}
-	if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, n, 1, s->m, n, s->piv, s->x, 1) != 0)
+	if (mg_lapack()->zgesv(LAPACK_ROW_MAJOR, n, 1, s->m, n, s->piv, s->x, 1) != 0)
 		return false;
 	double complex acc = 0.0;
 	for (int i = 0; i < n; i++)
@@ -350,7 +351,7 @@ static double refine(struct loop_sys *s, double lo, double hi, bool gain)
 /* The largest real part of the eigenvalues of the n x n a (destroyed), its |im| in *w. */
 static double rightmost(double *a, int n, double *wr, double *wi, double *w)
 {
-	if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, n, NULL, n) != 0)
+	if (mg_lapack()->dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, n, NULL, n) != 0)
 		return NAN;
 	int best = 0;
 	for (int i = 1; i < n; i++)
@@ -440,6 +441,9 @@ static enum mg_status all_loops_make(const struct mg_scene *scene, const struct 
                                      struct all_loops *l, struct plant *p)
 {
 	*l = (struct all_loops){0};
+	memset(p, 0, sizeof *p);
+	if (!mg_lapack()) /* the eigenvalues below are LAPACK's */
+		return MG_ERR_NO_LAPACK;
 	enum mg_status st = plant_of(scene, loop, p);
 	if (st != MG_OK)
 		return st;
@@ -491,9 +495,9 @@ enum mg_status mg_loop_locus(const struct mg_scene *scene, bool flexible, const 
 		for (int g = 0; g < count && st == MG_OK; g++) {
 			for (size_t i = 0; i < nn; i++)
 				l.work[i] = l.open[i] + gains[g] * l.bc[i];
-			if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', l.n, l.work, l.n,
-			                  re + (size_t)g * l.n, im + (size_t)g * l.n, NULL, l.n,
-			                  NULL, l.n) != 0)
+			if (mg_lapack()->dgeev(LAPACK_ROW_MAJOR, 'N', 'N', l.n, l.work, l.n,
+			                       re + (size_t)g * l.n, im + (size_t)g * l.n, NULL,
+			                       l.n, NULL, l.n) != 0)
 				st = MG_ERR_LAPACK;
 		}
 	}
@@ -567,8 +571,8 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 		for (int i = 0; i < n; i++)
 			for (int j = 0; j < n; j++)
 				acl[(size_t)i * n + j] = s.a[(size_t)i * n + j] + s.b[i] * s.c[j];
-		if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, acl, n, wr, wi, NULL, n, NULL,
-		                  n) == 0) {
+		if (mg_lapack()->dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, acl, n, wr, wi, NULL, n, NULL,
+		                       n) == 0) {
 			out->stable = true;
 			for (int i = 0; i < n; i++)
 				out->stable = out->stable && wr[i] < 0.0;

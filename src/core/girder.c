@@ -12,8 +12,8 @@
  */
 #include "girder_count.h"
 #include "girder_impl.h"
+#include "lapack.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -209,13 +209,13 @@ static bool inverse_step(const struct mg_girder *g, double beta, const double *a
                          double *x, int n0, int m)
 {
 	int n = 4 * g->n_seg;
-	if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'T', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
+	if (mg_lapack()->dgbtrs(LAPACK_COL_MAJOR, 'T', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
 		return false;
 	double y = norm2(x, n);
 	if (!(y > 0.0) || !isfinite(y))
 		return false;
 	scale(x, n, 1.0 / y);
-	if (LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
+	if (mg_lapack()->dgbtrs(LAPACK_COL_MAJOR, 'N', n, KL, KU, 1, ab, LDAB, ipiv, x, n) != 0)
 		return false;
 	y = norm2(x, n);
 	if (!(y > 0.0) || !isfinite(y))
@@ -247,7 +247,7 @@ static bool find_shapes(struct mg_girder *g, double beta, int n0, int mult, doub
 	int n = 4 * g->n_seg;
 	build_conditions(g, beta, ab);
 	equilibrate_rows(ab, n);
-	if (LAPACKE_dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
+	if (mg_lapack()->dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
 		return false;
 	/* an exactly zero pivot (the root itself): a rounding-sized one in its place */
 	for (int j = 0; j < n; j++) {
@@ -290,7 +290,7 @@ static int det_sign(const struct mg_girder *g, double beta, double *ab, int *ipi
 {
 	int n = 4 * g->n_seg, sign = 1;
 	build_conditions(g, beta, ab);
-	if (LAPACKE_dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
+	if (mg_lapack()->dgbtrf(LAPACK_COL_MAJOR, n, n, KL, KU, ab, LDAB, ipiv) < 0)
 		return 0;
 	for (int j = 0; j < n; j++) {
 		double u = ab[(size_t)j * LDAB + (size_t)(KL + KU)];
@@ -522,7 +522,7 @@ static bool static_line(struct mg_girder *g)
 				a[t + (size_t)t * n] += g->kr[i];
 			}
 		}
-		ok = LAPACKE_dgesv(LAPACK_COL_MAJOR, n, 1, a, n, ipiv, b, n) == 0;
+		ok = mg_lapack()->dgesv(LAPACK_COL_MAJOR, n, 1, a, n, ipiv, b, n) == 0;
 	}
 	if (ok)
 		for (int i = 0; i <= S; i++) {
@@ -645,6 +645,11 @@ bool girder_same_modes(const struct mg_girder *a, const struct mg_girder *b)
 struct mg_girder *girder_create_like(const struct mg_scene *scene, int gi,
                                      const struct mg_girder *like, enum mg_status *status)
 {
+	/* the modes and the static line are LAPACK's: bound here, the callers below assume it */
+	if (!mg_lapack()) {
+		*status = MG_ERR_NO_LAPACK;
+		return NULL;
+	}
 	*status = MG_ERR_NOMEM;
 	struct mg_girder *g = calloc(1, sizeof *g);
 	if (!g)

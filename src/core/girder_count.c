@@ -9,9 +9,9 @@
  * into two elements so that no element sits on a pole of its K.
  */
 #include "girder_count.h"
+#include "lapack.h"
 #include "mg.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
@@ -318,7 +318,7 @@ static int dense_negatives(const struct girder_supports *g, const struct nodes *
 			a[(size_t)t * (size_t)n + (size_t)t] += d->kr[v] * r / g->ei;
 	}
 	neg = -1;
-	if (LAPACKE_dsytrf_rook(LAPACK_ROW_MAJOR, 'L', n, a, n, ipiv) != 0)
+	if (mg_lapack()->dsytrf_rook(LAPACK_ROW_MAJOR, 'L', n, a, n, ipiv) != 0)
 		goto done;
 	neg = 0;
 	for (int k = 0; k < n; k++) {

@@ -10,9 +10,9 @@
  *   z_k' = e_k
  */
 #include "control.h"
+#include "lapack.h"
 #include "mg.h"
 
-#include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -281,6 +281,8 @@ static int by_real_part(const void *pa, const void *pb)
 /* The eigenvalues and eigenvectors of the whole state matrix, unsorted. */
 static enum mg_status whole_poles(const struct mg_scene *scene, struct mg_pole *poles)
 {
+	if (!mg_lapack())
+		return MG_ERR_NO_LAPACK;
 	int n = mg_linear_size(scene);
 	size_t nn = (size_t)n * (size_t)n;
 	double *a = malloc(sizeof(double) * nn), *vr = malloc(sizeof(double) * nn);
@@ -291,7 +293,7 @@ static enum mg_status whole_poles(const struct mg_scene *scene, struct mg_pole *
 		goto out;
 	mg_linear_system(scene, a);
 	lapack_int info =
-	    LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, a, n, wr, wi, NULL, n, vr, n);
+	    mg_lapack()->dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, a, n, wr, wi, NULL, n, vr, n);
 	if (info != 0) {
 		status = MG_ERR_LAPACK;
 		goto out;

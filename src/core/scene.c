@@ -1,4 +1,5 @@
 /* Scene defaults, cross-checks and derived quantities (docs/model.md sec. 2, 3, 5). */
+#include "lapack.h"
 #include "mg.h"
 #include "params.h"
 
@@ -19,6 +20,7 @@ const char *mg_status_str(enum mg_status status)
 	case MG_ERR_LAPACK: return "the eigenvalue solver failed";
 	case MG_DONE: return "run complete";
 	case MG_CANCELLED: return "cancelled";
+	case MG_ERR_NO_LAPACK: return mg_lapack_why();
 	}
 	return "unknown status";
 }

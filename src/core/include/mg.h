@@ -34,14 +34,15 @@
 
 enum mg_status {
 	MG_OK = 0,
-	MG_ERR_INPUT,    /* a scene value is impossible (see mg_problem) */
-	MG_ERR_NOMEM,    /* allocation at set-up failed */
-	MG_ERR_CONTACT,  /* a magnet touched the rail: see struct mg_event */
-	MG_ERR_DIVERGED, /* equilibrium iteration failed or a value became non-finite */
-	MG_ERR_LOST,     /* levitation lost: a gap opened to MG_LOST_GAP times h0 */
-	MG_ERR_LAPACK,   /* the eigenvalue solver failed */
-	MG_DONE,         /* mg_sim_step: the run has reached t_end */
-	MG_CANCELLED,    /* mg_run: the caller asked to stop */
+	MG_ERR_INPUT,     /* a scene value is impossible (see mg_problem) */
+	MG_ERR_NOMEM,     /* allocation at set-up failed */
+	MG_ERR_CONTACT,   /* a magnet touched the rail: see struct mg_event */
+	MG_ERR_DIVERGED,  /* equilibrium iteration failed or a value became non-finite */
+	MG_ERR_LOST,      /* levitation lost: a gap opened to MG_LOST_GAP times h0 */
+	MG_ERR_LAPACK,    /* the eigenvalue solver failed */
+	MG_DONE,          /* mg_sim_step: the run has reached t_end */
+	MG_CANCELLED,     /* mg_run: the caller asked to stop */
+	MG_ERR_NO_LAPACK, /* LAPACK (liblapacke.so.3) could not be loaded: its text says why */
 };
 
 /** Short English text for a status; never NULL, static storage. */
