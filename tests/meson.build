@@ -73,6 +73,8 @@ test('attack', bash, protocol : 'tap', args : [files('test_attack.sh'), maglev],
 test('hostile', bash, protocol : 'tap', args : [files('test_hostile.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 600)
 test('faults', bash, protocol : 'tap', args : [files('test_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+# what each command maps (LD_DEBUG=files): ncursesw and LAPACK only where used (issue 26)
+test('libs', bash, protocol : 'tap', args : [files('test_libs.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('install', bash, protocol : 'tap', args : [files('test_install.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('bode_cli', bash, protocol : 'tap', args : [files('test_bode_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)

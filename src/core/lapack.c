@@ -29,7 +29,11 @@ static void bind(void)
 		file = MG_LAPACKE_FILE;
 	/* kept open for the process: the table points into it */
 	void *h = dlopen(file, RTLD_NOW | RTLD_LOCAL);
-	const char *open_error = h ? NULL : dlerror();
+	char open_error[400] = ""; /* copied now: the lookups below reuse dlerror's buffer */
+	if (!h) {
+		const char *e = dlerror();
+		snprintf(open_error, sizeof open_error, "%s", e ? e : file);
+	}
 	static const char *const names[] = {"LAPACKE_dgeev",  "LAPACKE_zgesv",
 	                                    "LAPACKE_dgesv",  "LAPACKE_dgbtrf",
 	                                    "LAPACKE_dgbtrs", "LAPACKE_dsytrf_rook"};
@@ -44,7 +48,9 @@ static void bind(void)
 		else
 			snprintf(why, sizeof why,
 			         "LAPACK could not be loaded: %s (apt-get install liblapacke)",
-			         open_error ? open_error : file);
+			         open_error);
+		if (h)
+			dlclose(h);
 		return;
 	}
 	/* a data pointer to a function pointer: what dlsym's POSIX contract allows */
