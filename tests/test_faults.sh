@@ -371,13 +371,15 @@ fi
 # machine, it is refused by its headers before the loader maps it (a mapping past the
 # file's end was SIGBUS at the first touch): exit 2, the file named, never a signal
 moddir=$(dirname "$maglev")
-for mod in maglev-figure.so maglev-render.so; do
+printf 'wait\n' >"$tmp/mod.keys"
+for mod in maglev-figure.so maglev-render.so maglev-tui.so; do
 	if [ ! -f "$moddir/$mod" ]; then
 		skip "a damaged $mod (this build has no $mod)"
 		continue
 	fi
 	cmd=(plot "$tmp/none.csv")
 	[ $mod = maglev-render.so ] && cmd=(render "$scene" --out "$tmp/modframes")
+	[ $mod = maglev-tui.so ] && cmd=(tui "$scene" --script "$tmp/mod.keys" --dump "$tmp/mod.txt")
 	size=$(stat -c %s "$moddir/$mod")
 	mkdir -p "$tmp/mods"
 	for len in 0 10 63 64 1000 4096 50000 $((size / 2)) $((size - 4096)) $((size - 1)); do
@@ -401,6 +403,16 @@ for mod in maglev-figure.so maglev-render.so; do
 	got=$?
 	check "$mod for another machine (AArch64's 183): exit 2, says so (got $got)" bash -c \
 		"[ $got -eq 2 ] && grep -q 'damaged: built for another machine (ELF machine 183' '$tmp/err'"
+	# a whole library of this machine, but not this module: another module under its name
+	other=maglev-figure.so
+	[ $mod = maglev-figure.so ] && other=maglev-render.so
+	if [ -f "$moddir/$other" ]; then
+		cp "$moddir/$other" "$tmp/mods/$mod"
+		MAGLEV_MODULE_DIR="$tmp/mods" "$maglev" "${cmd[@]}" >"$tmp/out" 2>"$tmp/err"
+		got=$?
+		check "$mod that is $other: exit 1, names it, has no table (got $got)" bash -c \
+			"[ $got -eq 1 ] && grep -qF '$tmp/mods/$mod is not the' '$tmp/err' && grep -q '(no mg_[a-z]*_module): reinstall maglev' '$tmp/err'"
+	fi
 	rm -rf "$tmp/mods"
 done
 

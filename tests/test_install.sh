@@ -110,6 +110,29 @@ else
 	skip "figure module (this build has no figures)"
 fi
 
+# the explorer: its own module (src/cli/tui_module.h), ncursesw mapped by tui alone
+tmodule=$(installed maglev-tui.so)
+if [ -n "$tmodule" ]; then
+	check "explorer module installed to LIBDIR/maglev: ${tmodule#$dest}" \
+		bash -c "[[ '$tmodule' == */maglev/maglev-tui.so ]] && test -s '$tmodule'"
+	tmods=$(dirname "$tmodule")
+	printf 'wait\n' >"$tmp/tui.keys"
+	env MAGLEV_DATA="$data" MAGLEV_MODULE_DIR="$tmods" LD_DEBUG=files "$bin" tui default \
+		--script "$tmp/tui.keys" --dump "$tmp/tui.txt" >/dev/null 2>"$tmp/ld.log"
+	check "installed tui draws through the module (the screen dumped)" test -s "$tmp/tui.txt"
+	check "maglev tui maps ncursesw through the explorer module" \
+		grep -qE 'file=libncursesw[^ ]* .*needed by .*maglev-tui.so' "$tmp/ld.log"
+	for c in "--version" "run default --quiet" "params" "check default" "poles default"; do
+		env MAGLEV_DATA="$data" MAGLEV_MODULE_DIR="$tmods" LD_DEBUG=files $bin $c \
+			>/dev/null 2>"$tmp/ld.log"
+		check "installed maglev $c maps no ncursesw" bash -c "! grep -qE 'file=lib(ncursesw|tinfo)' '$tmp/ld.log'"
+	done
+	check "a missing explorer module: says which file and where it looked" bash -c \
+		"env MAGLEV_MODULE_DIR='$tmp/nowhere' '$bin' tui default --script '$tmp/tui.keys' 2>&1 | grep -qF 'maglev-tui.so is missing: looked in $tmp/nowhere'"
+else
+	skip "explorer module (this build has no explorer)"
+fi
+
 # help: per command, exit codes, version
 check "help run mentions --csv" bash -c "'$bin' help run | grep -q -- '--csv FILE'"
 check "run --help is help run" cmp -s <("$bin" run --help) <("$bin" help run)
