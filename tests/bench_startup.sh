@@ -2,8 +2,11 @@
 # Benchmark: whole processes, start-up included: `maglev --version`
 # against a bare C program built here (the floor of any process on this
 # machine), `maglev run default` at 400 km/h and at 100 km/h, `maglev sweep
-# default --speed 100:700:10`; the median of 21 runs each and, where GNU time
-# is installed, the peak resident memory.  Prints; asserts nothing about times.
+# default --speed 100:700:10`, `maglev poles default` (the one that opens
+# LAPACK); the median of 21 runs each and, where GNU time is installed, the
+# peak resident memory; then the shared libraries each maps (LD_DEBUG=files:
+# ncursesw and LAPACK only where used, issue 26).  Prints; asserts nothing
+# about times.
 # usage: bench_startup.sh MAGLEV   (run from the project root)
 set -eu
 maglev=$1
@@ -43,3 +46,13 @@ row "maglev --version" "$maglev" --version
 row "maglev run default (400 km/h)" "$maglev" run default --quiet
 row "maglev run default at 100 km/h" "$maglev" run default --set run.speed=100km/h --quiet
 row "maglev sweep default --speed 100:700:10" "$maglev" sweep default --speed 100:700:10 --quiet
+row "maglev check default" "$maglev" check default
+row "maglev poles default (opens LAPACK)" "$maglev" poles default
+libs() { # COMMAND...: the shared libraries the loader opened, by name
+	LD_DEBUG=files "$@" 2>&1 >/dev/null | grep -oE 'file=[^ ]+ +\[[0-9]+\]; +(needed|dynamically)' |
+		sed 's/^file=//; s/ .*//; s|.*/||' | sort -u | tr '\n' ' '
+}
+for c in "--version" "run default --quiet" "check default" "poles default"; do
+	l=$(libs "$maglev" $c)
+	printf '%-44s %2d libraries: %s\n' "maglev $c maps" "$(wc -w <<<"$l")" "$l"
+done
