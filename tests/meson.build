@@ -39,7 +39,8 @@ foreach name, how : c_tests
   # test_beam tests the modal integrator's internals: the core's private header
   exe = executable('test_' + name, 'test_' + name + '.c',
     include_directories : name in ['beam', 'guideway', 'train', 'girder_shapes', 'supports', 'moments', 'accel'] ? core_private_inc : [],
-    link_with : harness, dependencies : [scene_dep])
+    # lapacke: the tests' own independent checks (dgeev, dsygv); the core binds it on use
+    link_with : harness, dependencies : [scene_dep, lapacke_dep])
   test(name, exe, protocol : 'tap', suite : how[0], workdir : meson.project_source_root(), timeout : how[1])
 endforeach
 
@@ -72,6 +73,8 @@ test('attack', bash, protocol : 'tap', args : [files('test_attack.sh'), maglev],
 test('hostile', bash, protocol : 'tap', args : [files('test_hostile.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 600)
 test('faults', bash, protocol : 'tap', args : [files('test_faults.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+# what each command maps (LD_DEBUG=files): ncursesw and LAPACK only where used (issue 26)
+test('libs', bash, protocol : 'tap', args : [files('test_libs.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('install', bash, protocol : 'tap', args : [files('test_install.sh'), maglev], suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('bode_cli', bash, protocol : 'tap', args : [files('test_bode_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
