@@ -2,7 +2,9 @@
  * The sweep's answer (src/core/allowed.c, docs/model.md M-9.9) on synthetic uses whose
  * crossings are worked by hand in each comment:
  *  - a range that passes throughout: allowed = the top, no band;
- *  - a range that fails at its first point: allowed = the bottom, the band from it;
+ *  - a range that fails at its first point and passes later: allowed >= where it passes
+ *    from (the band's interpolated upper edge); failing at every point: allowed < the bottom;
+ *  - the passing windows: the range less every band (an outcome's to its neighbours);
  *  - two criteria crossing between the same two points: the one of the lower edge governs,
  *    each edge linear in its own use;
  *  - a resonance band that fails and passes again above it: the allowed value is its lower
@@ -37,20 +39,33 @@ static void check_passes(void)
 
 static void check_first_fails(void)
 {
-	/* use 1.2 at x = 1, 0.8 at x = 2: the band's upper edge 1 + (1.2 - 1) / 0.4 = 1.5 */
+	/* use 1.2 at x = 1, 0.8 at x = 2: the band's upper edge 1 + (1.2 - 1) / 0.4 = 1.5, and
+	 * the range passes from there (a key whose failures are at its low end: a gap) */
 	double x[] = {1, 2, 3}, use[] = {1.2, 0.8, 0.5};
 	struct mg_allowed_points p = {3, x, 1, use, all_done, NULL};
 	static struct mg_allowed a;
 	mg_allowed_find(&p, &a);
-	mg_check(a.what == MG_ALLOWED_FIRST_FAILS && a.value == 1 && a.governing == 0 &&
-	             a.point == 0 && !a.interpolated,
-	         "fails at the first point: allowed < the bottom, 1, criterion 0 (got case %d, "
-	         "%g, %d)",
-	         a.what, a.value, a.governing);
+	mg_check(a.what == MG_ALLOWED_PASSES_FROM && fabs(a.value - 1.5) < 1e-12 &&
+	             a.governing == 0 && a.point == 1 && a.interpolated,
+	         "fails at the first point, passes later: allowed >= 1.5, where criterion 0 "
+	         "passes from (got case %d, %g, %d, point %d)",
+	         a.what, a.value, a.governing, a.point);
 	mg_check(a.n_bands == 1 && a.band[0].from_first && !a.band[0].to_last &&
 	             a.band[0].lo == 1 && fabs(a.band[0].hi - 1.5) < 1e-12,
 	         "its band runs from the range's first point to 1.5 (got %d bands, %g to %g)",
 	         a.n_bands, a.band[0].lo, a.band[0].hi);
+	mg_check(a.n_windows == 1 && fabs(a.window_lo[0] - 1.5) < 1e-12 && a.window_hi[0] == 3,
+	         "one passing window, 1.5 to 3 (got %d, %g to %g)", a.n_windows, a.window_lo[0],
+	         a.window_hi[0]);
+	/* every point fails: allowed < the bottom, no window */
+	double all_bad[] = {1.2, 1.1, 1.3};
+	p.use = all_bad;
+	mg_allowed_find(&p, &a);
+	mg_check(a.what == MG_ALLOWED_FIRST_FAILS && a.value == 1 && a.governing == 0 &&
+	             a.point == 0 && !a.interpolated && a.n_windows == 0,
+	         "every point fails: allowed < the bottom, 1, no passing window (got case %d, "
+	         "%g, %d windows)",
+	         a.what, a.value, a.n_windows);
 }
 
 static void check_two_criteria(void)
@@ -99,6 +114,11 @@ static void check_resonance(void)
 	             b[1].hi == 50 && b[1].to_last,
 	         "then criterion 1 from 43.333 to the range's last point (got %.15g to %.15g)",
 	         b[1].lo, b[1].hi);
+	mg_check(a.n_windows == 2 && a.window_lo[0] == 10 && fabs(a.window_hi[0] - 15) < 1e-12 &&
+	             fabs(a.window_lo[1] - 25) < 1e-12 &&
+	             fabs(a.window_hi[1] - (40 + 10 / 3.0)) < 1e-12,
+	         "passing windows 10 to 15 and 25 to 43.333 (got %d: %g-%g, %g-%g)", a.n_windows,
+	         a.window_lo[0], a.window_hi[0], a.window_lo[1], a.window_hi[1]);
 }
 
 static void check_outcome(void)
@@ -120,6 +140,10 @@ static void check_outcome(void)
 	             a.band[0].hi == 4 && !a.band[0].to_last,
 	         "its band is the points 3 to 4 (got %d bands, %g to %g)", a.n_bands, a.band[0].lo,
 	         a.band[0].hi);
+	mg_check(a.n_windows == 1 && a.window_lo[0] == 1 && a.window_hi[0] == 2,
+	         "nothing known between a cut run and its passing neighbours: one window, 1 to 2 "
+	         "(got %d, %g to %g)",
+	         a.n_windows, a.window_lo[0], a.window_hi[0]);
 	/* a criterion failing before the contact governs: 0.5, 1.5 crosses at 1.5 */
 	double use2[] = {0.5, 1.5, NAN, NAN, 0.7};
 	p.use = use2;

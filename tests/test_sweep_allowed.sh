@@ -112,7 +112,7 @@ check "force on one span: allowed speed within the interpolation error of Fryba'
 check "force on one span: allowed speed = the linear crossing on the same grid to 1e-4 ($got against $linear m/s)" \
 	awk -v g="$got" -v l="$linear" 'BEGIN { d = g / l - 1; exit !((d < 0 ? -d : d) < 1e-4) }'
 check "force on one span: governed by deflection_ratio, said in words" \
-	grep -q '^# allowed: run.speed = [0-9.]* m/s ([0-9.]* km/h): deflection_ratio reaches 100 % between 100 m/s (360 km/h) and 102.778 m/s (370 km/h) (M-9.9)$' "$tmp/fs.csv"
+	grep -q '^# allowed: run.speed first fails at [0-9.]* m/s ([0-9.]* km/h): deflection_ratio reaches 100 % between 100 m/s (360 km/h) and 102.778 m/s (370 km/h) (M-9.9)$' "$tmp/fs.csv"
 check "force on one span: use_deflection_ratio = 3000 elastic_1 / 25 m, every row" "$py" -c "
 import csv, sys
 rows = [r for r in csv.reader(open('$tmp/fs.csv')) if r and not r[0].startswith('#')]
@@ -140,7 +140,14 @@ PY
 read -r lo hi above <"$tmp/band.txt"
 echo "default scene, 300:450:10 km/h: deck_acc fails from $lo to $hi m/s (recomputed from deck_acc)"
 check "resonance band: allowed = its lower edge $lo m/s, from |deck_acc| / 5 m/s^2" \
-	grep -q "^# allowed: run.speed = $lo m/s ([0-9.]* km/h): deck_acc reaches 100 % between" "$tmp/d.csv"
+	grep -q "^# allowed: run.speed first fails at $lo m/s ([0-9.]* km/h): deck_acc reaches 100 % between" "$tmp/d.csv"
+check "resonance band: the passing windows below and above it, km/h first, SI in brackets" \
+	"$py" -c "
+import re, sys
+l = [x for x in open('$tmp/d.csv') if x.startswith('# passes:')]
+m = re.fullmatch(r'# passes: run\.speed 300-(\S+) km/h, (\S+)-450 km/h \(83\.3333-(\S+) m/s, (\S+)-125 m/s\)\n', l[0]) if len(l) == 1 else None
+sys.exit(not (m and abs(float(m.group(3)) - $lo) < 1e-3 and abs(float(m.group(4)) - $hi) < 1e-3
+  and abs(float(m.group(1)) / 3.6 - $lo) < 1e-3 and abs(float(m.group(2)) / 3.6 - $hi) < 1e-3))"
 check "resonance band: it passes again above $hi m/s, and the band says so (not to the last point)" \
 	bash -c "[ $above = 1 ] && grep -qx '# fails: deck_acc over run.speed from $lo to $hi m/s ([0-9. to]* km/h)' '$tmp/d.csv' && [ \$(grep -c '^# fails:' '$tmp/d.csv') -eq 1 ]"
 # the edges to 1e-3 m/s: the ones recomputed above are printed to 6 digits
@@ -153,6 +160,8 @@ same = all(abs(p['use']['deck_acc'] - float(r[col])) < 1e-6 * float(r[col]) for 
 sys.exit(not (al['governing'] == 'deck_acc' and al['case'] == 'crossed' and len(b) == 1
   and abs(b[0]['lo'] - $lo) < 1e-3 and abs(b[0]['hi'] - $hi) < 1e-3 and not b[0]['to_last']
   and abs(al['value'] - $lo) < 1e-3 and same and len(d['points']) == 16
+  and len(al['passes']) == 2 and abs(al['passes'][0]['lo'] - 300 / 3.6) < 1e-6
+  and abs(al['passes'][0]['hi'] - $lo) < 1e-3 and abs(al['passes'][1]['lo'] - $hi) < 1e-3
   and [c['criterion'] for c in d['criteria']] == ['deck_acc', 'body_acc', 'sperling', 'gap_min']))"
 
 # ---- the whole range passes; fails at the first point; contact ----
@@ -162,14 +171,59 @@ check "passes throughout: allowed >= the range's top, in words" \
 check "passes throughout: no failing band" grep -qx '# fails: none over run.speed' "$tmp/p.csv"
 "$maglev" sweep "$scene" --set 'criteria.deck_acc=1 m/s^2' --speed 300:360:20 --csv "$tmp/f.csv" -q
 check "fails at the first point: allowed < the range's bottom, in words" \
-	grep -qx "# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: deck_acc fails at the first point (M-9.9)" "$tmp/f.csv"
+	grep -qx "# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: deck_acc fails at the first point and no point passes (M-9.9)" "$tmp/f.csv"
+check "fails throughout: no passing window" grep -qx '# passes: none over run.speed' "$tmp/f.csv"
 check "fails at the first point: its band from the range's first point to its last" \
 	grep -q "^# fails: deck_acc over run.speed from 83.3333 to 100 m/s (300 to 360 km/h), from the range's first point, to the range's last point$" "$tmp/f.csv"
 "$maglev" sweep "$tmp/scenes/yau2009-mg1.scene" --speed 300:400:50 --csv "$tmp/y.csv" -q
 check "contact (MG-1) fails as its outcome at the point, not interpolated" \
-	bash -c "grep -qx \"# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: contact at the first point (M-9.9)\" '$tmp/y.csv' && grep -q '^# fails: contact over run.speed from 83.3333 to 111.111 m/s (300 to 400 km/h), at the points' '$tmp/y.csv'"
+	bash -c "grep -qx \"# allowed: run.speed < 83.3333 m/s (300 km/h), the range's bottom: contact at the first point and no point passes (M-9.9)\" '$tmp/y.csv' && grep -q '^# fails: contact over run.speed from 83.3333 to 111.111 m/s (300 to 400 km/h), at the points' '$tmp/y.csv'"
 check "contact: its use cells are empty (not judged)" bash -c \
 	"awk -F, '/^[0-9]/ { for (i = NF - 5; i < NF; i++) if (\$i != \"\") bad = 1 } END { exit bad }' '$tmp/y.csv'"
+
+# ---- a key whose failures are at its low end: the gap ----
+"$maglev" sweep "$scene" --over vehicle.gap=10:30:5 --set run.speed=430km/h --csv "$tmp/gap.csv" --json "$tmp/gap.json" -q 2>/dev/null
+"$py" - "$tmp/gap.csv" >"$tmp/gapedge.txt" <<'PY'
+import csv, sys
+rows = [r for r in csv.reader(open(sys.argv[1])) if r and not r[0].startswith('#')]
+h = rows[0]; x = h.index('vehicle.gap [m]'); g = h.index('gap_min [m]')
+# the limit is half the nominal gap here (the '# criteria:' line's per-point limit): use =
+# (g0 / 2) / gap_min, failing > 1; the upper edge of the first failing stretch
+pts = [(float(r[x]), float(r[x]) / 2 / float(r[g])) for r in rows[1:]]
+k = next(i for i, (_, u) in enumerate(pts) if u <= 1)
+(x0, u0), (x1, u1) = pts[k - 1], pts[k]
+print('%.6g %d' % (x0 + (u0 - 1) / (u0 - u1) * (x1 - x0), k > 0 and pts[0][1] > 1))
+PY
+read -r gedge gfirst <"$tmp/gapedge.txt"
+echo "default scene at 430 km/h over vehicle.gap 10:30:5 mm: passes from $gedge m (recomputed from gap_min)"
+check "a gap that fails at its low end: allowed >= where it passes from ($gedge m), not < the bottom" \
+	bash -c "[ $gfirst = 1 ] && grep -qx \"# allowed: vehicle.gap >= $gedge m ([0-9.]* mm): gap_min passes from there; below it fails, from the range's bottom (M-9.9)\" '$tmp/gap.csv'"
+check "a gap that fails at its low end: its JSON case is 'passes from', the value the edge" \
+	"$py" -c "
+import json, sys
+a = json.load(open('$tmp/gap.json'))['allowed'][0]
+sys.exit(not (a['case'] == 'passes from' and abs(a['value'] - $gedge) < 1e-7 and a['governing'] == 'gap_min'
+  and len(a['passes']) == 1 and abs(a['passes'][0]['lo'] - $gedge) < 1e-7 and a['passes'][0]['hi'] == 0.03))"
+
+# ---- a coarse step between a reference speed's grid points: a note ----
+"$maglev" sweep "$scene" --speed 300:500:50 --csv "$tmp/coarse.csv" -q 2>"$tmp/coarse.err"
+"$maglev" sweep "$scene" --speed 370:380:2 --csv "$tmp/fine.csv" -q 2>"$tmp/fine.err"
+# the magnets passing span f3 (i = 2) from the file's reference line; zeta_3 = c / (2 m
+# omega_3) from the scene's c = 15.4 kN s/m^2 and m = 3.76 t/m (Eq. 1, per-length damping);
+# its half-power width 2 zeta v: 4.19 km/h at 374.95 km/h, less than 50, more than 2
+"$py" - "$tmp/coarse.csv" >"$tmp/coarse.txt" <<'PY'
+import math, sys
+ref = [l.split(',') for l in open(sys.argv[1]) if l.startswith('# reference,magnet passing = span f3') and l.split(',')[2] == '2']
+f, v = float(ref[0][3]), float(ref[0][5])
+zeta = 15.4e3 / (2 * 3760 * 2 * math.pi * f)
+print('%.6g %.3g %.3g' % (v, 100 * zeta, 2 * zeta * v))
+PY
+read -r vref zpct width <"$tmp/coarse.txt"
+echo "magnets passing span f3 (i = 2): $vref km/h, zeta $zpct %, half-power width $width km/h"
+check "a 50 km/h step over a reference speed ($vref km/h) wider than its resonance ($width km/h): a note names it, in the file and on stderr" \
+	bash -c "grep -q \"^# reference speeds between grid points farther apart than their resonance's half-power width 2 zeta v (M-9.9): $vref km/h (magnet passing = span f3, i = 2; zeta $zpct %: width $width km/h, points 350 and 400 km/h); refine the step there\$\" '$tmp/coarse.csv' && grep -q \"^maglev sweep: note: reference speeds between grid points.*$vref km/h.*refine the step there\" '$tmp/coarse.err'"
+check "a 2 km/h step about it (finer than $width km/h): no note" \
+	bash -c "! grep -q 'reference speeds between grid points' '$tmp/fine.csv' '$tmp/fine.err'"
 
 # ---- merge, --resume ----
 for k in 1 2 3; do

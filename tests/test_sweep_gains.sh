@@ -83,7 +83,7 @@ check_showing "a '# hold-gains:' line gives the base scene's gains of M-5.3" "$t
 # ---- keys that do not retune ----
 check "speed sweep: exit 0" exit_code 0 "$maglev" sweep "$tmp/s.scene" --speed 200:400:100 \
 	--csv "$tmp/speed.csv"
-check "a speed sweep has no note" bash -c "! grep -q note '$tmp/err' '$tmp/speed.csv'"
+check "a speed sweep has no note of a key that changes nothing" bash -c "! grep -q 'note: .*changes none' '$tmp/err' '$tmp/speed.csv'"
 check "heave_freq held: exit 0" exit_code 0 "$maglev" sweep "$tmp/s.scene" --set \
 	run.speed=300km/h --over controller.heave_freq=5:7:1 --hold-gains --csv "$tmp/hf.csv"
 check_showing "a key of the auto rule, its gains held: the note says they are held" "$tmp/err" \

@@ -138,5 +138,5 @@ sed -n 's/^# \(allowed\|fails\): /\1: /p' "$tmp/ans.csv" >"$tmp/ans_want"
 check_showing "the allowed speed and the failing bands, as the CSV's lines say them" "$tmp/ans_got" \
 	bash -c "[ -s '$tmp/ans_want' ] && diff '$tmp/ans_want' '$tmp/ans_got'"
 check_showing "... 370.681 km/h, deck_acc governing" "$tmp/ans_got" \
-	grep -q '^allowed: run.speed = 102.967 m/s (370.681 km/h): deck_acc reaches 100 %' "$tmp/ans_got"
+	grep -q '^allowed: run.speed first fails at 102.967 m/s (370.681 km/h): deck_acc reaches 100 %' "$tmp/ans_got"
 finish

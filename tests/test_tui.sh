@@ -279,7 +279,7 @@ check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at
 # its speed falls on the strip's columns (the x axis: 100 under its first, 700 over its last)
 "$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/answer.csv" -q
 check_showing "sweep: the allowed speed, as maglev sweep prints it (to 4 digits), and the marks' legend" \
-	"$tmp/sweepfull.txt" bash -c "grep -q '^# allowed: run.speed = [0-9.]* m/s (370.681 km/h): deck_acc reaches 100 %' '$tmp/answer.csv' && grep -q '│allowed v 370.7 km/h: deck_acc reaches 100 %' '$tmp/sweepfull.txt' && grep -q '│(│ marks it, ! a failing point)' '$tmp/sweepfull.txt'"
+	"$tmp/sweepfull.txt" bash -c "grep -q '^# allowed: run.speed first fails at [0-9.]* m/s (370.681 km/h): deck_acc reaches 100 %' '$tmp/answer.csv' && grep -q '│allowed v 370.7 km/h: deck_acc reaches 100 %' '$tmp/sweepfull.txt' && grep -q '│(│ marks it, ! a failing point)' '$tmp/sweepfull.txt'"
 cat >"$tmp/marks.py" <<'PY'
 import csv, sys
 screen = open(sys.argv[1], encoding='utf-8').read().split('\n')
@@ -346,7 +346,7 @@ EOF
 cat >"$tmp/heatrow.py" <<'PY'
 import re, sys
 screen = open(sys.argv[1], encoding='utf-8').read()
-m = re.search(r'^# allowed: at vehicle\.gap = 0\.009 m \(9 mm\): run\.speed = \S+ m/s \((\S+) km/h\)',
+m = re.search(r'^# allowed: at vehicle\.gap = 0\.009 m \(9 mm\): run\.speed first fails at \S+ m/s \((\S+) km/h\)',
               open(sys.argv[2]).read(), re.M)
 sys.exit(not (m and ('│! fails, │ allowed: at gap 9, v = %.4g km/h' % float(m.group(1))) in screen))
 PY

@@ -447,6 +447,9 @@ static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene
 	const struct mg_param *speed = mg_param_sweep_key();
 	if (a->ax[0].p == speed || (a->n_axes > 1 && a->ax[1].p == speed))
 		mg_sweep_reference_lines(f, base, g->speed_lo, g->speed_hi);
+	char coarse[1024];
+	if (mg_sweep_coarse_refs(base, a->ax, a->n_axes, coarse, sizeof coarse) > 0)
+		fprintf(f, "# " MG_COARSE_TEXT "%s; refine the step there\n", coarse);
 	if (a->hold)
 		write_held(f, base);
 	mg_sweep_criteria_lines(f, base, a->ax, a->n_axes);
@@ -457,6 +460,19 @@ static void write_end(FILE *f, const struct sweep_args *a, const struct mg_scene
 		mg_note_text(&notes[k], text, sizeof text);
 		fprintf(f, "# note: %s\n", text);
 	}
+}
+
+/* A coarse step over a reference speed (M-9.9) said on stderr, before the table's answer;
+ * not when the CSV, which has the line, is standard output. */
+static void say_coarse(const struct sweep_args *a, const struct mg_scene *base, bool tabled,
+                       bool failed)
+{
+	char coarse[1024];
+	bool to_stdout = !tabled && (!a->csv_path || strcmp(a->csv_path, "-") == 0);
+	if (!failed && !mg_interrupted && !to_stdout &&
+	    mg_sweep_coarse_refs(base, a->ax, a->n_axes, coarse, sizeof coarse) > 0)
+		fprintf(stderr, "maglev sweep: note: " MG_COARSE_TEXT "%s; refine the step there\n",
+		        coarse);
 }
 
 /* The notes of a whole sweep (every run of one shard-less sweep written): how many. */
@@ -790,6 +806,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	double wall = mg_now_s() - rw.t0;
 	struct mg_note_line notes[2];
 	int n_notes = find_notes(a, base, &rw, notes);
+	say_coarse(a, base, tabled, rw.failed);
 	if (tabled)
 		mg_sweep_table_end(&table, columns, rw.answer);
 	else if (!rw.failed)

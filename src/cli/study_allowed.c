@@ -51,6 +51,9 @@ static void case_allowed(struct study *st, int v, int l, int set, char *buf, siz
 	if (a.what == MG_ALLOWED_PASSES)
 		snprintf(buf, len, ">= %d km/h: every speed passes (largest use %.1f %%)", V_MAX,
 		         100.0 * a.use_max);
+	else if (a.what == MG_ALLOWED_PASSES_FROM)
+		snprintf(buf, len, ">= %.1f km/h: %s fails below it, from the first speed", a.value,
+		         who);
 	else if (a.what == MG_ALLOWED_FIRST_FAILS)
 		snprintf(buf, len, "< %d km/h: %s %s the first speed", V_MIN, who,
 		         a.governing == MG_ALLOWED_OUTCOME ? "at" : "fails at");

@@ -39,6 +39,12 @@ void mg_axis_spec(const struct mg_axis *ax, char *buf, size_t len);
 /** The analytic resonance speeds of scene s inside [lo, hi] m/s as "# reference" lines
  * (docs/model.md sec. 9.2), which plot draws: a sweep's after its rows, the study's too. */
 void mg_sweep_reference_lines(FILE *f, const struct mg_scene *s, double lo, double hi);
+/** The reference speeds of a guideway mode (sec. 9.2) that lie between two of the swept
+ * speed axis's points farther apart than the mode's half-power width 2 zeta v (M-9.9), as
+ * text in buf ("374.95 km/h (magnet passing = span f3, i = 2; ...)"): how many (0: none,
+ * no speed axis, or a run.accel that sweeps the speed within each run). */
+int mg_sweep_coarse_refs(const struct mg_scene *s, const struct mg_axis *ax, int n_axes, char *buf,
+                         size_t len);
 
 /** FNV-1a 64 of n bytes, continuing from h (start: MG_FNV_START). */
 #define MG_FNV_START 0xcbf29ce484222325ull

@@ -358,20 +358,22 @@ static void write_allowed(FILE *f, const struct mg_sweep_answer *a, const struct
                           int al, const struct mg_allowed *w, const struct line_points *l)
 {
 	const struct mg_axis *x = &ax[al];
+	const char *g = who(a, w->governing, w->outcome);
 	fputs("# allowed: ", f);
 	say_at(f, a, ax, al, l->run[0]);
 	fprintf(f, "%s %s ", x->p->name,
-	        w->what == MG_ALLOWED_PASSES ? ">="
-	        : w->interpolated            ? "="
-	                                     : "<");
+	        w->what == MG_ALLOWED_PASSES || w->what == MG_ALLOWED_PASSES_FROM ? ">="
+	        : w->what == MG_ALLOWED_FIRST_FAILS                               ? "<"
+	                                            : "first fails at");
 	say_value(f, x, w->value);
-	const char *g = who(a, w->governing, w->outcome);
 	if (w->what == MG_ALLOWED_PASSES) {
 		fputs(", the range's top: every point passes", f);
 		if (!isnan(w->use_max))
 			fprintf(f, " (largest use %.4g %%)", 100.0 * w->use_max);
+	} else if (w->what == MG_ALLOWED_PASSES_FROM) {
+		fprintf(f, ": %s passes from there; below it fails, from the range's bottom", g);
 	} else if (w->what == MG_ALLOWED_FIRST_FAILS) {
-		fprintf(f, ", the range's bottom: %s %s the first point", g,
+		fprintf(f, ", the range's bottom: %s %s the first point and no point passes", g,
 		        w->governing == MG_ALLOWED_OUTCOME ? "at" : "fails at");
 	} else if (w->interpolated) {
 		fprintf(f, ": %s reaches 100 %% between ", g);
@@ -379,12 +381,39 @@ static void write_allowed(FILE *f, const struct mg_sweep_answer *a, const struct
 		fputs(" and ", f);
 		say_value(f, x, l->x[w->point]);
 	} else {
-		fprintf(f, ": %s %s ", g, w->governing == MG_ALLOWED_OUTCOME ? "at" : "fails at");
-		say_value(f, x, l->x[w->point]);
-		fputs(", the last point passing ", f);
+		fprintf(f, ": %s %s that point, the last point passing ", g,
+		        w->governing == MG_ALLOWED_OUTCOME ? "at" : "fails at");
 		say_value(f, x, l->x[w->point - 1]);
 	}
 	fputs(" (M-9.9)\n", f);
+}
+
+/* "# passes: run.speed 100-366.959 km/h, 386.932-600 km/h (27.7778-101.933 m/s, ...)": the
+ * passing windows, in the axis's own unit first, SI in brackets. */
+static void write_passes(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax, int al,
+                         const struct mg_allowed *w, const struct line_points *l)
+{
+	const struct mg_axis *x = &ax[al];
+	bool other = strcmp(x->unit, x->p->si_unit) != 0 && strcmp(x->unit, "1") != 0;
+	double k = other ? shown_per_si(x) : 1.0;
+	fputs("# passes: ", f);
+	say_at(f, a, ax, al, l->run[0]);
+	if (w->n_windows == 0) {
+		fprintf(f, "none over %s\n", x->p->name);
+		return;
+	}
+	fprintf(f, "%s ", x->p->name);
+	for (int i = 0; i < w->n_windows; i++)
+		fprintf(f, "%s%.6g-%.6g %s", i ? ", " : "", w->window_lo[i] * k + 0.0,
+		        w->window_hi[i] * k + 0.0, other ? x->unit : x->p->si_unit);
+	if (other) {
+		fputs(" (", f);
+		for (int i = 0; i < w->n_windows; i++)
+			fprintf(f, "%s%.6g-%.6g %s", i ? ", " : "", w->window_lo[i] + 0.0,
+			        w->window_hi[i] + 0.0, x->p->si_unit);
+		fputc(')', f);
+	}
+	fputc('\n', f);
 }
 
 static void write_bands(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax, int al,
@@ -433,6 +462,12 @@ void mg_sweep_answer_write(FILE *f, const struct mg_sweep_answer *a, const struc
 	for (int j = 0; j < lines; j++) {
 		struct line_points l;
 		if (line_answer(a, ax, al, j, &w, &l))
+			write_passes(f, a, ax, al, &w, &l);
+		line_free(&l);
+	}
+	for (int j = 0; j < lines; j++) {
+		struct line_points l;
+		if (line_answer(a, ax, al, j, &w, &l))
 			write_bands(f, a, ax, al, &w, &l);
 		line_free(&l);
 	}
@@ -454,7 +489,8 @@ static void json_band(FILE *f, const struct mg_sweep_answer *a, const struct mg_
 
 static void json_allowed(FILE *f, const struct mg_sweep_answer *a, const struct mg_axis *ax, int al)
 {
-	static const char *const what[] = {"passes", "fails at the first point", "crossed"};
+	static const char *const what[] = {"passes", "fails at the first point", "crossed",
+	                                   "passes from"};
 	static struct mg_allowed w;
 	int lines = a->n_axes > 1 ? ax[1 - al].n : 1;
 	fputs("  \"allowed\": [\n", f);
@@ -484,7 +520,14 @@ static void json_allowed(FILE *f, const struct mg_sweep_answer *a, const struct 
 		fprintf(f, ", \"interpolated\": %s", w.interpolated ? "true" : "false");
 		mg_json_int(f, "run", w.point >= 0 ? l.run[w.point] : -1, false);
 		mg_json_field(f, "use_max", 100.0 * w.use_max, false);
-		fputs(", \"bands\": [", f);
+		fputs(", \"passes\": [", f);
+		for (int i = 0; i < w.n_windows; i++) {
+			fputs(i ? ", {" : "{", f);
+			mg_json_field(f, "lo", w.window_lo[i], true);
+			mg_json_field(f, "hi", w.window_hi[i], false);
+			fputc('}', f);
+		}
+		fputs("], \"bands\": [", f);
 		for (int b = 0; b < w.n_bands; b++)
 			json_band(f, a, &w.band[b], b == 0);
 		fprintf(f, "]}%s\n", j + 1 < lines ? "," : "");

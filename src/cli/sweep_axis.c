@@ -158,3 +158,74 @@ void mg_sweep_reference_lines(FILE *f, const struct mg_scene *s, double lo, doub
 		fputc('\n', f);
 	}
 }
+
+#define MG_COARSE_LISTED 4 /* the first (slowest orders i first per family) named */
+
+/* A guideway family's mode ("... = span f3"): its damping ratio zeta = c_n / (2 m omega). */
+static double family_zeta(const struct mg_scene *s, const struct mg_resonance *r)
+{
+	if (!strstr(r->kind, "= span f") || !(r->freq > 0.0))
+		return NAN; /* a vehicle mode's: its damping is the controller's, not one zeta */
+	double omega = 2.0 * M_PI * r->freq;
+	return mg_modal_damping(&s->guideway, omega) / (2.0 * omega);
+}
+
+/* The speeds of the swept axis's points, SI, ascending, into v (n of them); false if the
+ * key swept is not the speed or a run's speed changes (run.accel). */
+static bool speed_points(const struct mg_scene *s, const struct mg_axis *ax, double *v)
+{
+	static _Thread_local struct mg_scene sc; /* big: not on the stack */
+	if (ax->p != mg_param_sweep_key() || s->run.accel != 0.0)
+		return false;
+	for (int i = 0; i < ax->n; i++) {
+		char why[256];
+		sc = *s;
+		if (!mg_axis_set(&sc, ax, mg_axis_value(ax, i), why, sizeof why))
+			return false;
+		v[i] = sc.run.speed;
+	}
+	if (ax->n > 1 && v[0] > v[ax->n - 1])
+		for (int i = 0; i < ax->n / 2; i++) {
+			double t = v[i];
+			v[i] = v[ax->n - 1 - i], v[ax->n - 1 - i] = t;
+		}
+	return true;
+}
+
+int mg_sweep_coarse_refs(const struct mg_scene *s, const struct mg_axis *ax, int n_axes, char *buf,
+                         size_t len)
+{
+	const struct mg_axis *speed = NULL;
+	for (int k = 0; k < n_axes; k++)
+		speed = ax[k].p == mg_param_sweep_key() ? &ax[k] : speed;
+	double *v = speed && speed->n > 1 ? calloc((size_t)speed->n, sizeof *v) : NULL;
+	struct mg_resonance r[64];
+	int found = 0, listed = 0, n_r = 0;
+	size_t at = 0;
+	buf[0] = '\0';
+	if (v && speed_points(s, speed, v))
+		n_r = mg_resonance_speeds(s, v[0], v[speed->n - 1], r, 64);
+	for (int i = 0; i < n_r; i++) {
+		double zeta = family_zeta(s, &r[i]), width = 2.0 * zeta * r[i].speed;
+		int j = 0;
+		while (j + 2 < speed->n && v[j + 1] <= r[i].speed)
+			j++;
+		bool between = v[j] < r[i].speed && r[i].speed < v[j + 1];
+		if (isnan(zeta) || !between || v[j + 1] - v[j] <= width)
+			continue;
+		found++;
+		if (listed == MG_COARSE_LISTED || at + 160 >= len) /* room for "and N more" */
+			continue;
+		int w = snprintf(buf + at, len - at,
+		                 "%s%.6g km/h (%s, i = %d; zeta %.3g %%: width %.3g km/h, points "
+		                 "%.6g and %.6g km/h)",
+		                 listed ? ", " : "", r[i].speed * 3.6, r[i].kind, r[i].order,
+		                 100.0 * zeta, width * 3.6, v[j] * 3.6, v[j + 1] * 3.6);
+		at += w > 0 ? (size_t)w : 0;
+		listed++;
+	}
+	if (found > listed)
+		snprintf(buf + at, len - at, " and %d more", found - listed);
+	free(v);
+	return found;
+}

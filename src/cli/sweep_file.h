@@ -26,6 +26,10 @@
 
 #define MG_SWEEP_IDENT "# maglev sweep runs="
 #define MG_SWEEP_END "# maglev sweep end rows="
+/* mg_sweep_coarse_refs's line (its "# reference" start: merge keeps it as the others) */
+#define MG_COARSE_TEXT                                                                             \
+	"reference speeds between grid points farther apart than their resonance's half-power "    \
+	"width 2 zeta v (M-9.9): "
 
 /* The identity line, as read. */
 struct mg_sweep_ident {

@@ -129,6 +129,70 @@ static void first_failure(const struct mg_allowed_points *p, int i, struct mg_al
 	}
 }
 
+/* The passing windows: the range less the union of the bands.  An outcome's band is at its
+ * points, with nothing known between them and their passing neighbours: it reaches to the
+ * neighbours.  A band from the first point leaves no window before it, even of no width. */
+static void windows_of(const struct mg_allowed_points *p, struct mg_allowed *out)
+{
+	double lo[MG_ALLOWED_MAX_BANDS], hi[MG_ALLOWED_MAX_BANDS];
+	int n = 0;
+	for (int b = 0; b < out->n_bands; b++, n++) {
+		const struct mg_fail_band *d = &out->band[b];
+		bool at_points = d->crit == MG_ALLOWED_OUTCOME;
+		lo[n] = d->from_first               ? -INFINITY
+		        : at_points && d->first > 0 ? p->x[d->first - 1]
+		                                    : d->lo;
+		hi[n] = d->to_last                        ? INFINITY
+		        : at_points && d->last < p->n - 1 ? p->x[d->last + 1]
+		                                          : d->hi;
+		for (int i = n; i > 0 && lo[i - 1] > lo[i]; i--) { /* ascending lo */
+			double t = lo[i];
+			lo[i] = lo[i - 1], lo[i - 1] = t;
+			t = hi[i];
+			hi[i] = hi[i - 1], hi[i - 1] = t;
+		}
+	}
+	double cur = p->x[0], top = p->x[p->n - 1];
+	out->n_windows = 0;
+	for (int b = 0; b < n; b++) {
+		if (lo[b] > cur && out->n_windows < MG_ALLOWED_MAX_WINDOWS) {
+			out->window_lo[out->n_windows] = cur;
+			out->window_hi[out->n_windows++] = lo[b];
+		}
+		if (hi[b] > cur)
+			cur = hi[b];
+	}
+	if ((cur < top || n == 0) && out->n_windows < MG_ALLOWED_MAX_WINDOWS) {
+		out->window_lo[out->n_windows] = cur;
+		out->window_hi[out->n_windows++] = top;
+	}
+}
+
+/* The range fails at its first point and passes later: where it passes from, the end of its
+ * first failing stretch (the first window's lower edge), and the band that ends there. */
+static void passes_from(const struct mg_allowed_points *p, struct mg_allowed *out)
+{
+	if (out->what != MG_ALLOWED_FIRST_FAILS || out->n_windows == 0)
+		return;
+	double v = out->window_lo[0];
+	out->what = MG_ALLOWED_PASSES_FROM;
+	out->value = v;
+	int best = -1;
+	for (int b = 0; b < out->n_bands; b++)
+		if (out->band[b].lo < v && out->band[b].hi <= v &&
+		    (best < 0 || out->band[b].hi > out->band[best].hi))
+			best = b;
+	if (best >= 0) {
+		out->governing = out->band[best].crit;
+		out->outcome = out->band[best].outcome;
+	}
+	int i = 0;
+	while (i < p->n - 1 && p->x[i] < v)
+		i++;
+	out->point = i;
+	out->interpolated = p->x[i] != v;
+}
+
 void mg_allowed_find(const struct mg_allowed_points *p, struct mg_allowed *out)
 {
 	out->what = MG_ALLOWED_PASSES;
@@ -156,4 +220,6 @@ void mg_allowed_find(const struct mg_allowed_points *p, struct mg_allowed *out)
 		bands_of(p, k, out);
 	bands_of(p, MG_ALLOWED_OUTCOME, out);
 	qsort(out->band, (size_t)out->n_bands, sizeof out->band[0], by_lo);
+	windows_of(p, out);
+	passes_from(p, out);
 }

@@ -80,6 +80,9 @@ void sweep_answer_text(const struct mg_allowed *a, const char *key, const char *
 	if (a->what == MG_ALLOWED_PASSES)
 		snprintf(buf, len, "allowed %s >= %.4g %s: every point passes", key, a->value,
 		         unit);
+	else if (a->what == MG_ALLOWED_PASSES_FROM)
+		snprintf(buf, len, "allowed %s >= %.4g %s: %s passes from there, fails below", key,
+		         a->value, unit, who);
 	else if (a->what == MG_ALLOWED_FIRST_FAILS)
 		snprintf(buf, len, "allowed %s < %.4g %s: %s fails at the first point", key,
 		         a->value, unit, who);

@@ -211,11 +211,13 @@ static void draw_answer_legend(const struct tui *t, int y, struct rect r)
 	if (sweep_answer_find(sw, sw->cur2, &ans)) {
 		const struct mg_allowed *a = &ans.a;
 		snprintf(allowed, sizeof allowed, "%s %s %.4g %s (%s)", key_name(sw->key),
-		         a->what == MG_ALLOWED_PASSES ? ">="
-		         : a->interpolated            ? "="
-		                                      : "<",
+		         a->what == MG_ALLOWED_PASSES || a->what == MG_ALLOWED_PASSES_FROM ? ">="
+		         : a->interpolated                                                 ? "="
+		                                                                           : "<",
 		         a->value, key_unit(sw->key),
-		         a->what == MG_ALLOWED_PASSES ? "passes" : sweep_answer_who(a));
+		         a->what == MG_ALLOWED_PASSES        ? "passes"
+		         : a->what == MG_ALLOWED_PASSES_FROM ? "passes from"
+		                                             : sweep_answer_who(a));
 	}
 	snprintf(text, sizeof text, "! fails, %s allowed: at %s %g, %s",
 	         term_utf8() ? "\u2502" : "|", key_name(sw->key2), sw->from2 + sw->cur2 * sw->step2,

@@ -51,7 +51,7 @@ static void answer_marks(struct canvas *cv, const struct sweep *sw, const struct
                          double x0, double x1, int ph)
 {
 	int per = cv->braille ? 2 : 1;
-	if (ans->a.what == MG_ALLOWED_CROSSED) {
+	if (ans->a.what == MG_ALLOWED_CROSSED || ans->a.what == MG_ALLOWED_PASSES_FROM) {
 		int col = (int)lround((ans->a.value - x0) / (x1 - x0) * (cv->px - 1)) / per;
 		for (int i = 1; i < ph && col >= 0 && col < cv->w; i++)
 			canvas_deco(cv, col, i, tui_glyph(G_VLINE), R_WARN);

@@ -13,6 +13,7 @@
 #define MG_ALLOWED_OUTCOME (-1) /* a failure that is a run's outcome, not a criterion's */
 #define MG_ALLOWED_NO_ONE (-2)  /* nothing fails */
 #define MG_ALLOWED_MAX_BANDS 128
+#define MG_ALLOWED_MAX_WINDOWS (MG_ALLOWED_MAX_BANDS + 1)
 
 /* One axis of points and what each criterion says at each. */
 struct mg_allowed_points {
@@ -30,6 +31,9 @@ enum mg_allowed_case {
 	MG_ALLOWED_PASSES,      /* every point passes: allowed >= x[n-1], the range's top */
 	MG_ALLOWED_FIRST_FAILS, /* the first point fails: allowed < x[0], the range's bottom */
 	MG_ALLOWED_CROSSED,     /* the first failure is inside the range */
+	MG_ALLOWED_PASSES_FROM, /* the first point fails and a later one passes: allowed >=
+	                           value, where the range's first failing stretch ends (a key
+	                           whose failures are at its low end: vehicle.gap) */
 };
 
 /* Where one criterion (or one outcome) fails: points first..last, the edges lo..hi. */
@@ -46,15 +50,20 @@ struct mg_fail_band {
 
 struct mg_allowed {
 	enum mg_allowed_case what;
-	double value;  /* SI: the crossing (CROSSED), x[n-1] (PASSES), x[0] (FIRST_FAILS) */
-	int governing; /* the criterion failing first, MG_ALLOWED_OUTCOME, MG_ALLOWED_NO_ONE */
+	double value;        /* SI: the crossing (CROSSED), x[n-1] (PASSES), x[0] (FIRST_FAILS), the
+	                        edge it passes from (PASSES_FROM) */
+	int governing;       /* the criterion failing first (PASSES_FROM: the last of the first
+	                        failing stretch), MG_ALLOWED_OUTCOME, MG_ALLOWED_NO_ONE */
 	const char *outcome; /* governed by an outcome: its name (or NULL if not given) */
-	int point;           /* the first failing point (-1: none) */
+	int point;           /* the first failing point (-1: none); PASSES_FROM: the first
+	                        passing point */
 	bool interpolated;   /* value is interpolated on the use between points point-1, point */
 	double use_max;      /* the largest use at any completed point (NaN: none judged) */
 	int n_bands;         /* bands in band[], by lo then criterion */
 	int bands_left_off;  /* more bands than MG_ALLOWED_MAX_BANDS: how many are not listed */
 	struct mg_fail_band band[MG_ALLOWED_MAX_BANDS];
+	int n_windows; /* the passing windows: [x[0], x[n-1]] less every band, ascending */
+	double window_lo[MG_ALLOWED_MAX_WINDOWS], window_hi[MG_ALLOWED_MAX_WINDOWS]; /* SI */
 };
 
 /** The allowed value, its governing criterion and the failing bands of points p into *out
