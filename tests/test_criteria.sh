@@ -63,6 +63,11 @@ check "default: body_acc with its EN 1990 comfort level" \
 	grep -Eq '^  body_acc .* pass  car 1 .* (very good|good|acceptable) comfort$' "$tmp/pass.txt"
 check "default: current has no limit set" grep -Eq '^  current_max .*no limit set +- +- ' "$tmp/pass.txt"
 check "default: wk_rms shows its ISO 2631-1 band" grep -Eq '^  wk_rms .*uncomfortable$' "$tmp/pass.txt"
+check "default: each limit's source under the table, a criterion a line (criteria.def)" bash -c \
+	"grep -qx \"  limits' sources (defaults of maglev params, unless the scene sets them):\" '$tmp/pass.txt' &&
+	grep -qx '    deck_acc          EN 1990 A2.4.4.2.1 (direct fastened), illustrative' '$tmp/pass.txt' &&
+	grep -qx '    body_acc          EN 1990 A2.4.4.3 (good comfort)' '$tmp/pass.txt' &&
+	grep -qx '    gap_min           share of h0, illustrative' '$tmp/pass.txt'"
 check "default: the governing line says pass" grep -Eq '^  governing: [a-z_]+ at [0-9.]+ % of its limit .*: pass$' "$tmp/pass.txt"
 check "default: JSON use % = value/limit from its own results, pass" uses_check "$tmp/pass.json" true
 check "default --strict: exit 0 (nothing failed)" exit_code 0 "$maglev" run "$scene" --strict --quiet

@@ -152,7 +152,7 @@ sw="sweep $scene --speed 300:400:50 --seeds 5 -q"
 "$maglev" $sw --jobs 2 --csv "$tmp/sw2.csv"
 check "sweep --seeds 5: --jobs 1 and --jobs 2 write the same file" cmp "$tmp/sw1.csv" "$tmp/sw2.csv"
 check "sweep --seeds 5: NAME_mean, _sd, _max, _char columns" \
-	sh -c "head -1 '$tmp/sw1.csv' | grep -q ',event_span,rails_completed,body_acc_mean \[m/s^2\],body_acc_sd \[m/s^2\],body_acc_max \[m/s^2\],body_acc_char \[m/s^2\],'"
+	sh -c "head -1 '$tmp/sw1.csv' | grep -q ',event_span,rails_completed,rails_failing,body_acc_mean \[m/s^2\],body_acc_sd \[m/s^2\],body_acc_max \[m/s^2\],body_acc_char \[m/s^2\],'"
 check "sweep --seeds 5: the identity line says seeds=5" \
 	grep -q '^# maglev sweep runs=3 shard=1/1 id=[0-9a-f]* params=[0-9a-f]* over=run.speed=300:400:50_km/h seeds=5 scene=' "$tmp/sw1.csv"
 check_showing "sweep --seeds 5: the 400 km/h row's body_acc, gap_min, deck_acc, sperling_mid statistics are run --seeds 5's" \
@@ -262,4 +262,40 @@ PY"
 else
 	skip "ensemble variance against its exact value (no numpy/scipy for /usr/bin/python3)"
 fi
+# ---- the rails failing on their own (M-9.8): run --seeds and a sweep --seeds's column ----
+"$maglev" run "$scene" --set run.speed=430km/h --seeds 20 --json "$tmp/f20.json" >"$tmp/f20.txt"
+"$maglev" sweep "$scene" --speed 420:430:10 --seeds 20 -q --csv "$tmp/f20.csv"
+# each of the 20 rails run alone: its own verdict's failing criteria, from its JSON
+check_showing "run --seeds 20 at 430 km/h: per criterion the rails failing on their own and their seeds, as each rail run alone says (text, JSON, the sweep's rails_failing)" \
+	"$tmp/f20_check" sh -c "'$py' - '$tmp' '$maglev' '$scene' >'$tmp/f20_check' 2>&1 <<'PY'
+import csv, json, re, subprocess, sys
+tmp, maglev, scene = sys.argv[1:4]
+d = json.load(open(tmp + '/f20.json')); s0 = d['statistics']['seeds']['first']
+fail = {}; anyfail = 0
+for k in range(20):
+    subprocess.run([maglev, 'run', scene, '--set', 'run.speed=430km/h', '--set',
+                    'irregularity.seed=%d' % (s0 + k), '--json', tmp + '/one.json', '-q'], check=True)
+    crit = json.load(open(tmp + '/one.json'))['criteria']
+    bad = [c['criterion'] for c in crit if c.get('use') is not None and c['use'] > 100]
+    anyfail += bool(bad)
+    for c in bad:
+        fail.setdefault(c, []).append(s0 + k)
+got = {c: v['seeds'] for c, v in d['rails_failing'].items() if v['count']}
+counts = all(v['count'] == len(fail.get(c, [])) and v['of'] == 20 for c, v in d['rails_failing'].items())
+text = open(tmp + '/f20.txt').read()
+lines = all(re.search(r'^    %s +%d of 20 rails: seeds %s$' % (c, len(v), ', '.join(map(str, v))), text, re.M)
+            for c, v in fail.items())
+rows = list(csv.DictReader(l for l in open(tmp + '/f20.csv') if not l.startswith('#')))
+col = rows[-1]['rails_failing']
+print('alone:', fail, 'any', anyfail, '| json:', got, '| sweep row:', col)
+sys.exit(not (got == fail and counts and lines and fail and col == str(anyfail)))
+PY"
+check_showing "run --seeds: the gap_min line of the example (2 of 20: seeds 2019, 2024)" "$tmp/f20.txt" \
+	grep -qx '    gap_min           2 of 20 rails: seeds 2019, 2024' "$tmp/f20.txt"
+"$maglev" run "$scene" --set run.speed=430km/h >"$tmp/one.txt"
+check_showing "a single-rail run's verdict says one rail is one sample, and points to --seeds" "$tmp/one.txt" \
+	grep -q '^  one rail (irregularity.seed [0-9]*) is one sample of the random rails: maglev run --seeds N judges X_k over N rails (M-9.8)$' "$tmp/one.txt"
+check_showing "run --seeds's verdict has no such line (it judges X_k)" "$tmp/f20.txt" \
+	bash -c "! grep -q 'is one sample of the random rails' '$tmp/f20.txt'"
+
 finish

@@ -36,6 +36,10 @@ check_showing "a header of the columns" "$tmp/table" \
 	grep -qE '^ +speed +outcome +a_deck +a_v +h_min +W_z +use +governing$' "$tmp/table"
 check_showing "... and a line of their display units" "$tmp/table" \
 	grep -qE '^ +km/h +m/s\^2 +m/s\^2 +mm +1 +%$' "$tmp/table"
+# the default limits (maglev params): deck_acc 5 m/s^2, body_acc 1.3 m/s^2, sperling 2.5,
+# gap_min 50 % of the scene's 15 mm gap = 7.5 mm
+check_showing "under the header, each criterion's limit in display units and their source" "$tmp/table" \
+	bash -c "sed -n 4,5p '$tmp/table' | paste -sd' ' | grep -qx 'limits: deck_acc 5 m/s^2, body_acc 1.3 m/s^2, sperling 2.5, gap_min 7.5 mm;   sources: maglev params'"
 check_showing "4 rows, in the sweep's order, each completed" "$tmp/table" \
 	bash -c "[ \"\$(awk '/completed/ { print \$1 }' '$tmp/table' | paste -sd' ')\" = '200 300 400 500' ]"
 # (but the title, which holds the scene's path as given, and stderr's messages)

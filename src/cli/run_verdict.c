@@ -63,9 +63,35 @@ static void print_row(const struct mg_verdict *v)
 	puts(line);
 }
 
+/* Each limit's source (criteria.def), a criterion a line, under the table. */
+static void print_sources(const struct mg_judgement *j)
+{
+	bool any = false;
+	for (int k = 0; k < MG_CRIT_COUNT; k++) {
+		const struct mg_verdict *v = &j->v[k];
+		if (!v->present || isnan(v->limit))
+			continue;
+		if (!any)
+			printf(
+			    "  limits' sources (defaults of maglev params, unless the scene sets "
+			    "them):\n");
+		any = true;
+		printf("    %-17s %s\n", short_name(v->c), v->c->source);
+	}
+}
+
+/* One run on a random rail (irregularity.profile = psd) is one sample of the rails. */
+static void print_one_sample(const struct mg_scene *sc, const struct mg_judgement *j)
+{
+	if (j->basis || !sc->irregularity.enabled || sc->irregularity.profile != MG_IRR_PSD)
+		return;
+	printf("  one rail (irregularity.seed %llu) is one sample of the random rails: maglev run "
+	       "--seeds N judges X_k over N rails (M-9.8)\n",
+	       (unsigned long long)sc->irregularity.seed);
+}
+
 void mg_run_print_verdict(const struct mg_scene *sc, const struct mg_judgement *j)
 {
-	(void)sc;
 	if (!j->judged) {
 		printf("\nverdict: none, the run did not complete (its outcome is the result)\n");
 		return;
@@ -81,6 +107,7 @@ void mg_run_print_verdict(const struct mg_scene *sc, const struct mg_judgement *
 	for (int k = 0; k < MG_CRIT_COUNT; k++)
 		if (j->v[k].present)
 			print_row(&j->v[k]);
+	print_sources(j);
 	if (j->governing < 0) {
 		printf("  governing: none (no limit set)\n");
 		return;
@@ -88,6 +115,7 @@ void mg_run_print_verdict(const struct mg_scene *sc, const struct mg_judgement *
 	const struct mg_verdict *g = &j->v[j->governing];
 	printf("  governing: %s at %.1f %% of its limit (%s): %s\n", short_name(g->c),
 	       100.0 * g->use, g->c->source, j->failed ? "FAIL" : "pass");
+	print_one_sample(sc, j);
 }
 
 void mg_run_say_failed(FILE *f, const struct mg_judgement *j)

@@ -343,6 +343,9 @@ static void statistics(const struct mg_seeds_run *o, const struct mg_scene *sc,
 	if (values)
 		mg_criteria_judge_ensemble(sc, values, o->n, res->crit, res->basis,
 		                           sizeof res->basis, &res->jd);
+	for (int c = 0; values && c < MG_CRIT_COUNT; c++)
+		res->failing[c] = mg_criteria_rails_failing(sc, values, o->n, c,
+		                                            res->failing_seed[c], MG_SEEDS_LISTED);
 	free(values);
 	res->jd.judged = res->first_failed < 0; /* a cut rail: its outcome is the result */
 }

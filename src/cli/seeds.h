@@ -46,7 +46,8 @@ int mg_run_seeds(const struct mg_seeds_run *o, const struct mg_scene *sc);
  * the point's runs spread over the pool like any others ---- */
 
 /** The header's result columns of a sweep --seeds (in place of mg_sweep_result_header):
- * ",rails_completed", then per value column NAME of the plain sweep (mg_sweep_value_columns)
+ * ",rails_completed,rails_failing" (the rails failing any criterion on their own, M-9.8),
+ * then per value column NAME of the plain sweep (mg_sweep_value_columns)
  * NAME_mean, NAME_sd, NAME_max (the smallest for a lower bound) and NAME_char, the
  * characteristic value X_k (M-9.8), each with its SI unit. */
 void mg_sweep_seeds_header(FILE *f, const struct mg_scene *sc, int cars);

@@ -48,6 +48,30 @@ static void text_outcomes(const struct mg_seeds_run *o, const struct mg_scene *s
 		}
 }
 
+/* Per criterion with a limit, the rails failing it on their own and their seeds (M-9.8). */
+static void print_failing(const struct mg_seeds_run *o, const struct mg_scene *sc,
+                          const struct mg_seeds_result *res)
+{
+	bool any = false;
+	for (int c = 0; c < MG_CRIT_COUNT; c++) {
+		if (!res->jd.v[c].present || isnan(mg_criterion_limit((enum mg_criterion_id)c, sc)))
+			continue;
+		if (!any)
+			printf("  rails failing on their own (each rail's value against the limit; "
+			       "the "
+			       "verdict above is on X_k):\n");
+		any = true;
+		const char *key = mg_criteria[c].key, *dot = strchr(key, '.');
+		printf("    %-17s %d of %d rails", dot ? dot + 1 : key, res->failing[c], o->n);
+		for (int i = 0; i < res->failing[c] && i < MG_SEEDS_LISTED; i++)
+			printf("%s%" PRIu64, i ? ", " : ": seeds ",
+			       sc->irregularity.seed + (uint64_t)res->failing_seed[c][i]);
+		if (res->failing[c] > MG_SEEDS_LISTED)
+			printf(" and %d more", res->failing[c] - MG_SEEDS_LISTED);
+		putchar('\n');
+	}
+}
+
 static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
                        const struct mg_seeds_result *res)
 {
@@ -84,6 +108,7 @@ static void print_text(const struct mg_seeds_run *o, const struct mg_scene *sc,
 		       strcmp(x->show_unit, "1") ? x->show_unit : "", m, sd, w, ch);
 	}
 	mg_run_print_verdict(sc, &res->jd);
+	print_failing(o, sc, res);
 	if (!res->jd.judged) /* mg_run_print_verdict said none */
 		printf("  (a rail did not complete: the first such rail's outcome is the exit "
 		       "status)\n");
@@ -98,6 +123,28 @@ static void json_stat(FILE *f, const struct mg_stat *s)
 	mg_json_field(f, "sd", s->sd, false);
 	mg_json_field(f, "max", s->worst, false);
 	mg_json_field(f, "characteristic", s->characteristic, false);
+}
+
+/* "rails_failing": per criterion with a limit, how many rails fail it on their own and
+ * the seeds of the first MG_SEEDS_LISTED of them. */
+static void json_failing(FILE *f, const struct mg_seeds_run *o, const struct mg_scene *sc,
+                         const struct mg_seeds_result *res)
+{
+	fputs("  \"rails_failing\": {", f);
+	bool first = true;
+	for (int c = 0; c < MG_CRIT_COUNT; c++) {
+		if (!res->jd.v[c].present || isnan(mg_criterion_limit((enum mg_criterion_id)c, sc)))
+			continue;
+		const char *key = mg_criteria[c].key, *dot = strchr(key, '.');
+		fprintf(f, "%s\"%s\": {\"count\": %d, \"of\": %d, \"seeds\": [", first ? "" : ", ",
+		        dot ? dot + 1 : key, res->failing[c], o->n);
+		first = false;
+		for (int i = 0; i < res->failing[c] && i < MG_SEEDS_LISTED; i++)
+			fprintf(f, "%s%" PRIu64, i ? ", " : "",
+			        sc->irregularity.seed + (uint64_t)res->failing_seed[c][i]);
+		fputs("]}", f);
+	}
+	fputs("},\n", f);
 }
 
 static void write_json(FILE *f, const struct mg_seeds_run *o, const struct mg_scene *sc,
@@ -129,6 +176,7 @@ static void write_json(FILE *f, const struct mg_seeds_run *o, const struct mg_sc
 	}
 	fputs("\n   }},\n", f);
 	mg_run_json_verdict(f, sc, &res->jd);
+	json_failing(f, o, sc, res);
 	fputs("  \"rails\": [", f);
 	for (int k = 0; k < o->n; k++) {
 		fprintf(f, "%s{\"seed\": %" PRIu64 ", \"outcome\": \"%s\"}", k ? ", " : "",

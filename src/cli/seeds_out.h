@@ -21,6 +21,8 @@ int mg_seeds_columns(const struct mg_scene *sc, struct mg_seeds_column *cols);
 bool mg_seeds_lower(const struct mg_result *r);
 
 /* The ensemble's statistics over the completed rails. */
+#define MG_SEEDS_LISTED 10 /* failing rails named per criterion: the first ten */
+
 struct mg_seeds_result {
 	bool present[MG_RES_COUNT];         /* a result of the statistics (present, not a place) */
 	struct mg_stat stat[MG_RES_COUNT];  /* of each result's governing value, SI */
@@ -31,7 +33,9 @@ struct mg_seeds_result {
 	double k_n;                         /* mg_stats_kn(completed) */
 	char basis[160];                    /* what the verdict judges */
 	struct mg_judgement jd;             /* on the characteristic (or the largest) values */
-	double wall;                        /* s */
+	int failing[MG_CRIT_COUNT];         /* rails failing each criterion on their own (M-9.8) */
+	int failing_seed[MG_CRIT_COUNT][MG_SEEDS_LISTED]; /* the first of them, 0-based rails */
+	double wall;                                      /* s */
 	int threads;
 };
 

@@ -19,7 +19,7 @@ void mg_sweep_seeds_header(FILE *f, const struct mg_scene *sc, int cars)
 {
 	int n = mg_sweep_value_columns(sc, cars, NULL);
 	struct mg_sweep_value *col = malloc((size_t)(n > 0 ? n : 1) * sizeof *col);
-	fputs(",rails_completed", f);
+	fputs(",rails_completed,rails_failing", f);
 	if (!col)
 		return; /* out of memory: the rows will not match the header, resume refuses */
 	mg_sweep_value_columns(sc, cars, col);
@@ -62,13 +62,27 @@ static void cell(FILE *f, double v, int digits)
 		fputc(',', f);
 }
 
+/* The rails of a point failing any criterion on their own (M-9.8); -1 out of memory. */
+static int rails_failing(const struct mg_job *jobs, int n)
+{
+	double *values = malloc((size_t)n * MG_CRIT_COUNT * sizeof *values);
+	if (!values)
+		return -1;
+	for (int k = 0; k < n; k++)
+		mg_criteria_values(&jobs[k].scene, &jobs[k].sum,
+		                   values + (size_t)k * MG_CRIT_COUNT);
+	int failing = mg_criteria_rails_failing(&jobs[0].scene, values, n, -1, NULL, 0);
+	free(values);
+	return failing;
+}
+
 void mg_sweep_seeds_cells(FILE *f, const struct mg_job *jobs, int n, int cars)
 {
 	const struct mg_scene *sc = &jobs[0].scene;
 	int completed = 0;
 	for (int k = 0; k < n; k++)
 		completed += jobs[k].sum.event.status == MG_OK;
-	fprintf(f, ",%d", completed);
+	fprintf(f, ",%d,%d", completed, rails_failing(jobs, n));
 	int n_cols = mg_sweep_value_columns(sc, cars, NULL);
 	struct mg_sweep_value *col = malloc((size_t)(n_cols > 0 ? n_cols : 1) * sizeof *col);
 	double *x = malloc((size_t)n * sizeof *x);

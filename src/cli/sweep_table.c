@@ -94,6 +94,33 @@ static void choose_peaks(struct mg_sweep_table *t, const struct mg_scene *base)
 	}
 }
 
+static void put_wrapped(FILE *f, const char *text, size_t n);
+
+/* "limits: deck_acc 5 m/s^2, ...; sources: maglev params": each criterion's limit in the
+ * base scene (its result's display unit, M-9.7), under the header. */
+static void limits_line(FILE *f, const struct mg_scene *base)
+{
+	char text[512];
+	size_t at = 0;
+	int n = 0;
+	for (int k = 0; k < MG_CRIT_COUNT && at < sizeof text - 96; k++) {
+		const struct mg_criterion *c = &mg_criteria[k];
+		double limit = mg_criterion_limit(c->id, base);
+		if (isnan(limit) || !mg_result_id_present(c->result, base))
+			continue;
+		const struct mg_result *r = &mg_results[c->result];
+		int w = snprintf(text + at, sizeof text - at, "%s%s %.4g%s%s",
+		                 n++ ? ", " : "limits: ", crit_name(c), limit * r->scale,
+		                 strcmp(r->show_unit, "1") ? " " : "",
+		                 strcmp(r->show_unit, "1") ? r->show_unit : "");
+		at += w > 0 ? (size_t)w : 0;
+	}
+	if (n == 0)
+		return;
+	snprintf(text + at, sizeof text - at, "; sources: maglev params");
+	put_wrapped(f, text, strlen(text));
+}
+
 void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axis *ax, int n_axes,
                           const struct mg_scene *base, const char *scene_path, int n_runs,
                           int seeds, bool bar)
@@ -126,6 +153,7 @@ void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axi
 	for (int k = 0; k < t->n_peaks; k++)
 		fprintf(f, " %*s", t->width[k], mg_results[t->peak[k]].show_unit);
 	fprintf(f, " %*s\n", USE_WIDTH, "%");
+	limits_line(f, base);
 	fflush(f);
 }
 

@@ -46,6 +46,11 @@ static double use_of(enum mg_crit_sense sense, double value, double limit)
 	return (sense == MG_CRIT_ABS_BELOW ? fabs(value) : value) / limit;
 }
 
+double mg_criterion_use(enum mg_criterion_id id, const struct mg_scene *sc, double value)
+{
+	return use_of(mg_criteria[id].sense, value, mg_criterion_limit(id, sc));
+}
+
 /* Criterion c not judged (yet): no value, no instance, passing. */
 static struct mg_verdict unjudged(const struct mg_criterion *c)
 {

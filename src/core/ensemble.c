@@ -52,3 +52,26 @@ void mg_criteria_judge_ensemble(const struct mg_scene *sc, const double *values,
 		    completed, MG_STATS_MIN_N);
 	mg_criteria_judge_values(sc, governing, basis, out);
 }
+
+/* Whether rail r fails criterion k (k < 0: any) on its own. */
+static bool rail_fails(const struct mg_scene *sc, const double *values, int r, int k)
+{
+	for (int c = k < 0 ? 0 : k; c < (k < 0 ? MG_CRIT_COUNT : k + 1); c++)
+		if (mg_criterion_use((enum mg_criterion_id)c, sc,
+		                     values[(size_t)r * MG_CRIT_COUNT + (size_t)c]) > 1.0)
+			return true;
+	return false;
+}
+
+int mg_criteria_rails_failing(const struct mg_scene *sc, const double *values, int n, int k,
+                              int *idx, int max)
+{
+	int count = 0;
+	for (int r = 0; r < n; r++)
+		if (rail_fails(sc, values, r, k)) {
+			if (idx && count < max)
+				idx[count] = r;
+			count++;
+		}
+	return count;
+}

@@ -80,6 +80,19 @@ void mg_criteria_judge_values(const struct mg_scene *sc, const double *value, co
 void mg_criteria_values(const struct mg_scene *sc, const struct mg_summary *sum,
                         double out[MG_CRIT_COUNT]);
 
+/** The use (M-9.7) of value (SI) against criterion id's limit in sc: > 1 fails; NaN with no
+ * limit or no value; infinite for a lower bound against a value <= 0. */
+double mg_criterion_use(enum mg_criterion_id id, const struct mg_scene *sc, double value);
+
+/**
+ * The rails of an ensemble (values as mg_criteria_judge_ensemble's, n rails) that fail
+ * criterion k on their own, each rail's value against sc's limit (use > 1; k < 0: any
+ * criterion): how many; the first max of their 0-based indices, ascending, into idx (may be
+ * NULL).  A rail with no value (NaN: cut, absent) fails none (M-9.8).
+ */
+int mg_criteria_rails_failing(const struct mg_scene *sc, const double *values, int n, int k,
+                              int *idx, int max);
+
 struct mg_stat;
 /**
  * The verdict on an ensemble (M-9.8): values[r MG_CRIT_COUNT + k] is criterion k's value
