@@ -97,7 +97,9 @@ check "an unknown extension: refused, exit 2, says the formats" bash -c \
 "$maglev" plot "$tmp/sweep.csv" --y body_acc,deck_acc --out "$tmp/s.png" >"$tmp/s.txt"
 check "sweep: x is the speed in km/h" grep -q "x: speed \[km/h\]" "$tmp/s.txt"
 check "sweep: peaks taken by magnitude drawn as magnitudes, said on the axis" \
-	grep -q "panel 1: acceleration, magnitude \[m/s^2\]" "$tmp/s.txt"
+	grep -q "panel 1: car body acceleration, peak, magnitude \[m/s^2\]" "$tmp/s.txt"
+check "sweep: each judged result on its own panel, its limit there (not across another's)" \
+	bash -c "grep -q 'panel 2: deck acceleration, largest span (EN 1990 band), magnitude \[m/s^2\]' '$tmp/s.txt' && grep -q 'limit 5 m/s^2: deck_acc (panel 2); limit 1.3 m/s^2: body_acc (panel 1)' '$tmp/s.txt'"
 "$maglev" plot "$tmp/sweep.csv" --y deck_acc --signed --out "$tmp/signed.png" >"$tmp/signed.txt"
 check "--signed: the deck's peaks with their signs, said on the axis" \
 	grep -q "panel 1: deck acceleration, largest span (EN 1990 band), signed \[m/s^2\]" "$tmp/signed.txt"

@@ -245,7 +245,7 @@ grep -v '^# criteria:\|^# fails:' "$tmp/full.csv" >"$tmp/bare.csv"
 if "$maglev" plot "$tmp/full.csv" --y deck_acc --dpi 100 --out "$tmp/lim.png" >"$tmp/lim.txt" 2>&1 &&
 	"$maglev" plot "$tmp/bare.csv" --y deck_acc --dpi 100 --out "$tmp/bare.png" >/dev/null 2>&1; then
 	check "plot: says the limit it drew and the bands it shaded" \
-		grep -q '^  limits: deck_acc limit 5 m/s^2 (panel 1); failing bands shaded: 2$' "$tmp/lim.txt"
+		grep -q '^  limits: limit 5 m/s^2: deck_acc (panel 1); failing bands shaded: 2$' "$tmp/lim.txt"
 	"$py" - "$tmp/lim.png" "$tmp/bare.png" "$tmp/full.csv" "$(dirname "$0")" >"$tmp/px.txt" <<'PY'
 import re, sys
 sys.path.insert(0, sys.argv[4])
@@ -288,6 +288,28 @@ PY
 		grep -q '^ok' "$tmp/px.txt"
 else
 	skip "plot: the limit and the bands (maglev plot is not built here: $(head -c 200 "$tmp/lim.txt"))"
+fi
+
+# ---- plot's defaults on a sweep: the judged results, each with its own limit ----
+if "$maglev" plot "$tmp/full.csv" --out "$tmp/def.png" >"$tmp/def.txt" 2>&1; then
+	# the '# fails:' lines of 100:700:10: one band per criterion failing (deck_acc twice)
+	nb=$(grep -c '^# fails: [a-z_]* over run.speed from' "$tmp/full.csv")
+	check_showing "plot of a sweep, no --y: the judged results (the '# criteria:' lines' columns), a panel each, every failing band ($nb) shaded" "$tmp/def.txt" \
+		bash -c "grep -q '^  panel 1: deck acceleration' '$tmp/def.txt' && grep -q '^  panel 2: car body acceleration' '$tmp/def.txt' &&
+		grep -q '^  panel 3: Sperling W_z' '$tmp/def.txt' && grep -q '^  panel 4: smallest gap' '$tmp/def.txt' &&
+		grep -q '^  limits: limit 5 m/s^2: deck_acc (panel 1); limit 1.3 m/s^2: body_acc (panel 2); limit 2.5: sperling_mid (panel 3); limit 7.5 mm: gap_min (panel 4); failing bands shaded: $nb$' '$tmp/def.txt' && [ $nb -ge 4 ]"
+	"$maglev" plot "$tmp/full.csv" --y use_deck_acc,use_body_acc,use_sperling --out "$tmp/use.png" >"$tmp/use.txt" 2>&1
+	check_showing "plot --y use_...: each 100 % line on its own column's panel, named by it (no labels over each other)" "$tmp/use.txt" \
+		grep -q '^  limits: limit 100 %: use_deck_acc (panel 1); limit 100 %: use_body_acc (panel 2); limit 100 %: use_sperling (panel 3); failing bands shaded: ' "$tmp/use.txt"
+	"$maglev" plot "$tmp/gap.csv" --out "$tmp/gapplot.png" >"$tmp/gapplot.txt" 2>&1
+	check_showing "plot of a gap sweep: gap_min's failing band shaded (its limit is each point's own: no one line)" "$tmp/gapplot.txt" \
+		bash -c "grep -q 'failing bands shaded: 1$' '$tmp/gapplot.txt' && ! grep -q 'limit [0-9.]* mm: gap_min' '$tmp/gapplot.txt'"
+	"$maglev" sweep "$scene" --speed 300:500:50 --seeds 3 -q --csv "$tmp/sd.csv" 2>/dev/null
+	"$maglev" plot "$tmp/sd.csv" --out "$tmp/sd.png" >"$tmp/sd.txt" 2>&1
+	check_showing "plot of a sweep --seeds: the judged X_k columns (NAME_char) with NAME's limit in its display unit (gap in mm)" "$tmp/sd.txt" \
+		bash -c "grep -q '^  panel 4: smallest gap, characteristic value X_k over the rails \\[mm\\]' '$tmp/sd.txt' && grep -q 'limit 7.5 mm: gap_min_char (panel 4)' '$tmp/sd.txt' && grep -q 'limit 5 m/s^2: deck_acc_char (panel 1)' '$tmp/sd.txt'"
+else
+	skip "plot's defaults on a sweep (maglev plot is not built here: $(head -c 200 "$tmp/def.txt"))"
 fi
 
 # ---- two keys; refusals ----

@@ -70,12 +70,12 @@ static int y_column(const struct table *t, const char *name)
 	int c = table_column(t, name);
 	if (c < 0) {
 		char car[128];
-		snprintf(car, sizeof car, "car1_%s", name);
+		snprintf(car, sizeof car, "car1_%.100s", name);
 		c = table_column(t, car);
 	}
 	for (int k = 0; c < 0 && k < 2; k++) { /* run or sweep --seeds: its mean (M-9.8) */
 		char mean[140];
-		snprintf(mean, sizeof mean, "%s%s_mean", k ? "car1_" : "", name);
+		snprintf(mean, sizeof mean, "%s%.100s_mean", k ? "car1_" : "", name);
 		c = table_column(t, mean);
 	}
 	return c;
@@ -196,7 +196,19 @@ static bool pick_groups(struct build *b)
  */
 static void default_y(const struct table *t, char *list, size_t len)
 {
-	for (int c = 0; c < MG_CH_COUNT; c++)
+	char judged[MAX_LIMITS][96];
+	int n_j = t->sweep ? plot_limits_columns(t, judged, MAX_LIMITS) : 0;
+	for (int k = 0; k < n_j; k++) { /* a sweep's answer: the results judged (M-9.9) */
+		char stat[128];
+		snprintf(stat, sizeof stat, "%.95s_char",
+		         judged[k]); /* sweep --seeds: X_k is judged */
+		const char *name = table_column(t, stat) >= 0 ? stat : judged[k];
+		if (y_column(t, name) >= 0)
+			snprintf(list + strlen(list), len - strlen(list), "%s%.127s",
+			         list[0] ? "," : "", name);
+	}
+	bool answered = list[0] != '\0';
+	for (int c = 0; !answered && c < MG_CH_COUNT; c++)
 		if ((mg_channels[c].flags & MG_CH_PLOT) && y_column(t, mg_channels[c].name) >= 0)
 			snprintf(list + strlen(list), len - strlen(list), "%s%s",
 			         list[0] ? "," : "", mg_channels[c].name);
@@ -370,7 +382,9 @@ static bool fill_series(struct build *b, int yi, int gi, int s)
 static int panel_of(struct build *b, int yi)
 {
 	struct mg_fig *f = &b->fig;
-	if (b->gc < 0) /* with groups, a panel a column: the legend names the groups */
+	/* a sweep's judged column has a panel of its own: its limit line is its own (M-9.9) */
+	bool own = b->t.sweep && plot_limits_judged(&b->t, b->yi[yi].name);
+	if (b->gc < 0 && !own) /* with groups, a panel a column: the legend names the groups */
 		for (int p = 0; p < f->n_panels; p++)
 			if (strcmp(b->units[p], b->yi[yi].unit) == 0)
 				return p;

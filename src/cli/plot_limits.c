@@ -29,30 +29,73 @@ static bool read_band(const char *line, char *crit, char *key, double *lo, doubl
 	       strcmp(crit, "at") != 0;
 }
 
+/* Whether a column's name is criterion c's value column, or its statistic over the rails
+ * of a sweep --seeds (NAME_mean, NAME_max, NAME_char: in NAME's unit, M-9.8). */
+static bool value_column(const struct crit_line *c, const char *name)
+{
+	static const char *const stat[] = {"", "_mean", "_max", "_char"};
+	size_t n = strlen(c->column);
+	if (strncmp(name, c->column, n) != 0)
+		return false;
+	for (size_t k = 0; k < sizeof stat / sizeof stat[0]; k++)
+		if (strcmp(name + n, stat[k]) == 0)
+			return true;
+	return false;
+}
+
 /* The y columns criterion c judges: their index in yc[], one at a time from *from. */
 static int judged(const struct crit_line *c, int n_y, const struct column_info *yi, int from,
                   bool *use)
 {
 	for (int k = from; k < n_y; k++) {
 		*use = strcmp(yi[k].name, c->use) == 0;
-		if (*use || strcmp(yi[k].name, c->column) == 0)
+		if (*use || value_column(c, yi[k].name))
 			return k;
 	}
 	return -1;
 }
 
+bool plot_limits_judged(const struct table *t, const char *name)
+{
+	struct crit_line c;
+	for (int i = 0; i < t->n_answer; i++)
+		if (read_criteria(t->answer[i], &c) &&
+		    (value_column(&c, name) || strcmp(c.use, name) == 0))
+			return true;
+	return false;
+}
+
+int plot_limits_columns(const struct table *t, char names[][96], int max)
+{
+	struct crit_line c;
+	int n = 0;
+	for (int i = 0; i < t->n_answer && n < max; i++)
+		if (read_criteria(t->answer[i], &c) && strcmp(c.column, "none") != 0)
+			snprintf(names[n++], sizeof names[0], "%s", c.column);
+	return n;
+}
+
+/* A limit line on the panel of column col, its label naming the column; one line a value a
+ * panel: another column's limit there at the same value (the use columns' 100 %) joins
+ * its label. */
 static void add_line(struct plot_limits *o, const struct crit_line *c,
                      const struct column_info *col, int panel, bool use)
 {
-	for (int h = 0; h < o->n_hl; h++)
-		if (o->hl[h].panel == panel && strstr(o->hl_text[h], c->key) == o->hl_text[h])
-			return; /* one line a criterion a panel */
+	double y = use ? 100.0 : c->limit * col->scale;
+	for (int h = 0; h < o->n_hl; h++) {
+		if (o->hl[h].panel != panel || o->hl[h].y != y)
+			continue;
+		size_t n = strlen(o->hl_text[h]);
+		if (!strstr(o->hl_text[h], col->name) &&
+		    n + strlen(col->name) + 3 < sizeof o->hl_text[h])
+			snprintf(o->hl_text[h] + n, sizeof o->hl_text[h] - n, ", %s", col->name);
+		return;
+	}
 	if (o->n_hl == MAX_LIMITS)
 		return;
 	int h = o->n_hl++;
-	double y = use ? 100.0 : c->limit * col->scale;
-	snprintf(o->hl_text[h], sizeof o->hl_text[h], "%.40s limit %.4g%s%.16s", c->key, y,
-	         col->unit[0] ? " " : "", col->unit);
+	snprintf(o->hl_text[h], sizeof o->hl_text[h], "limit %.4g%s%.16s: %.40s", y,
+	         col->unit[0] ? " " : "", col->unit, col->name);
 	o->hl[h] = (struct mg_fig_limit){panel, y, o->hl_text[h]};
 }
 
@@ -65,9 +108,11 @@ void plot_limits_find(const struct table *t, const char *x_name, double x_scale,
 	struct crit_line c[MAX_LIMITS];
 	int n_c = 0;
 	for (int i = 0; i < t->n_answer && n_c < MAX_LIMITS; i++)
-		n_c += read_criteria(t->answer[i], &c[n_c]) && !c[n_c].per_point;
+		n_c += read_criteria(t->answer[i], &c[n_c]);
 	for (int k = 0; k < n_c; k++) {
 		bool use;
+		if (c[k].per_point) /* each point's own limit: no one line, its bands shaded */
+			continue;
 		for (int y = judged(&c[k], n_y, yi, 0, &use); y >= 0;
 		     y = judged(&c[k], n_y, yi, y + 1, &use))
 			add_line(out, &c[k], &yi[y], panel[y], use);

@@ -28,4 +28,10 @@ void plot_limits_find(const struct table *t, const char *x_name, double x_scale,
                       const int *yc, const struct column_info *yi, const int *panel,
                       struct plot_limits *out);
 
+/** Whether column name (without its unit) of table t is judged by one of its '# criteria:'
+ * lines: the value column, its NAME_mean/_max/_char over the rails, or its use_ column. */
+bool plot_limits_judged(const struct table *t, const char *name);
+/** The value columns t's '# criteria:' lines judge, in their order, into names: how many. */
+int plot_limits_columns(const struct table *t, char names[][96], int max);
+
 #endif

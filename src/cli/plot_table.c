@@ -364,13 +364,22 @@ void column_describe(const char *h, bool sweep, struct column_info *c)
 	memset(c, 0, sizeof *c);
 	const char *b = strstr(h, " [");
 	size_t n = b ? (size_t)(b - h) : strlen(h);
-	if (n > 5 && strncmp(h + n - 5, "_mean", 5) == 0) { /* an ensemble's mean (M-9.8) */
+	/* an ensemble's statistic (M-9.8): NAME's unit, display scale and quantity */
+	static const struct {
+		const char *suffix, *said;
+	} stat[] = {{"_mean", ", mean over the rails"},
+	            {"_char", ", characteristic value X_k over the rails"}}; /* not _max:
+	                                                current_max is a result's own name */
+	for (size_t k = 0; k < sizeof stat / sizeof stat[0]; k++) {
+		size_t m = strlen(stat[k].suffix);
+		if (n <= m || strncmp(h + n - m, stat[k].suffix, m) != 0)
+			continue;
 		char base[256];
-		snprintf(base, sizeof base, "%.*s%s", (int)(n - 5), h, b ? b : "");
+		snprintf(base, sizeof base, "%.*s%s", (int)(n - m), h, b ? b : "");
 		column_describe(base, sweep, c);
 		snprintf(c->name, sizeof c->name, "%.*s", (int)n, h);
 		size_t q = strlen(c->quantity);
-		snprintf(c->quantity + q, sizeof c->quantity - q, ", mean over the rails");
+		snprintf(c->quantity + q, sizeof c->quantity - q, "%s", stat[k].said);
 		return;
 	}
 	snprintf(c->name, sizeof c->name, "%.*s", b ? (int)(b - h) : (int)strlen(h), h);
