@@ -139,7 +139,8 @@ static const struct mg_help commands[] = {
        "smallest for a lower bound such as gap_min) and the characteristic X_k = m + k_n s "
        "(m - k_n s for a lower bound), k_n = t_0.95,n-1 sqrt(1 + 1/n) of EN 1990 Annex D "
        "Table D1 (V_X unknown; none below 3 rails); the verdict judges X_k (the largest "
-       "below 3); --json gives a statistics object, --csv per step each channel's ensemble "
+       "below 3), and per criterion how many rails fail it on their own and their seeds (JSON "
+       "rails_failing); --json gives a statistics object, --csv per step each channel's ensemble "
        "NAME_mean and NAME_sd (docs/model.md sec. 9.8). The same numbers whatever --jobs"},
       {"--jobs N", "threads for --seeds, 1 to 1024 (default: every online core)"},
       {"-q, --quiet", "print nothing but the outcome of a run that did not complete"},
@@ -195,9 +196,13 @@ static const struct mg_help commands[] = {
      "number, the analytic reference speeds inside the range, the gains --hold-gains held "
      "the limits ('# criteria:', SI, with the column each judges), the allowed speed (or "
      "swept key) where the first criterion first fails, interpolated on its use between the "
-     "last passing and the first failing point, a contact or divergence failing at its point "
-     "('# allowed:', one per value of the other key of two; M-9.9) and every band where each "
-     "criterion fails ('# fails:'), "
+     "last passing and the first failing point, a contact or divergence failing at its point, "
+     "or where it passes from when the range fails at its first point and passes later ('# "
+     "allowed:', one per value of the other key of two; M-9.9), the passing windows ('# "
+     "passes:', the key's unit first, SI in brackets), every band where each criterion fails "
+     "('# fails:'), a line naming the reference speeds between two points farther apart "
+     "than their resonance's half-power width 2 zeta v, to refine the step there (said on "
+     "stderr too), "
      "and a note for a swept key that changes none of the accelerations, comfort and deck "
      "results by more than 0.1 % (said on stderr too, with why: the auto gains retune with "
      "it, docs/model.md M-5.3). A run that ends in contact "
@@ -215,7 +220,8 @@ static const struct mg_help commands[] = {
       {"--seeds N",
        "each point on N random rails, irregularity.seed s to s + N - 1 (2 to 100000; "
        "irregularity.profile psd only), the point's runs spread over the pool: its row has "
-       "rails_completed and per result column NAME its NAME_mean, NAME_sd (n - 1), NAME_max "
+       "rails_completed, rails_failing (the rails failing a criterion on their own) and per "
+       "result column NAME its NAME_mean, NAME_sd (n - 1), NAME_max "
        "(the smallest for a lower bound) and NAME_char, the characteristic value of EN 1990 "
        "Annex D (docs/model.md sec. 9.8); seeds=N in the identity line (--resume and merge "
        "keep N); the same bytes whatever --jobs"},
@@ -463,9 +469,11 @@ static const struct mg_help commands[] = {
      "a figure from the CSV of run (time histories) or sweep (peaks against speed)",
      "Draws the CSV of maglev run (time histories) or maglev sweep (peaks against the swept "
      "value, the reference speeds as labelled lines, each criterion's limit as a red line on "
-     "the panel of the column it judges (or of its use_ column, at 100 %) and, on a one-key "
-     "sweep, the swept values where it fails shaded, from the file's '# criteria:' and '# "
-     "fails:' lines; a second swept key gives a curve for each "
+     "the panel of the column it judges, a panel of its own, labelled by the column (or of "
+     "its use_ column, at 100 %; NAME_mean and NAME_char of a sweep --seeds take NAME's "
+     "limit and unit) and, on a one-key sweep of any key, the swept values where it fails "
+     "shaded, from the file's '# criteria:' and '# fails:' lines; a second swept key gives a curve "
+     "for each "
      "of its values, on a colour bar when there are more than 8) as a PNG, SVG or PDF figure "
      "(by --out's extension). Each quantity is shown in the explorer's unit (gaps in mm, "
      "speeds in km/h) and named as the channel table names it; quantities of different "
@@ -475,8 +483,10 @@ static const struct mg_help commands[] = {
      "sec. 9.8).",
      {{"CSV", "the CSV of maglev run --csv or maglev sweep --csv"},
       {"-o, --out FILE", "the figure, .png, .svg or .pdf (default: CSV with .png for .csv)"},
-      {"--y COL,COL...", "the columns to plot, at most 16 (default body_acc,frame_acc, those "
-                         "the CSV has; a force run's mid_deflection_1, its sweep's deck_acc); "
+      {"--y COL,COL...", "the columns to plot, at most 16 (default: a run's body_acc,frame_acc, "
+                         "those the CSV has; a sweep's judged results, the '# criteria:' "
+                         "columns, NAME_char of a sweep --seeds; a force run's "
+                         "mid_deflection_1, its sweep's deck_acc); "
                          "--y '?' lists the CSV's columns"},
       {"--x COL", "the column along x (default: t for a run, the first swept key for a sweep; "
                   "a sweep of two keys draws a curve for each value of the other)"},
