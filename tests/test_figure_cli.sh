@@ -100,6 +100,9 @@ check "sweep: peaks taken by magnitude drawn as magnitudes, said on the axis" \
 	grep -q "panel 1: car body acceleration, peak, magnitude \[m/s^2\]" "$tmp/s.txt"
 check "sweep: each judged result on its own panel, its limit there (not across another's)" \
 	bash -c "grep -q 'panel 2: deck acceleration, largest span (EN 1990 band), magnitude \[m/s^2\]' '$tmp/s.txt' && grep -q 'limit 5 m/s^2: deck_acc (panel 2); limit 1.3 m/s^2: body_acc (panel 1)' '$tmp/s.txt'"
+"$maglev" plot "$tmp/sweep.csv" --y body_acc,frame_acc --out "$tmp/bf.png" >"$tmp/bf.txt"
+check "sweep: a column no criterion judges (frame_acc) does not join a judged one's panel, under its limit" \
+	bash -c "grep -q 'panel 2: frame acceleration, peak, magnitude' '$tmp/bf.txt' && grep -q 'limits: limit 1.3 m/s^2: body_acc (panel 1);' '$tmp/bf.txt'"
 "$maglev" plot "$tmp/sweep.csv" --y deck_acc --signed --out "$tmp/signed.png" >"$tmp/signed.txt"
 check "--signed: the deck's peaks with their signs, said on the axis" \
 	grep -q "panel 1: deck acceleration, largest span (EN 1990 band), signed \[m/s^2\]" "$tmp/signed.txt"

@@ -280,6 +280,22 @@ check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at
 "$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/answer.csv" -q
 check_showing "sweep: the allowed speed, as maglev sweep prints it (to 4 digits), and the marks' legend" \
 	"$tmp/sweepfull.txt" bash -c "grep -q '^# allowed: run.speed first fails at [0-9.]* m/s (370.681 km/h): deck_acc reaches 100 %' '$tmp/answer.csv' && grep -q '│allowed v 370.7 km/h: deck_acc reaches 100 %' '$tmp/sweepfull.txt' && grep -q '│(│ marks it, ! a failing point)' '$tmp/sweepfull.txt'"
+# a range failing at its first speed and passing later (deck_acc limit 0.67 m/s^2: 0.672 at
+# 100 km/h, under it from about 139 km/h): the explorer says where it passes from, as sweep
+cp scenes/default.scene "$tmp/lowfail.scene"
+printf '\n[criteria]\ndeck_acc = 0.67 m/s^2\n' >>"$tmp/lowfail.scene"
+"$maglev" sweep "$tmp/lowfail.scene" --speed 100:700:10 --csv "$tmp/lowfail.csv" -q 2>/dev/null
+tui lowfail "$tmp/lowfail.scene" <<'EOF'
+key 3
+wait
+EOF
+check_showing "sweep failing at its first speed, passing later: 'allowed v >= X: deck_acc passes from there', X as maglev sweep's" \
+	"$tmp/lowfail.txt" /usr/bin/python3 -c "
+import re, sys
+m = re.search(r'^# allowed: run\.speed >= \S+ m/s \((\S+) km/h\): deck_acc passes from there', open('$tmp/lowfail.csv').read(), re.M)
+# the panel's text, wrapped: each line after its first '│' (the panel's edge) joined
+text = ' '.join(l.split('│', 1)[-1].strip() for l in open('$tmp/lowfail.txt'))
+sys.exit(not (m and ('allowed v >= %.4g km/h: deck_acc passes from there, fails below' % float(m.group(1))) in text))"
 cat >"$tmp/marks.py" <<'PY'
 import csv, sys
 screen = open(sys.argv[1], encoding='utf-8').read().split('\n')

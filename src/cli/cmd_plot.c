@@ -42,6 +42,7 @@ struct build {
 	int n_series;
 	struct mg_fig fig;
 	char ylabels[MG_FIG_MAX_PANELS][480], units[MG_FIG_MAX_PANELS][32];
+	bool owned[MG_FIG_MAX_PANELS]; /* a judged column's panel: no other column joins it */
 	struct mg_fig_vline vl[MAX_REFS];
 	char vl_text[MAX_REFS][16], subtitle[600];
 	char title[400], xlabel[200], colorbar[200], note[200];
@@ -386,11 +387,12 @@ static int panel_of(struct build *b, int yi)
 	bool own = b->t.sweep && plot_limits_judged(&b->t, b->yi[yi].name);
 	if (b->gc < 0 && !own) /* with groups, a panel a column: the legend names the groups */
 		for (int p = 0; p < f->n_panels; p++)
-			if (strcmp(b->units[p], b->yi[yi].unit) == 0)
+			if (!b->owned[p] && strcmp(b->units[p], b->yi[yi].unit) == 0)
 				return p;
 	if (f->n_panels == MG_FIG_MAX_PANELS)
 		return -1;
 	snprintf(b->units[f->n_panels], sizeof b->units[0], "%s", b->yi[yi].unit);
+	b->owned[f->n_panels] = own;
 	return f->n_panels++;
 }
 
