@@ -37,7 +37,7 @@ check "report: an allowed speed for each of the 12 cases" \
 check "report: the published controller's allowed speed is below the range, contact at the first speed" \
 	test "$(grep -c '^- allowed speed, MG-[12], flux-pi.*: < 100 km/h: contact at the first speed$' "$tmp/study/report.md")" -eq 8
 "$maglev" sweep scenes/default.scene --speed 100:700:10 --csv "$tmp/default.csv" -q
-kmh=$(sed -n 's/^# allowed: run.speed = [0-9.]* m\/s (\([0-9.]*\) km\/h): deck_acc reaches 100 %.*/\1/p' "$tmp/default.csv")
+kmh=$(sed -n 's/^# allowed: run.speed first fails at [0-9.]* m\/s (\([0-9.]*\) km\/h): deck_acc reaches 100 %.*/\1/p' "$tmp/default.csv")
 check "report: MG-1 flux-gap with settlement allowed to $(printf '%.1f' "$kmh") km/h (deck_acc), as maglev sweep of the default scene" \
 	grep -q "^- allowed speed, MG-1, flux-gap: $(printf '%.1f' "$kmh") km/h: deck_acc reaches 100 %" "$tmp/study/report.md"
 check "flux-gap completes every run" test "$(grep -c 'all 61 complete' "$tmp/study/report.md")" -eq 4
