@@ -79,7 +79,8 @@ PY
 	}
 	check "SVG: a dense time history (2 curves of $rows points) is solid, no markers" \
 		test "$(style_of "$tmp/f.svg" "$rows")" = "0 0"
-	"$maglev" plot "$tmp/sweep.csv" --y body_acc,frame_acc --out "$tmp/sw.svg" >/dev/null
+	# two columns no criterion judges share a panel (a judged one has its own: M-9.9)
+	"$maglev" plot "$tmp/sweep.csv" --y frame_acc,point_acc --out "$tmp/sw.svg" >/dev/null
 	srows=$(($(grep -cv '^#' "$tmp/sweep.csv") - 1))
 	read -r sd sm <<<"$(style_of "$tmp/sw.svg" "$srows")"
 	check "SVG: a sweep of $srows points has solid curves and markers ($sd dashed, $sm marker paths)" \
