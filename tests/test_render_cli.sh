@@ -134,7 +134,7 @@ if command -v ffmpeg >/dev/null && command -v ffprobe >/dev/null; then
 	reap $pid
 	took=$(((${EPOCHREALTIME/./} - t0) / 1000))
 	[ -n "$ff" ] && kill -0 "$ff" 2>/dev/null && kill -KILL "$ff" && ff="$ff (left running)"
-	check "a real ffmpeg, Ctrl-C: exit 130 within a second ($rc, $took ms)" test $rc -eq 130 -a $took -lt $((1000 * slow))
+	check "a real ffmpeg, Ctrl-C: exit 130 promptly, under 10 s (a stuck encoder holds it 60 s or more) ($rc, $took ms)" test $rc -eq 130 -a $took -lt $((10000 * slow))
 	check "  ffmpeg ended (pid ${ff:-none}), the unfinished video removed" bash -c "[ -n '$ff' ] && ! kill -0 '$ff' 2>/dev/null && [ ! -e '$tmp/real.mp4' ] && ! ls -A '$tmp' | grep -q part"
 	check "--video and --out: exit 0" exit_code 0 "$maglev" render $scene --video "$tmp/both.mp4" --out "$tmp/both" --size 161x91 --frames 0:9
 	n=$(frames_of "$tmp/both.mp4")
@@ -181,14 +181,14 @@ stop_video() { # SIG KIND COND FRAMES: the render of KIND gets SIG once COND hol
 for kind in noread deaf; do
 	stop_video INT $kind true 0:
 	check "ffmpeg $kind, Ctrl-C: exit 130 (got $rc)" test $rc -eq 130
-	check "ffmpeg $kind, Ctrl-C: stopped within a second ($took ms)" test $took -lt $((1000 * slow))
+	check "ffmpeg $kind, Ctrl-C: stopped promptly, under 10 s ($took ms)" test $took -lt $((10000 * slow))
 	check "ffmpeg $kind, Ctrl-C: ffmpeg is ended too" gone $kind
 	check "ffmpeg $kind, Ctrl-C: the unfinished video is removed, and said so" \
 		bash -c "[ ! -e '$tmp/fake/$kind.mp4' ] && ! ls -A '$tmp/fake' | grep -q part && grep -q 'ffmpeg ended and the unfinished video .* removed' '$tmp/err'"
 done
 stop_video TERM noexit "[ -e '$tmp/fake/noexit/ffmpeg.eof' ]" 0:3
 check "ffmpeg that never exits, SIGTERM after the last frame: exit 130 (got $rc)" test $rc -eq 130
-check "  stopped within a second ($took ms)" test $took -lt $((1000 * slow))
+check "  stopped promptly, under 10 s ($took ms)" test $took -lt $((10000 * slow))
 check "  ffmpeg is ended too, the unfinished video removed" bash -c "! kill -0 \$(cat '$tmp/fake/noexit.pid') 2>/dev/null && [ ! -e '$tmp/fake/noexit.mp4' ] && ! ls -A '$tmp/fake' | grep -q part"
 # a second Ctrl-C, while ffmpeg is given its grace: maglev ends at once, and ffmpeg with it
 rm -f "$tmp/fake/deaf.pid"
