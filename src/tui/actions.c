@@ -26,13 +26,21 @@
 
 /* ---- prompts ---- */
 
+/* A prompt offering text; fresh: the first typed character replaces it (as the value
+ * editor's), else typing adds to it (a file name's folder kept). */
+static void tui_prompt_as(struct tui *t, const char *label, const char *text, bool fresh,
+                          void (*done)(struct tui *, const char *))
+{
+	snprintf(t->prompt, sizeof t->prompt, "%s", label);
+	le_start(&t->edit, text, fresh);
+	t->prompt_done = done;
+	t->mode = MODE_PROMPT;
+}
+
 static void tui_prompt(struct tui *t, const char *label, const char *text,
                        void (*done)(struct tui *, const char *))
 {
-	snprintf(t->prompt, sizeof t->prompt, "%s", label);
-	le_start(&t->edit, text, false);
-	t->prompt_done = done;
-	t->mode = MODE_PROMPT;
+	tui_prompt_as(t, label, text, false, done);
 }
 
 /*
@@ -154,8 +162,8 @@ static int parse_range(struct tui *t, const char *text, const struct mg_param **
 	char tail;
 	if (sscanf(range, "%lf:%lf:%lf %c", &abc[0], &abc[1], &abc[2], &tail) != 3) {
 		tui_message(t, R_ERROR,
-		            "sweep: KEY=FROM:TO:STEP in the key's unit, e.g. "
-		            "run.speed=100:700:10, and a second for a heat map (got '%s')",
+		            "sweep: got '%s', wanted KEY=FROM:TO:STEP in the key's unit, e.g. "
+		            "run.speed=100:700:10, and a second for a heat map",
 		            text);
 		return -1;
 	}
@@ -492,7 +500,8 @@ static void act_range(struct tui *t)
 	if (t->sweep.hold)
 		snprintf(text + n, sizeof text - (size_t)n, " hold");
 	set_view(t, VIEW_SWEEP);
-	tui_prompt(t, "sweep KEY=FROM:TO:STEP [KEY2=...] [hold] (shown unit): ", text, range_done);
+	tui_prompt_as(t, "sweep KEY=FROM:TO:STEP [KEY2=...] [hold] (shown unit): ", text, true,
+	              range_done);
 }
 
 static void act_render(struct tui *t)

@@ -4,6 +4,7 @@
  */
 #include "frame.h"
 #include "app.h"
+#include "lineedit.h"
 #include "overlays.h"
 #include "panel.h"
 #include "term.h"
@@ -156,6 +157,31 @@ static void draw_status(struct tui *t, int y, int cols)
 	term_put(y, cols - hw, hw, R_DIM, hint);
 }
 
+/* The message line's text: on line y if it fits, else wrapped over the line above too (the
+ * body's last line), a marker at the end of what still does not fit. */
+static void put_message(int y, int cols, enum term_role role, const char *text)
+{
+	if ((int)le_chars(text) <= cols) {
+		term_put(y, 0, cols, role, text);
+		return;
+	}
+	term_fill(y - 1, 0, cols, R_NORMAL, ' ');
+	tui_put_wrapped((struct rect){y - 1, 0, 2, cols}, role, text);
+}
+
+/* A parameter's help as the explorer shows it: the unit it displays and reads a bare
+ * number in (km/h for run.speed), not only the SI one. */
+static void param_help(const struct mg_param *p, char *out, size_t n)
+{
+	if (!strcmp(p->si_unit, "1"))
+		snprintf(out, n, "%s: %s", p->name, p->help);
+	else if (strcmp(p->show_unit, p->si_unit))
+		snprintf(out, n, "%s: %s (shown and typed in %s; SI unit %s)", p->name, p->help,
+		         p->show_unit, p->si_unit);
+	else
+		snprintf(out, n, "%s: %s (SI unit %s)", p->name, p->help, p->si_unit);
+}
+
 static void draw_message(struct tui *t, int y, int cols)
 {
 	term_fill(y, 0, cols, R_NORMAL, ' ');
@@ -170,18 +196,15 @@ static void draw_message(struct tui *t, int y, int cols)
 		return;
 	}
 	if (t->msg[0]) {
-		term_put(y, 0, cols, t->msg_role, t->msg);
+		put_message(y, cols, t->msg_role, t->msg);
 		return;
 	}
 	if (t->view == VIEW_RUN || t->view == VIEW_SWEEP) {
 		int i = t->row_param[t->sel];
 		if (i >= 0) {
-			const struct mg_param *p = &mg_params[i];
-			if (strcmp(p->si_unit, "1"))
-				term_putf(y, 0, cols, R_DIM, "%s: %s (SI unit %s)", p->name,
-				          p->help, p->si_unit);
-			else
-				term_putf(y, 0, cols, R_DIM, "%s: %s", p->name, p->help);
+			char help[600];
+			param_help(&mg_params[i], help, sizeof help);
+			put_message(y, cols, R_DIM, help);
 		}
 	}
 }
@@ -197,7 +220,30 @@ static int chars_bytes(const char *text, int n)
 	return b;
 }
 
+static int wrap(struct rect r, enum term_role role, const char *text, bool draw);
+
 int tui_put_wrapped(struct rect r, enum term_role role, const char *text)
+{
+	return wrap(r, role, text, true);
+}
+
+int tui_wrapped_lines(const char *text, int w, int max)
+{
+	return wrap((struct rect){0, 0, max, w}, R_NORMAL, text, false);
+}
+
+int tui_put_linef(int y, int x, int w, enum term_role role, const char *fmt, ...)
+{
+	char buf[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	return wrap((struct rect){y, x, 1, w}, role, buf, true) ? (int)le_chars(buf) : 0;
+}
+
+/* Words of text over r's lines; draw false: only counts them. */
+static int wrap(struct rect r, enum term_role role, const char *text, bool draw)
 {
 	const char *mark = term_utf8() ? "\u2026" : "...";
 	int mark_w = term_utf8() ? 1 : 3, lines = 0;
@@ -218,7 +264,9 @@ int tui_put_wrapped(struct rect r, enum term_role role, const char *text)
 		if (last) /* more than fits: the marker says so */
 			cut = chars_bytes(p, r.w - mark_w);
 		snprintf(line, sizeof line, "%.*s%s", cut, p, last ? mark : "");
-		term_put(r.y + lines++, r.x, r.w, role, line);
+		if (draw)
+			term_put(r.y + lines, r.x, r.w, role, line);
+		lines++;
 		p += cut;
 		if (last)
 			break;

@@ -5,6 +5,7 @@
  * < > along the second) written out in full below.
  */
 #include "app.h"
+#include "frame.h"
 #include "sweep_answer.h"
 #include "term.h"
 #include "view_sweep.h"
@@ -172,7 +173,7 @@ static void draw_axes(const struct tui *t, struct rect m)
 }
 
 /* the levels' glyphs with their lower bounds, then the top: as many digits as fit */
-static void draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi)
+static int draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi)
 {
 	const struct mg_result *ci = &mg_results[sweep_channel_info[heat_channel(t)].id];
 	static const char *const formats[] = {"%s%.3g ", "%s%.2g "};
@@ -187,9 +188,11 @@ static void draw_scale(const struct tui *t, int y, struct rect r, double lo, dou
 		if (n + 20 <= r.w)
 			break;
 	}
-	/* drawn level by level, each glyph in its colour */
+	/* drawn level by level, each glyph in its colour; the top and unit on the next line
+	 * when they do not fit on this one */
 	int x = r.x;
 	const char *p = text;
+	int lines = 1;
 	for (int k = 0; k < LEVELS && x < r.x + r.w; k++) {
 		const char *g = level_glyph(k);
 		size_t gl = strlen(g), run = strcspn(p + gl, " ") + 1;
@@ -199,11 +202,17 @@ static void draw_scale(const struct tui *t, int y, struct rect r, double lo, dou
 		x += term_put(y, x, r.x + r.w - x, R_DIM, part);
 		p += gl + run;
 	}
-	term_put(y, x, r.x + r.w - x, R_DIM, p);
+	if ((int)strlen(p) > r.x + r.w - x) {
+		x = r.x;
+		y++;
+		lines++;
+	}
+	tui_put_wrapped((struct rect){y, x, 1, r.x + r.w - x}, R_DIM, p);
+	return lines;
 }
 
 /* what '!' and the line mean, and the cursor's row's allowed value */
-static void draw_answer_legend(const struct tui *t, int y, struct rect r)
+static int draw_answer_legend(const struct tui *t, int y, struct rect r)
 {
 	const struct sweep *sw = &t->sweep;
 	static struct sweep_answer ans;
@@ -220,7 +229,7 @@ static void draw_answer_legend(const struct tui *t, int y, struct rect r)
 	snprintf(text, sizeof text, "! fails, %s allowed: at %s %g, %s",
 	         term_utf8() ? "\u2502" : "|", key_name(sw->key2), sw->from2 + sw->cur2 * sw->step2,
 	         allowed);
-	term_put(y, r.x, r.w, R_DIM, text);
+	return tui_put_wrapped((struct rect){y, r.x, 2, r.w}, R_DIM, text);
 }
 
 /* the values under the cursor, in full */
@@ -244,9 +253,18 @@ static void draw_readout(const struct tui *t, int y, struct rect r)
 	else
 		snprintf(what, sizeof what, "%s %.4g %s", ci->symbol, sweep_value(&sw->jobs[j], c),
 		         ci->show_unit);
+	const char *keys = "  (, . < > move)";
 	int x = r.x + term_put(y, r.x, r.w, R_DIM, where);
+	if ((int)strlen(what) > r.x + r.w - x) { /* the value whole, on the next line */
+		x = r.x;
+		y++;
+	}
 	x += term_put(y, x, r.x + r.w - x, R_MARKER, what);
-	term_put(y, x, r.x + r.w - x, R_DIM, "  (, . < > move)");
+	if ((int)strlen(keys) > r.x + r.w - x && y + 1 < r.y + r.h) {
+		x = r.x + 2;
+		y++;
+	}
+	term_put(y, x, r.x + r.w - x, R_DIM, keys);
 }
 
 void sweep_heat_draw(struct tui *t, int y, struct rect r)
@@ -255,12 +273,15 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	enum sweep_channel c = heat_channel(t);
 	const struct mg_result *ci = &mg_results[sweep_channel_info[c].id];
 	int bottom = r.y + r.h;
-	term_putf(y++, r.x, r.w, R_HEADER, "%s [%s] by %s and, up, %s [%s] (p: channel)",
-	          ci->symbol, ci->show_unit, key_name(sw->key), key_name(sw->key2),
-	          key_unit(sw->key2));
+	char head[300];
+	snprintf(head, sizeof head, "%s [%s] by %s and, up, %s [%s] (p: channel)", ci->symbol,
+	         ci->show_unit, key_name(sw->key), key_name(sw->key2), key_unit(sw->key2));
+	y += tui_put_wrapped((struct rect){y, r.x, 2, r.w}, R_HEADER, head);
 	double lo, hi;
 	value_range(sw, c, &lo, &hi);
-	int ph = bottom - y - 4, pw = r.w - LABEL_W; /* axis, scale, allowed, readout below */
+	/* axis, scale, allowed, readout below, each of the last three over two lines if the
+	 * width needs them */
+	int ph = bottom - y - 1 - (r.w < 60 ? 6 : 3), pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
 		return;
 	/* every value as many cells as the others (at most two rows: cells near square) */
@@ -272,9 +293,9 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	draw_cells(t, m, lo, hi);
 	draw_axes(t, m);
 	y += ph + 1;
-	draw_scale(t, y++, r, lo, hi);
-	draw_answer_legend(t, y++, r);
-	draw_readout(t, y, r);
+	y += draw_scale(t, y, r, lo, hi);
+	y += draw_answer_legend(t, y, r);
+	draw_readout(t, y, (struct rect){y, r.x, bottom - y, r.w});
 }
 
 bool sweep_heat_key(struct tui *t, int key)

@@ -83,8 +83,9 @@ static void help_draw(struct tui *t, struct rect r)
 	    "the gains from the poles, m from simulation, Esc keeps yours.",
 	    "Stability line: poles of the vehicle linearised at rest on a rigid",
 	    "guideway (docs/model.md sec. 8). Quitting stops a render in progress.",
-	    "Sweep view: each reference speed is a dotted line lettered by its family",
-	    "(the legend below the strips); '*' marks one column where two families meet;",
+	    "Sweep view: each reference speed is a dotted line coded by its family as in",
+	    "maglev plot (S span f1, M magnets f1, D magnets f3, FH frame heave, ...);",
+	    "'*' marks lines too close for their codes (the legend below lists them);",
 	    "a legend line ending '+3' has 3 more orders than its width shows.",
 	};
 	int n = 0;

@@ -12,6 +12,7 @@
  * modes in and out of the plant.
  */
 #include "app.h"
+#include "frame.h"
 #include "canvas.h"
 #include "scene_io.h"
 #include "term.h"
@@ -319,7 +320,7 @@ static void loop_draw(struct tui *t, struct rect r)
 	char whose[48] = "magnet 1's";
 	if (t->scene.train.cars > 1) /* the whole train in the plant, car 1 over the middle span */
 		snprintf(whose, sizeof whose, "car 1 of %d: magnet 1's", t->scene.train.cars);
-	term_putf(r.y, r.x, r.w, R_HEADER, "%s loop, broken at %s; %s (g)%s", whose,
+	tui_put_linef(r.y, r.x, r.w, R_HEADER, "%s loop, broken at %s; %s (g)%s", whose,
 	          pi ? "its coil voltage (Kp Ki)" : "the flux reference (a_p a_d)",
 	          ls->rigid ? "rigid guideway"
 	          : capped  ? "the girder's lowest modes"

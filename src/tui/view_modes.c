@@ -84,7 +84,7 @@ static void draw_shapes(struct tui *t, struct rect r)
 		snprintf(spans, sizeof spans, "spans %d-%d", first, first + count - 1);
 	else
 		snprintf(spans, sizeof spans, "span %d", first);
-	term_putf(r.y, r.x, r.w, R_HEADER, "girder %d (%s): its modes, scaled to 1", cache->gi + 1,
+	tui_put_linef(r.y, r.x, r.w, R_HEADER, "girder %d (%s): its modes, scaled to 1", cache->gi + 1,
 	          spans);
 	int n = mg_girder_mode_count(cache->g) < SHAPES ? mg_girder_mode_count(cache->g) : SHAPES;
 	int h = (r.h - 1) / (n > 0 ? n : 1);
@@ -188,7 +188,7 @@ static void draw_poles(struct modes_state *cache, struct rect r)
 	bool train = sc->train.cars > 1;
 	if (train) {
 		bool coupled = sc->train.coupler_stiffness > 0.0 || sc->train.coupler_damping > 0.0;
-		term_putf(r.y, r.x, r.w, R_HEADER, "poles of %d %s cars", sc->train.cars,
+		tui_put_linef(r.y, r.x, r.w, R_HEADER, "poles of %d %s cars", sc->train.cars,
 		          coupled ? "coupled" : "uncoupled");
 		term_putf(r.y + 1, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "f_n Hz", "zeta", "cars",
 		          "moves most");

@@ -2,6 +2,7 @@
  * The peak table, as maglev run prints it, with the pinned run beside.
  */
 #include "app.h"
+#include "frame.h"
 #include "scene_io.h"
 #include "term.h"
 #include "views.h"
@@ -137,11 +138,11 @@ static void peaks_draw(struct tui *t, struct rect r)
 	char out[200];
 	int y = r.y, bottom = r.y + r.h;
 	if (cars > 1)
-		term_putf(y++, r.x, r.w, R_HEADER,
+		tui_put_linef(y++, r.x, r.w, R_HEADER,
 		          "run %d, car %d of %d ([ ] another; x: its front): %s", t->run->id,
 		          car + 1, cars, run_outcome(t->run, out, sizeof out));
 	else
-		term_putf(y++, r.x, r.w, R_HEADER, "run %d: %s", t->run->id,
+		tui_put_linef(y++, r.x, r.w, R_HEADER, "run %d: %s", t->run->id,
 		          run_outcome(t->run, out, sizeof out));
 	if (pin)
 		term_putf(y++, r.x, r.w, R_PINNED, "pinned run %d: %s", pin->id,

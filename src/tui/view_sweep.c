@@ -4,6 +4,7 @@
  */
 #include "view_sweep.h"
 #include "app.h"
+#include "frame.h"
 #include "canvas.h"
 #include "scene_io.h"
 #include "session.h"
@@ -33,7 +34,31 @@ static const char *sweep_unit(const struct sweep *sw)
 	return strcmp(sw->key->show_unit, "1") ? sw->key->show_unit : "1";
 }
 
-/* The families of reference speeds, lettered A, B, ... in their order of appearance. */
+/*
+ * A family's code, the same as maglev plot's in every figure (plot_table.c): D the
+ * magnets at the span's f3 (the deck), M the magnets at f1, S the span at f1, else the
+ * initials of what the span passing meets: FH frame heave, FP frame pitch, BH body heave.
+ */
+static void family_code(const char *kind, char code[4])
+{
+	const char *k = strstr(kind, "= ");
+	k = k ? k + 2 : kind;
+	if (strncmp(kind, "magnet passing", 14) == 0) {
+		snprintf(code, 4, "%s", strncmp(k, "span f3", 7) == 0 ? "D" : "M");
+		return;
+	}
+	if (strncmp(k, "span f1", 7) == 0) {
+		snprintf(code, 4, "S");
+		return;
+	}
+	int c = 0;
+	for (const char *w = k; *w && *w != '(' && c < 3; w++)
+		if (w == k || w[-1] == ' ')
+			code[c++] = (char)(*w >= 'a' && *w <= 'z' ? *w - 32 : *w);
+	code[c] = '\0';
+}
+
+/* The families of reference speeds, in their order of appearance. */
 static int family_of(const struct mg_resonance *ref, const char **kinds, int *n_kinds)
 {
 	for (int j = 0; j < *n_kinds; j++)
@@ -103,22 +128,36 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
 	 * column one line stands for both, lettered '*' if their families differ */
 	const char *kinds[8];
 	int n_kinds = 0;
-	char top[CANVAS_MAX_CELLS / 8] = {0};
+	signed char top[CANVAS_MAX_CELLS / 8]; /* the family a column's line is, -2 two */
+	memset(top, -1, sizeof top);
 	for (int k = 0; k < sw->n_refs; k++) {
 		int col =
 		    (int)lround((mg_param_shown(mg_param_sweep_key(), sw->refs[k].speed) - x0) /
 		                (x1 - x0) * (cv->px - 1)) /
 		    (cv->braille ? 2 : 1);
-		char letter = (char)('A' + family_of(&sw->refs[k], kinds, &n_kinds));
+		int fam = family_of(&sw->refs[k], kinds, &n_kinds);
 		if (col < 0 || col >= cv->w || col >= (int)sizeof top)
 			continue;
-		top[col] = top[col] && top[col] != letter ? '*' : letter;
+		top[col] = top[col] != -1 && top[col] != fam ? -2 : (signed char)fam;
 		for (int i = 1; i < ph; i++)
 			canvas_deco(cv, col, i, tui_glyph(G_REF), R_REF);
 	}
-	for (int col = 0; col < cv->w && col < (int)sizeof top; col++)
-		if (top[col])
-			canvas_deco(cv, col, 0, (unsigned char)top[col], R_REF);
+	/* each line's code on top, whole before the next line or else '*' (as two families in
+	 * one column): a code cut to "F" would name another family */
+	int lim = cv->w < (int)sizeof top ? cv->w : (int)sizeof top;
+	for (int col = 0; col < lim; col++) {
+		if (top[col] == -1)
+			continue;
+		char code[4] = "*";
+		if (top[col] >= 0)
+			family_code(kinds[top[col]], code);
+		int len = (int)strlen(code);
+		for (int i = 1; i < len; i++)
+			if (col + i >= lim || top[col + i] != -1)
+				snprintf(code, sizeof code, "*");
+		for (int i = 0; code[i]; i++)
+			canvas_deco(cv, col + i, 0, (unsigned char)code[i], R_REF);
+	}
 	if (ans)
 		answer_marks(cv, sw, ans, x0, x1, ph);
 	int px = -1, py = -1;
@@ -226,9 +265,11 @@ static int no_peak_text(const struct tui *t, char *line, size_t size)
 		for (int j = 0; j < n_kinds; j++)
 			if (!strcmp(kinds[j], f->kind))
 				letter = j;
+		char code[4];
+		family_code(f->kind, code);
 		if (letter >= 0)
-			n += snprintf(line + n, size - (size_t)n, "%s %c %.0f", shown ? "," : "",
-			              'A' + letter, kmh);
+			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "", code,
+			              kmh);
 		else
 			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "",
 			              family_short(f->kind), kmh);
@@ -292,10 +333,10 @@ static void sweep_draw(struct tui *t, struct rect r)
 		         t->sweep_stale ? " (scene changed since: r)" : "");
 	if (sw->key2)
 		/* the ranges are the map's axes; the header names the keys */
-		term_putf(y++, r.x, r.w, R_HEADER, "%s x %s (%d x %d)%s: %s", sweep_name(sw),
+		tui_put_linef(y++, r.x, r.w, R_HEADER, "%s x %s (%d x %d)%s: %s", sweep_name(sw),
 		          sw->key2->key, sw->n1, sw->n2, sw->hold ? ", gains held" : "", state);
 	else
-		term_putf(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s%s: %s", sweep_name(sw), sw->from,
+		tui_put_linef(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s%s: %s", sweep_name(sw), sw->from,
 		          sw->to, sw->step, sweep_unit(sw), sw->hold ? ", gains held" : "", state);
 	if (contact)
 		term_putf(y++, r.x, r.w, R_ERROR,
@@ -343,7 +384,9 @@ static void sweep_draw(struct tui *t, struct rect r)
 			const char *kind =
 			    family_short(sw->refs[k].kind); /* the rule says what passes */
 			const char *rule = strchr(sw->refs[k].rule, ' '); /* "f1 L/i": v = f L/i */
-			snprintf(lines[j], sizeof lines[0], "%c %s %.3g Hz (f %s):", 'A' + j, kind,
+			char code[4];
+			family_code(sw->refs[k].kind, code);
+			snprintf(lines[j], sizeof lines[0], "%s %s %.3g Hz (f %s):", code, kind,
 			         sw->refs[k].freq, rule ? rule + 1 : sw->refs[k].rule);
 		}
 		size_t len = strlen(lines[j]);
@@ -379,7 +422,7 @@ static void sweep_draw(struct tui *t, struct rect r)
 	term_put(y, r.x + LABEL_W + (pw - (int)strlen(what)) / 2, (int)strlen(what), R_DIM, what);
 	y++;
 	if (show_legend)
-		term_put(y++, r.x, r.w, R_REF, "reference speeds [km/h] by letter, i = 1, 2, ...:");
+		term_put(y++, r.x, r.w, R_REF, "reference speeds [km/h], i = 1, 2, ...:");
 	for (int j = 0; j < show_legend && y < bottom; j++) {
 		fit_speeds(lines[j], r.w);
 		term_put(y++, r.x, r.w, R_NORMAL, lines[j]);

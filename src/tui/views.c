@@ -5,6 +5,7 @@
  * a row here; the parameter panel is panel.c.
  */
 #include "views.h"
+#include "frame.h"
 #include "term.h"
 
 #include <math.h>
@@ -80,7 +81,7 @@ void tui_plot_header(struct rect r, char *title, size_t len, const char *key, co
 	int pl = (int)strlen(peak);
 	if ((int)strlen(title) + pl + 1 > r.w)
 		snprintf(title, len, "%s [%s]", key, unit);
-	term_put(r.y, r.x, r.w - pl - 1, R_HEADER, title);
+	tui_put_linef(r.y, r.x, r.w - pl - 1, R_HEADER, "%s", title);
 	term_put(r.y, r.x + r.w - pl, pl, R_NORMAL, peak);
 }
 
