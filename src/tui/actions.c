@@ -403,6 +403,7 @@ static void pick_car(struct tui *t, int step)
 		return;
 	}
 	t->car = ((t->car + step) % cars + cars) % cars;
+	t->car_picked = true;
 	tui_message(t, R_GOOD, "showing car %d of %d", t->car + 1, cars);
 	if (t->run)
 		run_show_car(t->run, t->car);

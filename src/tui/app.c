@@ -125,6 +125,25 @@ static void handle_key(struct tui *t, int key)
 	tui_message(t, R_DIM, "no such key here: ? lists them");
 }
 
+/* A train's run ended: the explorer shows its worst car, as maglev run headlines it (the
+ * largest car body acceleration, mg_peaks_worst_car), until [ or ] picks one. */
+static void show_worst_car(struct tui *t)
+{
+	struct tui_run *r = t->run;
+	if (!r || r->cars < 2 || r->worst_looked || atomic_load(&r->state) != RUN_DONE)
+		return;
+	r->worst_looked = true;
+	int worst = mg_peaks_worst_car(&r->sum.peaks);
+	if (t->car_picked || worst < 0 || worst >= r->cars || worst == t->car)
+		return;
+	t->car = worst;
+	run_show_car(r, worst);
+	if (t->pinned && t->pinned != r)
+		run_show_car(t->pinned, worst);
+	tui_message(t, R_GOOD, "showing car %d, the worst ride of the %d ([ ] other cars)",
+	            worst + 1, r->cars);
+}
+
 /* Takes in what the jobs have done.  True while something runs. */
 static bool pump(struct tui *t, bool *busy_for_wait)
 {
@@ -140,6 +159,7 @@ static bool pump(struct tui *t, bool *busy_for_wait)
 	if (t->sweep_due > 0 && mg_now_s() >= t->sweep_due)
 		tui_start_sweep(t);
 	runner_reap(&t->runner);
+	show_worst_car(t);
 	sweep_reap(&t->sweep);
 	if (t->pin_pending && t->run && !runner_busy(&t->runner)) {
 		t->pin_pending = false;

@@ -107,6 +107,7 @@ struct tui {
 
 	bool chan_on[CH_COUNT];
 	int car; /* the car whose channels and peaks are shown (0-based; a train) */
+	bool car_picked; /* by [ or ]: a run's end no longer shows its worst car */
 
 	struct sweep sweep;
 	bool sweep_on[SW_COUNT];

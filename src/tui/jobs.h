@@ -102,6 +102,7 @@ struct tui_run {
 	int id;
 	int car;               /* the car shown (0-based): s and ch are its (run_show_car) */
 	int cars;              /* the cars sampled: every car of the train */
+	bool worst_looked;     /* its end was seen: the worst car picked (tui_show_worst) */
 	struct mg_scene scene; /* checked */
 	struct mg_derived derived;
 	int stride;         /* every stride-th step is sampled */

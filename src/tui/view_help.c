@@ -60,13 +60,13 @@ static void say_more(struct rect r, int scroll, int total)
 	char line[96], wide[512];
 	int below = total - scroll - r.h;
 	if (below > 0) {
-		snprintf(line, sizeof line, "-- %d more line%s: j or Down --", below + 1,
+		snprintf(line, sizeof line, "-- %d more line%s: j, Down, PgDn --", below + 1,
 		         below + 1 == 1 ? "" : "s");
 		snprintf(wide, sizeof wide, "%-*s", r.w < 500 ? r.w : 500, line);
 		term_put(r.y + r.h - 1, r.x, r.w, R_WARN, wide);
 	}
 	if (scroll > 0 && r.h > 1) {
-		snprintf(line, sizeof line, "-- %d line%s above: k or Up --", scroll,
+		snprintf(line, sizeof line, "-- %d line%s above: k, Up, PgUp --", scroll,
 		         scroll == 1 ? "" : "s");
 		snprintf(wide, sizeof wide, "%-*s", r.w < 500 ? r.w : 500, line);
 		term_put(r.y, r.x, r.w, R_WARN, wide);
@@ -136,12 +136,19 @@ static bool help_key(struct tui *t, int key)
 	case 'j': ++*scroll; return true;
 	case TK_ESC: t->view = VIEW_RUN; return true;
 	}
+	if (key == TK_PGDN || key == TK_PGUP) { /* a page: the body less a line */
+		int rows, cols;
+		term_size(&rows, &cols);
+		int page = rows - 4 - 2 > 1 ? rows - 4 - 2 : 1;
+		*scroll += key == TK_PGUP ? -page : page;
+		return true;
+	}
 	return false;
 }
 
 const struct view_ops view_help = {
     .name = "help",
-    .keys = "j k Up Down scroll; Esc back",
+    .keys = "j k Up Down scroll; PgDn PgUp a page; Esc back",
     .state_size = sizeof(struct help_state),
     .draw = help_draw,
     .key = help_key,

@@ -193,17 +193,29 @@ static struct ch_peak channel_peak(const struct run_live *live, int c)
 /* A train's strip says whose it is in its title: "a_v [m/s^2] car 2 of 3: car body
  * acceleration", where that does not fit "a_v [m/s^2] car 2", then a span channel's peak
  * without its instant ("peak -3.836, span 1"); the speed, the train's, says none. */
-static void car_title(const struct tui_run *run, int c, int w, char *title, size_t tl, char *peak,
-                      size_t pl)
+static void car_title(const struct tui_run *run, int c, bool span, int w, char *title, size_t tl,
+                      char *peak, size_t pl)
 {
 	const struct channel_info *ci = &channel_info[c];
 	if (run->cars < 2 || mg_channels[ci->id].per != MG_PER_CAR)
 		return;
-	snprintf(title, tl, "%s [%s] car %d of %d: %s", ci->key, ci->unit, run->car + 1, run->cars,
-	         ci->label);
-	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
-		return;
-	snprintf(title, tl, "%s [%s] car %d", ci->key, ci->unit, run->car + 1);
+	if (span) { /* the span under the car shown; its peak the train's over every span */
+		snprintf(title, tl, "%s [%s] span under car %d", ci->key, ci->unit, run->car + 1);
+		if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+			return;
+		snprintf(title, tl, "%s [%s]", ci->key, ci->unit);
+		if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+			return;
+		char *comma = strstr(peak, ", span"); /* "peak -5.137 at 2.345 s span 1" */
+		if (comma)
+			memmove(comma, comma + 1, strlen(comma + 1) + 1);
+	} else {
+		snprintf(title, tl, "%s [%s] car %d of %d: %s", ci->key, ci->unit, run->car + 1,
+		         run->cars, ci->label);
+		if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
+			return;
+		snprintf(title, tl, "%s [%s] car %d", ci->key, ci->unit, run->car + 1);
+	}
 	if ((int)(strlen(title) + strlen(peak)) + 1 <= w)
 		return;
 	/* then the peak without its instant: "peak -1.851, span 11" (the cursor's keeps it) */
@@ -245,7 +257,8 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 		if ((int)(strlen(title) + strlen(peak) + strlen(d)) + 2 <= r.w)
 			strcat(peak, d);
 	}
-	car_title(run, c, r.w, title, sizeof title, peak, sizeof peak);
+	car_title(run, c, span_peaks(&live->peaks, c) != NULL, r.w, title, sizeof title, peak,
+	          sizeof peak);
 	tui_plot_header(r, title, sizeof title, ci->key, ci->unit, peak);
 	int ph = r.h - 1, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
@@ -265,7 +278,10 @@ static void draw_strip(struct tui *t, int c, struct rect r, const struct run_liv
 			canvas_deco(cv, i, zy, tui_glyph(G_ZERO), R_DIM);
 		term_put(r.y + 1 + zy, r.x, LABEL_W - 1, R_DIM, "      0");
 	}
-	if (m >= 0) {
+	/* the vehicle's line while it runs, or the cursor's: a run's end at the right edge would
+	 * read as a border the traces cross */
+	int st = atomic_load(&run->state);
+	if (m >= 0 && (t->cursor >= 0 || st == RUN_RUNNING || st == RUN_PAUSED)) {
 		double ax = axis_of(t, &run->s[m]);
 		int mc = (int)lround((ax - x0) / (x1 - x0) * (cv->px - 1)) / (cv->braille ? 2 : 1);
 		for (int i = 0; i < ph; i++)
