@@ -143,12 +143,13 @@ static int margin_lines(const struct loop_job *lj, int y, struct rect r)
 }
 
 /* A frame's axis labels: the value at the top and the bottom, in the label column. */
-static void side_labels(struct rect r, double hi, double lo, const char *unit)
+static void side_labels(struct rect r, double hi, double lo, const char *unit, int ref_row)
 {
 	term_putf(r.y, r.x, LABEL_W - 1, R_DIM, "%7.4g", hi);
 	term_putf(r.y + r.h - 1, r.x, LABEL_W - 1, R_DIM, "%7.4g", lo);
-	if (r.h > 2)
-		term_put(r.y + r.h / 2, r.x, LABEL_W - 1, R_DIM, unit);
+	int at = r.h / 2 == ref_row ? r.h / 2 + (r.h / 2 + 1 < r.h - 1 ? 1 : -1) : r.h / 2;
+	if (r.h > 2 && at > 0 && at < r.h - 1 && at != ref_row) /* off the reference's row */
+		term_put(r.y + at, r.x, LABEL_W - 1, R_DIM, unit);
 }
 
 static int dot_y(double v, double lo, double hi, int py)
@@ -193,7 +194,11 @@ static void bode_curve(struct tui *t, struct rect r, const double *v, double ref
 		py = y;
 	}
 	canvas_draw(cv, r.y, r.x + LABEL_W);
-	side_labels(r, hi, lo, unit);
+	side_labels(r, hi, lo, unit, zy);
+	/* the reference line's value, 0 dB or -180 deg, on its row: in place of the end's
+	 * where both fall in the same row */
+	if (zy >= 0 && zy < r.h)
+		term_putf(r.y + zy, r.x, LABEL_W - 1, R_DIM, "%7.4g", ref);
 }
 
 /* The root locus's window: the slow poles (under 30 Hz) of every gain, and both axes. */
@@ -221,11 +226,12 @@ static void im_ticks(struct canvas *cv, struct rect r, int rows, int zc, double 
 {
 	int per = cv->braille ? 4 : 3;
 	term_put(r.y, r.x, LABEL_W - 1, R_DIM, "Im 1/s");
-	term_put(r.y, r.x + r.w - rw, rw, R_DIM, "Hz");
+	term_putf(r.y, r.x + r.w - rw, rw, R_DIM, "%.2g Hz", im_hi / (2.0 * MG_PI)); /* the top */
 	double step = tui_round_step(2.0 * im_hi / fmax(1.0, rows / 3.0));
 	for (double v = -floor(im_hi / step) * step; v <= im_hi; v += step) {
 		int cy = (int)lround((im_hi - v) / (2.0 * im_hi) * (cv->py - 1)) / per;
-		if (cy < 1 || cy >= rows) /* row 0 holds the names */
+		if (cy < 1 || cy >= rows - 1) /* row 0 holds the names; the last would read as the
+		                                 Re axis's under it */
 			continue;
 		double vv = fabs(v) < 1e-9 * step ? 0.0 : v;
 		term_putf(r.y + cy, r.x, LABEL_W - 1, R_DIM, "%6.3g", vv);
@@ -261,7 +267,7 @@ static void locus(struct tui *t, struct rect r)
 	int n = lj->n, mid = LOCUS_GAINS / 2; /* gains[mid] = 1 */
 	double re_lo, re_hi, im_hi;
 	locus_window(lj, &re_lo, &re_hi, &im_hi);
-	int rw = 5; /* the Hz column */
+	int rw = 6; /* the Hz column: "4.8 Hz" at the top */
 	struct rect plot = {r.y, r.x + LABEL_W, r.h - 2, r.w - LABEL_W - rw - 1};
 	if (plot.h < 3 || plot.w < 8)
 		return;
@@ -316,23 +322,29 @@ static void loop_draw(struct tui *t, struct rect r)
 	const struct loop_job *lj = &ls->job;
 	bool pi = t->scene.controller.law == MG_LAW_FLUX_PI;
 	bool capped;
-	view_scene(t, &capped);
-	char whose[48] = "magnet 1's";
+	struct mg_scene vs = view_scene(t, &capped);
+	char whose[48] = "magnet 1's", head[300];
 	if (t->scene.train.cars > 1) /* the whole train in the plant, car 1 over the middle span */
 		snprintf(whose, sizeof whose, "car 1 of %d: magnet 1's", t->scene.train.cars);
-	tui_put_linef(r.y, r.x, r.w, R_HEADER, "%s loop, broken at %s; %s (g)%s", whose,
-	          pi ? "its coil voltage (Kp Ki)" : "the flux reference (a_p a_d)",
-	          ls->rigid ? "rigid guideway"
-	          : capped  ? "the girder's lowest modes"
-	                    : "the girder's modes",
-	          ls->busy ? ": computing" : "");
+	snprintf(head, sizeof head, "%s loop, broken at %s; %s (g)", whose,
+	         pi ? "its coil voltage (Kp Ki)" : "the flux reference (a_p a_d)",
+	         ls->rigid ? "rigid guideway"
+	         : capped  ? "the girder's lowest modes"
+	                   : "the girder's modes");
+	int y = r.y + tui_put_wrapped((struct rect){r.y, r.x, 2, r.w}, R_HEADER, head);
 	if (!ls->valid || lj->st != MG_OK) {
 		if (ls->valid)
-			term_putf(r.y + 1, r.x, r.w, R_ERROR, "the linear model: %s",
-			          mg_status_str(lj->st));
+			term_putf(y, r.x, r.w, R_ERROR, "the linear model: %s", mg_status_str(lj->st));
+		else if (ls->busy && ls->rigid) /* a train on continuous girders: seconds */
+			tui_put_linef(y, r.x, r.w, R_WARN, "computing the loop ... (%d car%s, rigid)",
+			              vs.train.cars, vs.train.cars == 1 ? "" : "s");
+		else if (ls->busy)
+			tui_put_linef(y, r.x, r.w, R_WARN,
+			              "computing the loop ... (%d car%s, %d modes a girder)",
+			              vs.train.cars, vs.train.cars == 1 ? "" : "s", vs.guideway.n_modes);
 		return;
 	}
-	int top = margin_lines(lj, r.y + 1, r), h = r.y + r.h - 1 - top, lw = r.w * 11 / 20;
+	int top = margin_lines(lj, y, r), h = r.y + r.h - 1 - top, lw = r.w * 11 / 20;
 	if (h < 4)
 		return;
 	double marks[3] = {lj->one.f_up, lj->one.f_down, lj->one.f_phase};
