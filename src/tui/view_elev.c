@@ -8,7 +8,8 @@
  * settled line U (the piers' settlements, the girders at rest), its largest
  * settlement over 30 % of the view; and the motion about it (the girders'
  * u - U, the cars' heave and pitch about U), the girder's static sag under
- * the car's weight (or a quarter of the gap) over a sixth of the view; + and
+ * the car's weight (or a quarter of the gap) over a sixth of the view, no finer than
+ * the gap over the dots between frame and deck (the car stays on the deck); + and
  * - double and halve the motion's.  Joints (a gap in the deck) only where
  * girders meet; each bearing by its kind under its support.  Lengths along
  * the route are true to the view's scale, the whole route or (W) a window
@@ -16,6 +17,8 @@
  * and . (the run view's cursor) once it has pictures.
  */
 #include "app.h"
+#include "frame.h"
+#include "lineedit.h"
 #include "canvas.h"
 #include "term.h"
 #include "views.h"
@@ -81,7 +84,12 @@ static void scales(const struct mg_scene *sc, int py, int zoom, double *mm_settl
 	double q = d.weight / sc->vehicle.length; /* the car's weight a metre, N/m */
 	double sag = 5.0 * q * pow(L, 4) / (384.0 * sc->guideway.ei);
 	double motion = fmax(fmax(fmax(sag, 0.25 * sc->vehicle.gap), 0.05 * most), 1e-3);
-	*mm_motion = tui_round_step(1e3 * motion / (py / 6.0)) * pow(2.0, -zoom);
+	/* and no finer than the nominal gap h0 over the GAP_DOTS drawn between the frame and
+	 * the deck: a gap that closes moves the frame less than that, so the car stays a body
+	 * over its magnets on the deck, not a tangle among the piers */
+	double fine = tui_round_step(1e3 * motion / (py / 6.0));
+	double gap = tui_round_step(1e3 * sc->vehicle.gap / GAP_DOTS);
+	*mm_motion = fmax(fine, gap) * pow(2.0, -zoom);
 	*mm_settled = most > 0.0 ? tui_round_step(1e3 * most / (0.3 * py)) : *mm_motion;
 }
 
@@ -313,6 +321,24 @@ static void draw_legend(const struct tui *t, struct rect r, const struct tui_run
 	term_put(r.y + 1, r.x, r.w, R_DIM, g[k]);
 }
 
+/* What the drawing's parts are: a car is a box (its body) over a line (its frame) over its
+ * magnets, each a mark coloured by its gap, above the deck's line on the piers. */
+static void draw_key(int y, struct rect r)
+{
+	static const char *const forms[] = {
+	    "car: body (box) over frame (line) over magnets (%s, by gap); deck; %s pier",
+	    "car: body box, frame line, magnets %s; deck; %s pier",
+	};
+	char line[200];
+	const char *mark = term_utf8() ? "\u2502" : "|", *pier = term_utf8() ? "\u25b2" : "^";
+	for (size_t f = 0; f < 2; f++) {
+		snprintf(line, sizeof line, forms[f], mark, pier);
+		if ((int)le_chars(line) <= r.w || f == 1)
+			break;
+	}
+	tui_put_linef(y, r.x, r.w, R_DIM, "%s", line);
+}
+
 static void elev_draw(struct tui *t, struct rect r)
 {
 	const struct elev_state *es = state(t);
@@ -327,7 +353,7 @@ static void elev_draw(struct tui *t, struct rect r)
 	int at = picture_shown(t, run);
 	const struct picture *p = &run->pic[at];
 	struct canvas *cv = &t->canvas;
-	canvas_init(cv, r.w, r.h - 3, term_utf8());
+	canvas_init(cv, r.w, r.h - 4, term_utf8());
 	struct elev e = {
 	    run->pic_x0, run->pic_x0 + run->pic_dx * (PIC_POINTS - 1), cv->px, cv->py, 0.0, 0.0, 0};
 	if (es->window) { /* a window that follows the train: 3 trains or 4 spans wide */
@@ -345,12 +371,13 @@ static void elev_draw(struct tui *t, struct rect r)
 	draw_guideway(cv, &e, run, p);
 	for (int c = 0; c < run->scene.train.cars; c++)
 		draw_car(cv, &e, run, p, c);
-	canvas_draw(cv, r.y + 2, r.x);
+	canvas_draw(cv, r.y + 3, r.x);
 	unsigned seen;
-	draw_bearings(cv, &e, run, r.y + 2, r.x, &seen);
+	draw_bearings(cv, &e, run, r.y + 3, r.x, &seen);
 	for (int c = 0; c < run->scene.train.cars; c++)
-		draw_magnets(cv, &e, run, p, c, r.y + 2, r.x);
+		draw_magnets(cv, &e, run, p, c, r.y + 3, r.x);
 	draw_legend(t, r, run, p, &e, mm_settled, mm_motion, seen);
+	draw_key(r.y + 2, r);
 	char lo[32], hi[32];
 	snprintf(lo, sizeof lo, "%.4g m", e.x0);
 	snprintf(hi, sizeof hi, "%.4g m", e.x1);
