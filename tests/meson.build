@@ -104,6 +104,8 @@ if tui_dep.found()
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
   test('tui_views', bash, protocol : 'tap', args : [files('test_tui_views.sh'), maglev],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+  test('tui_edges', bash, protocol : 'tap', args : [files('test_tui_edges.sh'), maglev],
+    suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
   test('tui_save', bash, protocol : 'tap', args : [files('test_tui_save.sh'), maglev, fail_dgesv],
     suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
   # in a real terminal (tmux; skipped without it): resize, idle CPU, the tty given back

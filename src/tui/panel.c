@@ -51,6 +51,22 @@ static void param_show(const struct tui *t, const struct mg_param *p, char *buf,
 
 /* What of p's value fits in w columns: all of it (true), else what auto stands for, shortened
  * ("= 5.655 V*m/(A*s)", "auto = 5.655"), else "auto", else cut with a sign of it. */
+
+/* What the value editor asks, on one line (the editor's row is never under the message
+ * line's second): the key's name first where the line has room for it. */
+static void edit_message(struct tui *t, const struct mg_param *p)
+{
+	int rows, cols;
+	term_size(&rows, &cols);
+	const char *eg = p->flags & MG_P_AUTO     ? "auto"
+	                 : p->show_unit[0] != '1' ? p->show_unit
+	                                          : "2";
+	tui_message(t, R_DIM, "%s: a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one",
+	            p->name, eg);
+	if ((int)strlen(t->msg) > cols)
+		tui_message(t, R_DIM, "a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one", eg);
+}
+
 static bool fit_value(const struct tui *t, const struct mg_param *p, char *shown, size_t len, int w)
 {
 	char value[PARAM_TEXT];
@@ -263,13 +279,7 @@ bool params_key(struct tui *t, int key)
 		}
 		t->edit_param = p;
 		t->mode = MODE_EDIT;
-		tui_message(t, R_DIM,
-		            "%s: type a value with its unit (e.g. %s), Enter sets it, Esc "
-		            "keeps the old one",
-		            p->name,
-		            p->flags & MG_P_AUTO     ? "auto"
-		            : p->show_unit[0] != '1' ? p->show_unit
-		                                     : "2");
+		edit_message(t, p);
 		return true;
 	case 'd': {
 		if (!p)

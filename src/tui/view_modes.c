@@ -84,7 +84,7 @@ static void draw_shapes(struct tui *t, struct rect r)
 		snprintf(spans, sizeof spans, "spans %d-%d", first, first + count - 1);
 	else
 		snprintf(spans, sizeof spans, "span %d", first);
-	tui_put_linef(r.y, r.x, r.w, R_HEADER, "girder %d (%s): its modes, scaled to 1", cache->gi + 1,
+	tui_put_linef(r.y, r.x, r.w, R_HEADER, "girder %d (%s) modes, scaled to 1", cache->gi + 1,
 	          spans);
 	int n = mg_girder_mode_count(cache->g) < SHAPES ? mg_girder_mode_count(cache->g) : SHAPES;
 	int h = (r.h - 1) / (n > 0 ? n : 1);
