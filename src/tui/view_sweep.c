@@ -142,8 +142,8 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
 		for (int i = 1; i < ph; i++)
 			canvas_deco(cv, col, i, tui_glyph(G_REF), R_REF);
 	}
-	/* each line's code on top, whole before the next line or else '*' (as two families in
-	 * one column): a code cut to "F" would name another family */
+	/* each line's code on top, whole with a blank before the next line or else '*' (as two
+	 * families in one column): a code cut to "F" would name another family */
 	int lim = cv->w < (int)sizeof top ? cv->w : (int)sizeof top;
 	for (int col = 0; col < lim; col++) {
 		if (top[col] == -1)
@@ -152,8 +152,8 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
 		if (top[col] >= 0)
 			family_code(kinds[top[col]], code);
 		int len = (int)strlen(code);
-		for (int i = 1; i < len; i++)
-			if (col + i >= lim || top[col + i] != -1)
+		for (int i = 1; i <= len && len > 1; i++) /* and a blank after it: "FHFP" reads ill */
+			if (col + i >= lim ? i < len : top[col + i] != -1)
 				snprintf(code, sizeof code, "*");
 		for (int i = 0; code[i]; i++)
 			canvas_deco(cv, col + i, 0, (unsigned char)code[i], R_REF);
