@@ -258,21 +258,21 @@ key Enter
 wait
 EOF
 check_showing "sweep: all runs done" "$tmp/sweep.txt" has "$tmp/sweep.txt" "v 300:500:50 km/h: 5/5 runs"
-check_showing "sweep: reference speeds listed by family, lettered" "$tmp/sweep.txt" hasre "$tmp/sweep.txt" "^.*│[A-H] frame heave 4\.96 Hz \(f L/i\): 447"
-check_showing "sweep: each reference line lettered on top (or * where families meet)" "$tmp/sweep.txt" \
-	hasre "$tmp/sweep.txt" '│ +[0-9.]+ +A +B'
+check_showing "sweep: reference speeds listed by family, coded as maglev plot's (FH)" "$tmp/sweep.txt" hasre "$tmp/sweep.txt" "^.*│FH frame heave 4\.96 Hz \(f L/i\): 447"
+check_showing "sweep: each reference line coded on top (or * where families meet)" "$tmp/sweep.txt" \
+	hasre "$tmp/sweep.txt" '│ +[0-9.]+ +D +FH F'
 tui sweepfull scenes/default.scene <<'EOF'
 key 3
 wait
 EOF
 check_showing "sweep: the span-passing family is not cut off at 80 columns" "$tmp/sweepfull.txt" \
-	hasre "$tmp/sweepfull.txt" "│A span f1 6\.48 Hz \(f L/i\): 583 292 194"
+	hasre "$tmp/sweepfull.txt" "│S span f1 6\.48 Hz \(f L/i\): 583 292 194"
 check_showing "sweep: a rise without a peak says where the first orders lie" "$tmp/sweepfull.txt" \
 	has "$tmp/sweepfull.txt" "a_v rises to 700 km/h, no peak inside; i = 1:"
 # span passing at 583 km/h: the eight magnets 25/7 m apart leave 1/8 of the span's free
 # vibration (docs/model.md M-9.2b, checked by RK4 in test_layout), so no peak there
 check_showing "sweep: and how much of a span resonance the layout leaves (1/8 at 583 km/h)" \
-	"$tmp/sweepfull.txt" has "$tmp/sweepfull.txt" "A 583 (layout leaves 12 %)"
+	"$tmp/sweepfull.txt" has "$tmp/sweepfull.txt" "S 583 (layout leaves 12 %)"
 
 # --- the sweep's answer (docs/model.md M-9.9): the allowed speed and the failing points, the
 # same as maglev sweep finds over the same range (370.681 km/h, deck_acc), each mark where
@@ -842,9 +842,10 @@ EOF
 		"$tmp/deck_$girders.txt" same_deck "$tmp/deck_$girders.txt" "$want"
 done
 "$maglev" run scenes/default.scene --set train.cars=2 --set run.speed=250km/h --json "$tmp/car2.json" -q
+# car 2 is this run's worst (maglev run headlines it): the explorer shows it at the run's end
 tui car2 scenes/default.scene --set train.cars=2 --set run.speed=250km/h --size 120x40 <<'EOF'
 wait
-key 2 ]
+key 2
 EOF
 for peak in body_acc:"car body acceleration" frame_acc:"frame acceleration" gap_min:"minimum gap"; do
 	# car 2's front is the train's, v t, less l + car_gap = 26 m
@@ -864,7 +865,7 @@ key Enter
 wait
 EOF
 check_showing "sweep view, 20/25/20 m girder: span f1 8.2 Hz, the girder's (not 10.1)" "$tmp/sweep_girder.txt" \
-	hasre "$tmp/sweep_girder.txt" "│A span f1 8\.2 Hz \(f L/i\): 369"
+	hasre "$tmp/sweep_girder.txt" "│S span f1 8\.2 Hz \(f L/i\): 369"
 
 # whole screens against their goldens: test_screens.sh (tests/screens/)
 

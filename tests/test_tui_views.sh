@@ -89,8 +89,8 @@ wait
 EOF
 check_showing "train: each car's plot says car 1 in its title line" "$tmp/train1.txt" \
 	hasre "$tmp/train1.txt" '│a_v \[m/s\^2\] car 1 '
-check_showing "train, 80 columns: a span channel's title keeps its car (its peak without the instant)" \
-	"$tmp/train1.txt" hasre "$tmp/train1.txt" '│a_deck \[m/s\^2\] car 1 +peak -?[0-9.]+, span [0-9]+$'
+check_showing "train, 80 columns: a span channel's title names no car (its peak the train's), its instant kept" \
+	"$tmp/train1.txt" hasre "$tmp/train1.txt" '│a_deck \[m/s\^2\] peak -?[0-9.]+ at [0-9.]+ s,? span [0-9]+$'
 tui train2 scenes/default.scene --set train.cars=3 <<'EOF'
 wait
 key ]
@@ -146,9 +146,9 @@ wait
 key 4
 EOF
 count() { grep -o "$2" "$1" | wc -l; }
-# each glyph once more in the legend on the readout line
+# each glyph once more in the legend on the readout line (and ▲ in the key line's "▲ pier")
 check_showing "elevation: bearings as they are: 3 clamped, 1 restrained, 9 pinned" "$tmp/bearings.txt" \
-	test "$(count "$tmp/bearings.txt" █)" -eq 4 -a "$(count "$tmp/bearings.txt" ◆)" -eq 2 -a "$(count "$tmp/bearings.txt" ▲)" -eq 10
+	test "$(count "$tmp/bearings.txt" █)" -eq 4 -a "$(count "$tmp/bearings.txt" ◆)" -eq 2 -a "$(count "$tmp/bearings.txt" ▲)" -eq 11
 check_showing "elevation: the bearings drawn are named on the readout line" "$tmp/bearings.txt" \
 	hasre "$tmp/bearings.txt" '^t .* keys \+ - , \. W ▲ pinned ◆ restrained █ clamped'
 tui elastic scenes/default.scene --set guideway.support_stiffness=2000MN/m <<'EOF'
@@ -171,7 +171,7 @@ EOF
 early=$(sed -n 4p "$tmp/elev_early.txt")
 late=$(sed -n 4p "$tmp/elev_play.txt")
 check_showing "elevation: the scales' line says mm a dot of the settled line and of the motion about it" \
-	"$tmp/elev_play.txt" hasre "$tmp/elev_play.txt" '^1 dot: settled line 5 mm, motion about it 0\.5 mm \(\+ -\)'
+	"$tmp/elev_play.txt" hasre "$tmp/elev_play.txt" '^1 dot: settled line 10 mm, motion about it 5 mm \(\+ -\)'
 check_showing "elevation: the scales while it plays (t $(sed -nE 's/^t ([0-9.]+) s.*/\1/p' "$tmp/elev_early.txt") s) are the run's end's ($early)" \
 	"$tmp/elev_early.txt" test -n "$early" -a "$early" = "$late" -a "$(grep -c '^t 2.925 s' "$tmp/elev_early.txt")" -eq 0
 # --- the loop view (5): the margins in maglev bode's words, the locus's axes, ticks and legend

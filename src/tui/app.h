@@ -106,7 +106,7 @@ struct tui {
 	int cursor; /* sample under the plot cursor, -1 = follow the vehicle */
 
 	bool chan_on[CH_COUNT];
-	int car; /* the car whose channels and peaks are shown (0-based; a train) */
+	int car;         /* the car whose channels and peaks are shown (0-based; a train) */
 	bool car_picked; /* by [ or ]: a run's end no longer shows its worst car */
 
 	struct sweep sweep;

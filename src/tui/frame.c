@@ -157,18 +157,6 @@ static void draw_status(struct tui *t, int y, int cols)
 	term_put(y, cols - hw, hw, R_DIM, hint);
 }
 
-/* The message line's text: on line y if it fits, else wrapped over the line above too (the
- * body's last line), a marker at the end of what still does not fit. */
-static void put_message(int y, int cols, enum term_role role, const char *text)
-{
-	if ((int)le_chars(text) <= cols) {
-		term_put(y, 0, cols, role, text);
-		return;
-	}
-	term_fill(y - 1, 0, cols, R_NORMAL, ' ');
-	tui_put_wrapped((struct rect){y - 1, 0, 2, cols}, role, text);
-}
-
 /* A parameter's help as the explorer shows it: the unit it displays and reads a bare
  * number in (km/h for run.speed), not only the SI one. */
 static void param_help(const struct mg_param *p, char *out, size_t n)
@@ -180,6 +168,36 @@ static void param_help(const struct mg_param *p, char *out, size_t n)
 		         p->show_unit, p->si_unit);
 	else
 		snprintf(out, n, "%s: %s (SI unit %s)", p->name, p->help, p->si_unit);
+}
+
+/* What the message line says outside a prompt: the message, else the selected parameter's
+ * help; "" for nothing.  *role its role. */
+static const char *message_text(const struct tui *t, char *buf, size_t n, enum term_role *role)
+{
+	buf[0] = '\0';
+	if (t->mode == MODE_CONFIRM || t->mode == MODE_PROMPT)
+		return buf;
+	if (t->msg[0]) {
+		*role = t->msg_role;
+		return t->msg;
+	}
+	if (t->view == VIEW_RUN || t->view == VIEW_SWEEP) {
+		int i = t->row_param[t->sel];
+		if (i >= 0) {
+			param_help(&mg_params[i], buf, n);
+			*role = R_DIM;
+		}
+	}
+	return buf;
+}
+
+/* The rows the message takes: 2 where it is wider than the screen (the body one shorter, so
+ * that nothing of it, the selected parameter's row, is under the message). */
+static int message_rows(const struct tui *t, int cols)
+{
+	char buf[600];
+	enum term_role role = R_NORMAL;
+	return (int)le_chars(message_text(t, buf, sizeof buf, &role)) > cols ? 2 : 1;
 }
 
 static void draw_message(struct tui *t, int y, int cols)
@@ -195,18 +213,15 @@ static void draw_message(struct tui *t, int y, int cols)
 		le_draw(&t->edit, y, x, cols - x);
 		return;
 	}
-	if (t->msg[0]) {
-		put_message(y, cols, t->msg_role, t->msg);
+	char buf[600];
+	enum term_role role = R_NORMAL;
+	const char *text = message_text(t, buf, sizeof buf, &role);
+	if ((int)le_chars(text) <= cols) {
+		term_put(y, 0, cols, role, text);
 		return;
 	}
-	if (t->view == VIEW_RUN || t->view == VIEW_SWEEP) {
-		int i = t->row_param[t->sel];
-		if (i >= 0) {
-			char help[600];
-			param_help(&mg_params[i], help, sizeof help);
-			put_message(y, cols, R_DIM, help);
-		}
-	}
+	term_fill(y - 1, 0, cols, R_NORMAL, ' '); /* over the line above, the body kept off it */
+	tui_put_wrapped((struct rect){y - 1, 0, 2, cols}, role, text);
 }
 
 /* The bytes of text's first n characters (UTF-8), or all of it. */
@@ -341,7 +356,7 @@ void tui_draw(struct tui *t)
 	draw_title(t, cols);
 	term_fill(1, 0, cols, R_NORMAL, ' ');
 	term_put(1, 0, cols, t->unstable ? R_ERROR : R_GOOD, t->stability);
-	struct rect body = {2, 0, rows - 4, cols};
+	struct rect body = {2, 0, rows - 3 - message_rows(t, cols), cols};
 	const struct view_ops *v = views[t->view];
 	if (v->params_beside && !t->zoom) {
 		int pw = cols >= 120 ? 44 : cols >= 100 ? 40 : 34;

@@ -61,10 +61,13 @@ static void edit_message(struct tui *t, const struct mg_param *p)
 	const char *eg = p->flags & MG_P_AUTO     ? "auto"
 	                 : p->show_unit[0] != '1' ? p->show_unit
 	                                          : "2";
-	tui_message(t, R_DIM, "%s: a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one",
+	tui_message(t, R_DIM,
+	            "%s: a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one",
 	            p->name, eg);
 	if ((int)strlen(t->msg) > cols)
-		tui_message(t, R_DIM, "a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one", eg);
+		tui_message(t, R_DIM,
+		            "a value with its unit (e.g. %s): Enter sets it, Esc keeps the old one",
+		            eg);
 }
 
 static bool fit_value(const struct tui *t, const struct mg_param *p, char *shown, size_t len, int w)

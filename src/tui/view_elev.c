@@ -17,9 +17,9 @@
  * and . (the run view's cursor) once it has pictures.
  */
 #include "app.h"
+#include "canvas.h"
 #include "frame.h"
 #include "lineedit.h"
-#include "canvas.h"
 #include "term.h"
 #include "views.h"
 

@@ -12,8 +12,8 @@
  * modes in and out of the plant.
  */
 #include "app.h"
-#include "frame.h"
 #include "canvas.h"
+#include "frame.h"
 #include "scene_io.h"
 #include "term.h"
 #include "views.h"
@@ -334,14 +334,17 @@ static void loop_draw(struct tui *t, struct rect r)
 	int y = r.y + tui_put_wrapped((struct rect){r.y, r.x, 2, r.w}, R_HEADER, head);
 	if (!ls->valid || lj->st != MG_OK) {
 		if (ls->valid)
-			term_putf(y, r.x, r.w, R_ERROR, "the linear model: %s", mg_status_str(lj->st));
+			term_putf(y, r.x, r.w, R_ERROR, "the linear model: %s",
+			          mg_status_str(lj->st));
 		else if (ls->busy && ls->rigid) /* a train on continuous girders: seconds */
-			tui_put_linef(y, r.x, r.w, R_WARN, "computing the loop ... (%d car%s, rigid)",
-			              vs.train.cars, vs.train.cars == 1 ? "" : "s");
+			tui_put_linef(y, r.x, r.w, R_WARN,
+			              "computing the loop ... (%d car%s, rigid)", vs.train.cars,
+			              vs.train.cars == 1 ? "" : "s");
 		else if (ls->busy)
 			tui_put_linef(y, r.x, r.w, R_WARN,
 			              "computing the loop ... (%d car%s, %d modes a girder)",
-			              vs.train.cars, vs.train.cars == 1 ? "" : "s", vs.guideway.n_modes);
+			              vs.train.cars, vs.train.cars == 1 ? "" : "s",
+			              vs.guideway.n_modes);
 		return;
 	}
 	int top = margin_lines(lj, y, r), h = r.y + r.h - 1 - top, lw = r.w * 11 / 20;

@@ -85,7 +85,7 @@ static void draw_shapes(struct tui *t, struct rect r)
 	else
 		snprintf(spans, sizeof spans, "span %d", first);
 	tui_put_linef(r.y, r.x, r.w, R_HEADER, "girder %d (%s) modes, scaled to 1", cache->gi + 1,
-	          spans);
+	              spans);
 	int n = mg_girder_mode_count(cache->g) < SHAPES ? mg_girder_mode_count(cache->g) : SHAPES;
 	int h = (r.h - 1) / (n > 0 ? n : 1);
 	for (int m = 0; m < n && h >= 2; m++) {
@@ -189,7 +189,7 @@ static void draw_poles(struct modes_state *cache, struct rect r)
 	if (train) {
 		bool coupled = sc->train.coupler_stiffness > 0.0 || sc->train.coupler_damping > 0.0;
 		tui_put_linef(r.y, r.x, r.w, R_HEADER, "poles of %d %s cars", sc->train.cars,
-		          coupled ? "coupled" : "uncoupled");
+		              coupled ? "coupled" : "uncoupled");
 		term_putf(r.y + 1, r.x, r.w, R_DIM, "%7s %5s %-5s %s", "f_n Hz", "zeta", "cars",
 		          "moves most");
 	} else {

@@ -139,11 +139,11 @@ static void peaks_draw(struct tui *t, struct rect r)
 	int y = r.y, bottom = r.y + r.h;
 	if (cars > 1)
 		tui_put_linef(y++, r.x, r.w, R_HEADER,
-		          "run %d, car %d of %d ([ ] another; x: its front): %s", t->run->id,
-		          car + 1, cars, run_outcome(t->run, out, sizeof out));
+		              "run %d, car %d of %d ([ ] another; x: its front): %s", t->run->id,
+		              car + 1, cars, run_outcome(t->run, out, sizeof out));
 	else
 		tui_put_linef(y++, r.x, r.w, R_HEADER, "run %d: %s", t->run->id,
-		          run_outcome(t->run, out, sizeof out));
+		              run_outcome(t->run, out, sizeof out));
 	if (pin)
 		term_putf(y++, r.x, r.w, R_PINNED, "pinned run %d: %s", pin->id,
 		          run_outcome(pin, out, sizeof out));

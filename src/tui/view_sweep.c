@@ -4,8 +4,8 @@
  */
 #include "view_sweep.h"
 #include "app.h"
-#include "frame.h"
 #include "canvas.h"
+#include "frame.h"
 #include "scene_io.h"
 #include "session.h"
 #include "sweep_answer.h"
@@ -152,7 +152,8 @@ static void sweep_strip(struct tui *t, enum sweep_channel c, struct rect r,
 		if (top[col] >= 0)
 			family_code(kinds[top[col]], code);
 		int len = (int)strlen(code);
-		for (int i = 1; i <= len && len > 1; i++) /* and a blank after it: "FHFP" reads ill */
+		for (int i = 1; i <= len && len > 1;
+		     i++) /* and a blank after it: "FHFP" reads ill */
 			if (col + i >= lim ? i < len : top[col + i] != -1)
 				snprintf(code, sizeof code, "*");
 		for (int i = 0; code[i]; i++)
@@ -268,8 +269,8 @@ static int no_peak_text(const struct tui *t, char *line, size_t size)
 		char code[4];
 		family_code(f->kind, code);
 		if (letter >= 0)
-			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "", code,
-			              kmh);
+			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "",
+			              code, kmh);
 		else
 			n += snprintf(line + n, size - (size_t)n, "%s %s %.0f", shown ? "," : "",
 			              family_short(f->kind), kmh);
@@ -334,10 +335,11 @@ static void sweep_draw(struct tui *t, struct rect r)
 	if (sw->key2)
 		/* the ranges are the map's axes; the header names the keys */
 		tui_put_linef(y++, r.x, r.w, R_HEADER, "%s x %s (%d x %d)%s: %s", sweep_name(sw),
-		          sw->key2->key, sw->n1, sw->n2, sw->hold ? ", gains held" : "", state);
+		              sw->key2->key, sw->n1, sw->n2, sw->hold ? ", gains held" : "", state);
 	else
-		tui_put_linef(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s%s: %s", sweep_name(sw), sw->from,
-		          sw->to, sw->step, sweep_unit(sw), sw->hold ? ", gains held" : "", state);
+		tui_put_linef(y++, r.x, r.w, R_HEADER, "%s %g:%g:%g %s%s: %s", sweep_name(sw),
+		              sw->from, sw->to, sw->step, sweep_unit(sw),
+		              sw->hold ? ", gains held" : "", state);
 	if (contact)
 		term_putf(y++, r.x, r.w, R_ERROR,
 		          "%d runs ended in contact or lost levitation (marked)", contact);
