@@ -52,7 +52,7 @@ key Enter
 wait
 EOF
 check_showing "w, two ranges typed over the offered one: a heat map of v and gap, no error" \
-	"$tmp/sweep_heat.txt" bash -c "grep -q 'by v and, up, gap \[mm\]' '$tmp/sweep_heat.txt' &&
+	"$tmp/sweep_heat.txt" bash -c "grep -Eq 'by v(, up| and, up,) gap \[mm\]' '$tmp/sweep_heat.txt' &&
 		! grep -q 'sweep: ' '$tmp/sweep_heat.txt'"
 check_showing "the heat map: 7 x 3 runs of the ranges typed" "$tmp/sweep_heat.txt" \
 	hasre "$tmp/sweep_heat.txt" 'v x gap \(7 x 3\): 21/21 runs'

@@ -20,6 +20,8 @@ s = re.match(r"1 dot: .*settled line[^0-9]* ([0-9.e+-]+) mm.* motion about it[^0
 values = {"t": float(m.group(1)), "x": float(m.group(2)), "settled": float(s.group(1)),
           "mm": float(s.group(2))}
 top += 1  # the scales' line: the canvas starts under it
+if lines[top + 1].startswith("car: "):  # and the line naming the parts
+    top += 1
 ax = re.findall(r"(-?[0-9.]+) m", lines[axis])
 x0, x1 = float(ax[0]), float(ax[-1])
 px = 2 * 80

@@ -6,6 +6,7 @@
  */
 #include "app.h"
 #include "frame.h"
+#include "lineedit.h"
 #include "sweep_answer.h"
 #include "term.h"
 #include "view_sweep.h"
@@ -173,7 +174,7 @@ static void draw_axes(const struct tui *t, struct rect m)
 }
 
 /* the levels' glyphs with their lower bounds, then the top: as many digits as fit */
-static int draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi)
+static int draw_scale(const struct tui *t, int y, struct rect r, double lo, double hi, int *extra)
 {
 	const struct mg_result *ci = &mg_results[sweep_channel_info[heat_channel(t)].id];
 	static const char *const formats[] = {"%s%.3g ", "%s%.2g "};
@@ -202,17 +203,24 @@ static int draw_scale(const struct tui *t, int y, struct rect r, double lo, doub
 		x += term_put(y, x, r.x + r.w - x, R_DIM, part);
 		p += gl + run;
 	}
-	if ((int)strlen(p) > r.x + r.w - x) {
+	if ((int)strlen(p) > r.x + r.w - x && *extra > 0) { /* "to 0.73 m/s^2," and below it
+		                                            "x contact", or all of it below */
+		const char *comma = strstr(p, ", ");
+		if (comma && (int)(comma - p) + 1 <= r.x + r.w - x) {
+			term_putf(y, x, r.x + r.w - x, R_DIM, "%.*s", (int)(comma - p) + 1, p);
+			p = comma + 2;
+		}
 		x = r.x;
 		y++;
 		lines++;
+		--*extra;
 	}
 	tui_put_wrapped((struct rect){y, x, 1, r.x + r.w - x}, R_DIM, p);
 	return lines;
 }
 
 /* what '!' and the line mean, and the cursor's row's allowed value */
-static int draw_answer_legend(const struct tui *t, int y, struct rect r)
+static int draw_answer_legend(const struct tui *t, int y, struct rect r, int *extra)
 {
 	const struct sweep *sw = &t->sweep;
 	static struct sweep_answer ans;
@@ -229,11 +237,13 @@ static int draw_answer_legend(const struct tui *t, int y, struct rect r)
 	snprintf(text, sizeof text, "! fails, %s allowed: at %s %g, %s",
 	         term_utf8() ? "\u2502" : "|", key_name(sw->key2), sw->from2 + sw->cur2 * sw->step2,
 	         allowed);
-	return tui_put_wrapped((struct rect){y, r.x, 2, r.w}, R_DIM, text);
+	int lines = tui_put_wrapped((struct rect){y, r.x, *extra > 0 ? 2 : 1, r.w}, R_DIM, text);
+	*extra -= lines - 1;
+	return lines;
 }
 
 /* the values under the cursor, in full */
-static void draw_readout(const struct tui *t, int y, struct rect r)
+static void draw_readout(const struct tui *t, int y, struct rect r, int extra)
 {
 	const struct sweep *sw = &t->sweep;
 	enum sweep_channel c = heat_channel(t);
@@ -255,12 +265,14 @@ static void draw_readout(const struct tui *t, int y, struct rect r)
 		         ci->show_unit);
 	const char *keys = "  (, . < > move)";
 	int x = r.x + term_put(y, r.x, r.w, R_DIM, where);
-	if ((int)strlen(what) > r.x + r.w - x) { /* the value whole, on the next line */
+	if ((int)strlen(what) > r.x + r.w - x && extra-- > 0) { /* the value whole, below */
 		x = r.x;
 		y++;
 	}
 	x += term_put(y, x, r.x + r.w - x, R_MARKER, what);
-	if ((int)strlen(keys) > r.x + r.w - x && y + 1 < r.y + r.h) {
+	if ((int)strlen(keys) > r.x + r.w - x) { /* below, or left to ? help */
+		if (extra-- <= 0)
+			return;
 		x = r.x + 2;
 		y++;
 	}
@@ -273,15 +285,19 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	enum sweep_channel c = heat_channel(t);
 	const struct mg_result *ci = &mg_results[sweep_channel_info[c].id];
 	int bottom = r.y + r.h;
+	/* the header on one line where its shorter form fits (the map keeps its rows) */
 	char head[300];
 	snprintf(head, sizeof head, "%s [%s] by %s and, up, %s [%s] (p: channel)", ci->symbol,
 	         ci->show_unit, key_name(sw->key), key_name(sw->key2), key_unit(sw->key2));
+	if ((int)le_chars(head) > r.w)
+		snprintf(head, sizeof head, "%s [%s] by %s, up %s [%s]; p: channel", ci->symbol,
+		         ci->show_unit, key_name(sw->key), key_name(sw->key2), key_unit(sw->key2));
 	y += tui_put_wrapped((struct rect){y, r.x, 2, r.w}, R_HEADER, head);
 	double lo, hi;
 	value_range(sw, c, &lo, &hi);
-	/* axis, scale, allowed, readout below, each of the last three over two lines if the
-	 * width needs them */
-	int ph = bottom - y - 1 - (r.w < 60 ? 6 : 3), pw = r.w - LABEL_W;
+	/* axis, scale, allowed, readout below; the last three wrapped onto the rows the map
+	 * leaves */
+	int ph = bottom - y - 4, pw = r.w - LABEL_W;
 	if (ph < 1 || pw < 2)
 		return;
 	/* every value as many cells as the others (at most two rows: cells near square) */
@@ -293,9 +309,10 @@ void sweep_heat_draw(struct tui *t, int y, struct rect r)
 	draw_cells(t, m, lo, hi);
 	draw_axes(t, m);
 	y += ph + 1;
-	y += draw_scale(t, y, r, lo, hi);
-	y += draw_answer_legend(t, y, r);
-	draw_readout(t, y, (struct rect){y, r.x, bottom - y, r.w});
+	int extra = bottom - y - 3; /* rows for the texts' second lines */
+	y += draw_scale(t, y, r, lo, hi, &extra);
+	y += draw_answer_legend(t, y, r, &extra);
+	draw_readout(t, y, r, extra);
 }
 
 bool sweep_heat_key(struct tui *t, int key)
