@@ -105,8 +105,9 @@ if "$maglev" tui --help 2>&1 | grep -q -- "--script"; then
 	check_showing "explorer: the edit to another file is taken (its folder is the scene's)" \
 		"$tmp/tui_ok.txt" grep -q "irregularity.file = rail2.csv (was rail.csv)" "$tmp/tui_ok.txt"
 	tui_edit tui_bad nothere.csv 2>"$tmp/err"
+	# (a message wider than the screen wraps onto the line above: the reason may be on the next line)
 	check_showing "explorer: a missing file is refused in place with the reason" "$tmp/tui_bad.txt" \
-		grep -q "irregularity.file = nothere.csv refused (still rail.csv): " "$tmp/tui_bad.txt"
+		grep -q "irregularity.file = nothere.csv refused (still rail.csv):" "$tmp/tui_bad.txt"
 else
 	skip "explorer: editing irregularity.file (no explorer in this build)"
 fi
