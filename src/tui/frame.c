@@ -4,6 +4,7 @@
  */
 #include "frame.h"
 #include "app.h"
+#include "lineedit.h"
 #include "overlays.h"
 #include "panel.h"
 #include "term.h"
@@ -156,6 +157,49 @@ static void draw_status(struct tui *t, int y, int cols)
 	term_put(y, cols - hw, hw, R_DIM, hint);
 }
 
+/* A parameter's help as the explorer shows it: the unit it displays and reads a bare
+ * number in (km/h for run.speed), not only the SI one. */
+static void param_help(const struct mg_param *p, char *out, size_t n)
+{
+	if (!strcmp(p->si_unit, "1"))
+		snprintf(out, n, "%s: %s", p->name, p->help);
+	else if (strcmp(p->show_unit, p->si_unit))
+		snprintf(out, n, "%s: %s (shown and typed in %s; SI unit %s)", p->name, p->help,
+		         p->show_unit, p->si_unit);
+	else
+		snprintf(out, n, "%s: %s (SI unit %s)", p->name, p->help, p->si_unit);
+}
+
+/* What the message line says outside a prompt: the message, else the selected parameter's
+ * help; "" for nothing.  *role its role. */
+static const char *message_text(const struct tui *t, char *buf, size_t n, enum term_role *role)
+{
+	buf[0] = '\0';
+	if (t->mode == MODE_CONFIRM || t->mode == MODE_PROMPT)
+		return buf;
+	if (t->msg[0]) {
+		*role = t->msg_role;
+		return t->msg;
+	}
+	if (t->view == VIEW_RUN || t->view == VIEW_SWEEP) {
+		int i = t->row_param[t->sel];
+		if (i >= 0) {
+			param_help(&mg_params[i], buf, n);
+			*role = R_DIM;
+		}
+	}
+	return buf;
+}
+
+/* The rows the message takes: 2 where it is wider than the screen (the body one shorter, so
+ * that nothing of it, the selected parameter's row, is under the message). */
+static int message_rows(const struct tui *t, int cols)
+{
+	char buf[600];
+	enum term_role role = R_NORMAL;
+	return (int)le_chars(message_text(t, buf, sizeof buf, &role)) > cols ? 2 : 1;
+}
+
 static void draw_message(struct tui *t, int y, int cols)
 {
 	term_fill(y, 0, cols, R_NORMAL, ' ');
@@ -169,21 +213,15 @@ static void draw_message(struct tui *t, int y, int cols)
 		le_draw(&t->edit, y, x, cols - x);
 		return;
 	}
-	if (t->msg[0]) {
-		term_put(y, 0, cols, t->msg_role, t->msg);
+	char buf[600];
+	enum term_role role = R_NORMAL;
+	const char *text = message_text(t, buf, sizeof buf, &role);
+	if ((int)le_chars(text) <= cols) {
+		term_put(y, 0, cols, role, text);
 		return;
 	}
-	if (t->view == VIEW_RUN || t->view == VIEW_SWEEP) {
-		int i = t->row_param[t->sel];
-		if (i >= 0) {
-			const struct mg_param *p = &mg_params[i];
-			if (strcmp(p->si_unit, "1"))
-				term_putf(y, 0, cols, R_DIM, "%s: %s (SI unit %s)", p->name,
-				          p->help, p->si_unit);
-			else
-				term_putf(y, 0, cols, R_DIM, "%s: %s", p->name, p->help);
-		}
-	}
+	term_fill(y - 1, 0, cols, R_NORMAL, ' '); /* over the line above, the body kept off it */
+	tui_put_wrapped((struct rect){y - 1, 0, 2, cols}, role, text);
 }
 
 /* The bytes of text's first n characters (UTF-8), or all of it. */
@@ -197,7 +235,30 @@ static int chars_bytes(const char *text, int n)
 	return b;
 }
 
+static int wrap(struct rect r, enum term_role role, const char *text, bool draw);
+
 int tui_put_wrapped(struct rect r, enum term_role role, const char *text)
+{
+	return wrap(r, role, text, true);
+}
+
+int tui_wrapped_lines(const char *text, int w, int max)
+{
+	return wrap((struct rect){0, 0, max, w}, R_NORMAL, text, false);
+}
+
+int tui_put_linef(int y, int x, int w, enum term_role role, const char *fmt, ...)
+{
+	char buf[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	return wrap((struct rect){y, x, 1, w}, role, buf, true) ? (int)le_chars(buf) : 0;
+}
+
+/* Words of text over r's lines; draw false: only counts them. */
+static int wrap(struct rect r, enum term_role role, const char *text, bool draw)
 {
 	const char *mark = term_utf8() ? "\u2026" : "...";
 	int mark_w = term_utf8() ? 1 : 3, lines = 0;
@@ -218,7 +279,9 @@ int tui_put_wrapped(struct rect r, enum term_role role, const char *text)
 		if (last) /* more than fits: the marker says so */
 			cut = chars_bytes(p, r.w - mark_w);
 		snprintf(line, sizeof line, "%.*s%s", cut, p, last ? mark : "");
-		term_put(r.y + lines++, r.x, r.w, role, line);
+		if (draw)
+			term_put(r.y + lines, r.x, r.w, role, line);
+		lines++;
 		p += cut;
 		if (last)
 			break;
@@ -293,7 +356,7 @@ void tui_draw(struct tui *t)
 	draw_title(t, cols);
 	term_fill(1, 0, cols, R_NORMAL, ' ');
 	term_put(1, 0, cols, t->unstable ? R_ERROR : R_GOOD, t->stability);
-	struct rect body = {2, 0, rows - 4, cols};
+	struct rect body = {2, 0, rows - 3 - message_rows(t, cols), cols};
 	const struct view_ops *v = views[t->view];
 	if (v->params_beside && !t->zoom) {
 		int pw = cols >= 120 ? 44 : cols >= 100 ? 40 : 34;
