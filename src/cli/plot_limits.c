@@ -86,9 +86,9 @@ static void add_line(struct plot_limits *o, const struct crit_line *c,
 		if (o->hl[h].panel != panel || o->hl[h].y != y)
 			continue;
 		size_t n = strlen(o->hl_text[h]);
-		if (!strstr(o->hl_text[h], col->name) &&
-		    n + strlen(col->name) + 3 < sizeof o->hl_text[h])
-			snprintf(o->hl_text[h] + n, sizeof o->hl_text[h] - n, ", %s", col->name);
+		size_t room = sizeof o->hl_text[h] - n, len = strlen(col->name);
+		if (!strstr(o->hl_text[h], col->name) && len + 3 < room)
+			snprintf(o->hl_text[h] + n, room, ", %.*s", (int)len, col->name);
 		return;
 	}
 	if (o->n_hl == MAX_LIMITS)
