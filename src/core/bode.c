@@ -8,6 +8,7 @@
  *   L(s) = -C (s I - A) ^-1 B,   the closed loop's characteristic 1 + L(s),
  * so that v_k = u_k closes it again (A + B C is the closed loop's matrix).
  */
+#include "bode_impl.h"
 #include "control.h"
 #include "mg.h"
 
@@ -52,29 +53,13 @@ int mg_loop_size(const struct mg_scene *scene, const struct mg_loop *loop)
 	return n;
 }
 
-/*
- * The closed loop with the girder's modes: mg_linear_system() (the whole
- * train) and, for a flexible plant, the girder's modal states [q, q']
- * driven by the magnets' force changes gd gamma'_m at x_m and entering each
- * gap as -u(x_m) (M-8.3), the train standing with car `car` (0-based) over
- * the middle span.  phi gets each of the train's C K magnets' mode shapes
- * (0 off the girder); lin is room for the rigid model (mg_linear_size()^2).
- */
-static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d,
-                        const struct mg_girder *g, int car, double *phi, double *lin, double *a)
+/* Each of the train's C K magnets' mode shapes at its x, car `car` (0-based) over the middle
+ * span: phi (C K x nm), 0 off the girder. */
+static void magnet_shapes(const struct mg_scene *scene, const struct mg_derived *d,
+                          const struct mg_girder *g, int car, double *phi)
 {
-	int K = scene->vehicle.n_magnets, n_lin = mg_linear_size(scene);
-	int ns = mg_linear_car_size(scene), KT = mg_train_cars(scene) * K;
-	int nm = g ? mg_girder_mode_count(g) : 0, n = n_lin + 2 * nm;
-	bool with_z = ns == 8 + 2 * K;
-	memset(a, 0, sizeof(double) * (size_t)n * (size_t)n);
-	mg_linear_system(scene, lin);
-	for (int i = 0; i < n_lin; i++)
-		memcpy(a + (size_t)i * n, lin + (size_t)i * n_lin, sizeof(double) * (size_t)n_lin);
-	if (!g)
-		return;
-	double R0 = scene->vehicle.resistance, G0 = d->inductance, g0 = d->gamma0;
-	double gd = d->inductance * d->gamma0; /* dG/dgamma at rest */
+	int K = scene->vehicle.n_magnets, KT = mg_train_cars(scene) * K;
+	int nm = mg_girder_mode_count(g);
 	double x0, len, front = train_front_x(scene, car);
 	mg_girder_extent(g, &x0, &len, NULL, NULL);
 	for (int m = 0; m < KT; m++) {
@@ -86,12 +71,29 @@ static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d
 			phi[(size_t)m * nm + i] = out[0];
 		}
 	}
+}
+
+/*
+ * The girder's nm modal states [q, q'] in the n x n a (after the rigid
+ * model's n - 2 nm states): mode i's w_i (rad/s) and c_i (1/s), driven by
+ * the magnets' force changes gd gamma'_m at x_m (shapes phi, C K x nm) and
+ * entering each gap as -u(x_m) (M-8.3).  Linear in phi: with phi the C K x
+ * C K identity (and w = c = 0) it gives the coupling's coefficients per
+ * magnet, the probe of mg_bode_probe_make().
+ */
+static void couple(const struct mg_scene *scene, const struct mg_derived *d, const double *phi,
+                   int nm, const double *omega, const double *damp, int n, double *a)
+{
+	int K = scene->vehicle.n_magnets, n_lin = n - 2 * nm, ns = mg_linear_car_size(scene);
+	int KT = mg_train_cars(scene) * K;
+	bool with_z = ns == 8 + 2 * K;
+	double R0 = scene->vehicle.resistance, G0 = d->inductance, g0 = d->gamma0;
+	double gd = d->inductance * d->gamma0; /* dG/dgamma at rest */
 	for (int i = 0; i < nm; i++) {
-		double w = 2.0 * MG_PI * mg_girder_frequency(g, i);
 		int q = n_lin + i, qd = n_lin + nm + i;
 		a[(size_t)q * n + qd] = 1.0;
-		a[(size_t)qd * n + q] = -w * w;
-		a[(size_t)qd * n + qd] = -mg_modal_damping(&scene->guideway, w);
+		a[(size_t)qd * n + q] = -omega[i] * omega[i];
+		a[(size_t)qd * n + qd] = -damp[i];
 		for (int m = 0; m < KT;
 		     m++) /* the magnet's force gd gamma' pulls the girder down */
 			a[(size_t)qd * n + (m / K) * ns + 8 + m % K] +=
@@ -110,6 +112,82 @@ static void closed_loop(const struct mg_scene *scene, const struct mg_derived *d
 			}
 		}
 	}
+}
+
+/* Mode i's w_i (rad/s) and modal damping c_i (1/s) of girder g into omega, damp. */
+static void mode_rates(const struct mg_scene *scene, const struct mg_girder *g, double *omega,
+                       double *damp)
+{
+	for (int i = 0; i < mg_girder_mode_count(g); i++) {
+		omega[i] = 2.0 * MG_PI * mg_girder_frequency(g, i);
+		damp[i] = mg_modal_damping(&scene->guideway, omega[i]);
+	}
+}
+
+/* The loop's plant: its girder (NULL: rigid) and the magnets' mode shapes (C K x modes). */
+struct plant {
+	struct mg_girder *g; /* NULL: rigid */
+	int nm, n;           /* the girder's modes, the states */
+	int car;             /* 0-based: the car over the middle span */
+	double *phi, *lin;   /* C K x nm mode shapes at the magnets; room for the rigid model */
+	double *omega, *damp; /* nm: each mode's w_i (rad/s) and modal damping c_i (1/s) */
+	struct mg_derived d;
+};
+
+static void plant_free(struct plant *p)
+{
+	mg_girder_destroy(p->g);
+	free(p->phi);
+	free(p->lin);
+	free(p->omega);
+	memset(p, 0, sizeof *p);
+}
+
+static enum mg_status plant_of(const struct mg_scene *scene, const struct mg_loop *loop,
+                               struct plant *p)
+{
+	memset(p, 0, sizeof *p);
+	enum mg_status st;
+	p->car = loop_car(scene, loop);
+	p->g = plant_girder(scene, loop, &st);
+	if (st != MG_OK)
+		return st;
+	mg_derive(scene, &p->d);
+	int n_lin = mg_linear_size(scene);
+	p->nm = p->g ? mg_girder_mode_count(p->g) : 0;
+	p->n = n_lin + 2 * p->nm;
+	p->phi = calloc((size_t)(mg_train_cars(scene) * scene->vehicle.n_magnets) *
+	                    (size_t)(p->nm > 0 ? p->nm : 1),
+	                sizeof *p->phi);
+	p->lin = malloc(sizeof(double) * (size_t)n_lin * (size_t)n_lin);
+	p->omega = malloc(sizeof(double) * 2 * (size_t)(p->nm > 0 ? p->nm : 1));
+	if (!p->phi || !p->lin || !p->omega) {
+		plant_free(p);
+		return MG_ERR_NOMEM;
+	}
+	p->damp = p->omega + p->nm;
+	if (p->g) {
+		magnet_shapes(scene, &p->d, p->g, p->car, p->phi);
+		mode_rates(scene, p->g, p->omega, p->damp);
+	}
+	return MG_OK;
+}
+
+/*
+ * The closed loop of plant p into a (p->n x p->n): mg_linear_system() (the
+ * whole train) and, for a flexible plant, the girder's modal states
+ * (couple()), the train standing with car p->car (0-based) over the middle
+ * span.
+ */
+static void closed_loop(const struct mg_scene *scene, const struct plant *p, double *a)
+{
+	int n_lin = mg_linear_size(scene), n = p->n;
+	memset(a, 0, sizeof(double) * (size_t)n * (size_t)n);
+	mg_linear_system(scene, p->lin);
+	for (int i = 0; i < n_lin; i++)
+		memcpy(a + (size_t)i * n, p->lin + (size_t)i * n_lin, sizeof(double) * (size_t)n_lin);
+	if (p->g)
+		couple(scene, &p->d, p->phi, p->nm, p->omega, p->damp, n, a);
 }
 
 /*
@@ -156,44 +234,66 @@ static void break_at(const struct mg_scene *scene, const struct mg_derived *d, c
 	}
 }
 
-/* The loop's plant: its girder (NULL: rigid) and the magnets' mode shapes (C K x modes). */
-struct plant {
-	struct mg_girder *g; /* NULL: rigid */
-	int nm, n;           /* the girder's modes, the states */
-	int car;             /* 0-based: the car over the middle span */
-	double *phi, *lin;   /* C K x nm mode shapes at the magnets; room for the rigid model */
-	struct mg_derived d;
-};
-
-static void plant_free(struct plant *p)
+void mg_bode_probe_free(struct mg_bode_probe *pr)
 {
-	mg_girder_destroy(p->g);
-	free(p->phi);
-	free(p->lin);
-	memset(p, 0, sizeof *p);
+	free(pr->a);
+	free(pr->b);
+	free(pr->c);
+	free(pr->omega);
+	free(pr->phi);
+	memset(pr, 0, sizeof *pr);
 }
 
-static enum mg_status plant_of(const struct mg_scene *scene, const struct mg_loop *loop,
-                               struct plant *p)
+/* The probe's matrices from plant p (its shapes and rates copied), eye the kt x kt identity. */
+static void probe_fill(const struct mg_scene *scene, const struct plant *p, const double *eye,
+                       const double *zero, struct mg_bode_probe *pr)
 {
-	memset(p, 0, sizeof *p);
-	enum mg_status st;
-	p->car = loop_car(scene, loop);
-	p->g = plant_girder(scene, loop, &st);
+	int nv = pr->nv, np = pr->np, kt = pr->kt, K = scene->vehicle.n_magnets;
+	memset(pr->a, 0, sizeof(double) * (size_t)np * (size_t)np);
+	mg_linear_system(scene, p->lin);
+	for (int i = 0; i < nv; i++)
+		memcpy(pr->a + (size_t)i * np, p->lin + (size_t)i * nv, sizeof(double) * (size_t)nv);
+	if (p->g)
+		couple(scene, &p->d, eye, kt, zero, zero, np, pr->a);
+	for (int m = 0; m < kt; m++)
+		break_at(scene, &p->d, eye, kt, m / K, m % K, np, pr->b + (size_t)m * np,
+		         pr->c + (size_t)m * np);
+	memcpy(pr->omega, p->omega, sizeof(double) * (size_t)pr->nm);
+	memcpy(pr->damp, p->damp, sizeof(double) * (size_t)pr->nm);
+	memcpy(pr->phi, p->phi, sizeof(double) * (size_t)kt * (size_t)pr->nm);
+}
+
+enum mg_status mg_bode_probe_make(const struct mg_scene *scene, const struct mg_loop *loop,
+                                  struct mg_bode_probe *pr)
+{
+	memset(pr, 0, sizeof *pr);
+	struct plant p;
+	enum mg_status st = plant_of(scene, loop, &p);
 	if (st != MG_OK)
 		return st;
-	mg_derive(scene, &p->d);
-	int n_lin = mg_linear_size(scene);
-	p->nm = p->g ? mg_girder_mode_count(p->g) : 0;
-	p->n = n_lin + 2 * p->nm;
-	p->phi = calloc((size_t)(mg_train_cars(scene) * scene->vehicle.n_magnets) *
-	                    (size_t)(p->nm > 0 ? p->nm : 1),
-	                sizeof *p->phi);
-	p->lin = malloc(sizeof(double) * (size_t)n_lin * (size_t)n_lin);
-	if (!p->phi || !p->lin) {
-		plant_free(p);
+	int K = scene->vehicle.n_magnets, kt = mg_train_cars(scene) * K, nv = mg_linear_size(scene);
+	int magnet = loop->magnet >= 1 && loop->magnet <= K ? loop->magnet : 1;
+	*pr = (struct mg_bode_probe){
+	    .nv = nv, .kt = kt, .np = nv + 2 * kt, .nm = p.nm, .broken = p.car * K + magnet - 1};
+	size_t np = (size_t)pr->np, nm = (size_t)(p.nm > 0 ? p.nm : 1);
+	pr->a = malloc(sizeof(double) * np * np);
+	pr->b = malloc(sizeof(double) * np * (size_t)kt);
+	pr->c = malloc(sizeof(double) * np * (size_t)kt);
+	pr->omega = malloc(sizeof(double) * 2 * nm);
+	pr->phi = malloc(sizeof(double) * nm * (size_t)kt);
+	double *eye = calloc((size_t)kt * (size_t)kt + (size_t)kt, sizeof(double));
+	if (!pr->a || !pr->b || !pr->c || !pr->omega || !pr->phi || !eye) {
+		free(eye);
+		mg_bode_probe_free(pr);
+		plant_free(&p);
 		return MG_ERR_NOMEM;
 	}
+	pr->damp = pr->omega + nm;
+	for (int m = 0; m < kt; m++)
+		eye[(size_t)m * kt + m] = 1.0;
+	probe_fill(scene, &p, eye, eye + (size_t)kt * kt, pr);
+	free(eye);
+	plant_free(&p);
 	return MG_OK;
 }
 
@@ -202,7 +302,7 @@ static void loop_of(const struct mg_scene *scene, const struct mg_loop *loop, co
                     double *a, double *b, double *c)
 {
 	int n = p->n, K = scene->vehicle.n_magnets;
-	closed_loop(scene, &p->d, p->g, p->car, p->phi, p->lin, a);
+	closed_loop(scene, p, a);
 	int m = (loop->magnet >= 1 && loop->magnet <= K ? loop->magnet : 1) - 1;
 	break_at(scene, &p->d, p->phi, p->nm, p->car, m, n, b, c);
 	for (int i = 0; i < n; i++)
@@ -222,68 +322,13 @@ enum mg_status mg_loop_system(const struct mg_scene *scene, const struct mg_loop
 	return MG_OK;
 }
 
-/* A loop's matrices, kept for many frequencies. */
-struct loop_sys {
-	int n;
-	double *a, *b, *c;
-	lapack_complex_double *m, *x;
-	lapack_int *piv;
-};
-
-static void sys_free(struct loop_sys *s)
+/* L(j w) by the Schur complement on the vehicle's states (bode_modal.c); false if singular. */
+static bool sys_eval(struct mg_bode_eval *s, double w, double complex *out)
 {
-	free(s->a);
-	free(s->b);
-	free(s->c);
-	free(s->m);
-	free(s->x);
-	free(s->piv);
-	memset(s, 0, sizeof *s);
-}
-
-static enum mg_status sys_make(const struct mg_scene *scene, const struct mg_loop *loop,
-                               struct loop_sys *s)
-{
-	memset(s, 0, sizeof *s);
-	struct plant p; /* its girder's modes found once, not again for the size */
-	enum mg_status st = plant_of(scene, loop, &p);
-	if (st != MG_OK)
-		return st;
-	s->n = p.n;
-	size_t n = (size_t)s->n;
-	s->a = malloc(sizeof(double) * n * n);
-	s->b = malloc(sizeof(double) * n);
-	s->c = malloc(sizeof(double) * n);
-	s->m = malloc(sizeof *s->m * n * n);
-	s->x = malloc(sizeof *s->x * n);
-	s->piv = malloc(sizeof *s->piv * n);
-	if (!s->a || !s->b || !s->c || !s->m || !s->x || !s->piv) {
-		sys_free(s);
-		plant_free(&p);
-		return MG_ERR_NOMEM;
-	}
-	loop_of(scene, loop, &p, s->a, s->b, s->c);
-	plant_free(&p);
-	return MG_OK;
-}
-
-/* L(j w) = -C (j w I - A)^-1 B by LU (zgesv); false if singular there. */
-static bool sys_eval(struct loop_sys *s, double w, double complex *out)
-{
-	int n = s->n;
-	for (int i = 0; i < n; i++) {
-		for (int j = 0; j < n; j++)
-			s->m[(size_t)i * n + j] =
-			    lapack_make_complex_double(-s->a[(size_t)i * n + j], 0.0);
-		s->m[(size_t)i * n + i] = lapack_make_complex_double(-s->a[(size_t)i * n + i], w);
-		s->x[i] = lapack_make_complex_double(s->b[i], 0.0);
-	}
-	if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, n, 1, s->m, n, s->piv, s->x, 1) != 0)
+	if (!mg_bode_eval_loop(s, w, out)) {
+		*out = NAN;
 		return false;
-	double complex acc = 0.0;
-	for (int i = 0; i < n; i++)
-		acc += s->c[i] * (creal(s->x[i]) + I * cimag(s->x[i]));
-	*out = -acc;
+	}
 	return true;
 }
 
@@ -292,18 +337,18 @@ enum mg_status mg_open_loop(const struct mg_scene *scene, const struct mg_loop *
 {
 	if (loop->magnet == MG_LOOP_ALL)
 		return MG_ERR_INPUT; /* many loops at once have no one L(s) */
-	struct loop_sys s;
-	enum mg_status st = sys_make(scene, loop, &s);
+	struct mg_bode_eval *s;
+	enum mg_status st = mg_bode_eval_create(scene, loop, &s);
 	if (st != MG_OK)
 		return st;
 	for (int i = 0; i < count; i++) {
 		double complex l;
-		if (!sys_eval(&s, 2.0 * MG_PI * freq[i], &l))
+		if (!sys_eval(s, 2.0 * MG_PI * freq[i], &l))
 			l = NAN;
 		re[i] = creal(l);
 		im[i] = cimag(l);
 	}
-	sys_free(&s);
+	mg_bode_eval_destroy(s);
 	return MG_OK;
 }
 
@@ -321,7 +366,7 @@ void mg_unwrap_phase(const double *re, const double *im, int count, double *deg)
 }
 
 /* Bisection on a sign change of f(w) = Im L (phase crossings) or |L| - 1 (gain crossings). */
-static double refine(struct loop_sys *s, double lo, double hi, bool gain)
+static double refine(struct mg_bode_eval *s, double lo, double hi, bool gain)
 {
 	for (int it = 0; it < 60; it++) {
 		double mid = 0.5 * (lo + hi), flo, fmid;
@@ -347,47 +392,33 @@ static double refine(struct loop_sys *s, double lo, double hi, bool gain)
  * the stable gains an interval: its ends are the nearest crossing gains
  * below and above 1 (M-8.3).
  */
-/* The largest real part of the eigenvalues of the n x n a (destroyed), its |im| in *w. */
-static double rightmost(double *a, int n, double *wr, double *wi, double *w)
+/* Every loop's gain scaled by g: stable (no pole in the right half-plane), the crossing. */
+static bool all_stable(struct mg_bode_eval *e, double g, double *w, bool *origin, bool *fail)
 {
-	if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, a, n, wr, wi, NULL, n, NULL, n) != 0)
-		return NAN;
-	int best = 0;
-	for (int i = 1; i < n; i++)
-		if (wr[i] > wr[best])
-			best = i;
-	*w = fabs(wi[best]);
-	return wr[best];
+	int z = mg_bode_eval_unstable(e, g, w, origin);
+	*fail = *fail || z < 0;
+	return z == 0;
 }
 
-/* Every loop's gain scaled by g: A_open + g sum_m b_m c_m^T, its rightmost eigenvalue. */
-struct all_loops {
-	int n;
-	double *open, *bc, *work, *wr, *wi;
-};
-
-static double all_rightmost(struct all_loops *l, double g, double *w)
-{
-	size_t nn = (size_t)l->n * (size_t)l->n;
-	for (size_t i = 0; i < nn; i++)
-		l->work[i] = l->open[i] + g * l->bc[i];
-	return rightmost(l->work, l->n, l->wr, l->wi, w);
-}
-
-/* Bisection on the sign of the rightmost real part between gains lo and hi (geometric). */
-static double all_refine(struct all_loops *l, double lo, double hi, double *w)
+/* Bisection on the closed loop's stability between gains lo and hi (geometric). */
+static double all_refine(struct mg_bode_eval *e, double lo, double hi, double *w, bool *fail)
 {
 	double w_lo;
-	bool lo_stable = all_rightmost(l, lo, &w_lo) < 0.0;
+	bool o_lo, o_hi, o;
+	bool lo_stable = all_stable(e, lo, &w_lo, &o_lo, fail);
+	all_stable(e, hi, w, &o_hi, fail);
 	for (int it = 0; it < 50; it++) {
 		double mid = sqrt(lo * hi);
-		if ((all_rightmost(l, mid, w) < 0.0) == lo_stable)
+		if (all_stable(e, mid, w, &o, fail) == lo_stable)
 			lo = mid;
 		else
 			hi = mid;
 	}
 	double g = sqrt(lo * hi);
-	all_rightmost(l, g, w);
+	all_stable(e, lo, &w_lo, &o_lo, fail);
+	all_stable(e, hi, w, &o_hi, fail);
+	if (o_lo != o_hi) /* a real pole through the origin */
+		*w = 0.0;
 	return g;
 }
 
@@ -395,45 +426,47 @@ static double all_refine(struct all_loops *l, double lo, double hi, double *w)
  * Every magnet's loop gain scaled together (the tuned gain of M-5.6 in all
  * controllers, as `maglev tune` raises it): the gains at which a closed-loop
  * pole crosses the imaginary axis, nearest below and above 1, from the
- * eigenvalues on a logarithmic grid of gains refined by bisection.
+ * count of right half-plane poles (M-8.3.1) on a logarithmic grid of gains
+ * refined by bisection.
  */
-static enum mg_status all_loops_make(const struct mg_scene *scene, const struct mg_loop *loop,
-                                     struct all_loops *l, struct plant *p);
-static void all_loops_free(struct all_loops *l);
-
 static enum mg_status all_margins(const struct mg_scene *scene, const struct mg_loop *loop,
                                   struct mg_margins *out)
 {
-	struct plant p;
-	struct all_loops l;
-	enum mg_status st = all_loops_make(scene, loop, &l, &p);
-	if (st == MG_OK) {
-		*out = (struct mg_margins){.gain_up = INFINITY, .phase = NAN, .f_phase = NAN};
-		double w;
-		out->stable = all_rightmost(&l, 1.0, &w) < 0.0;
-		enum { STEPS = 60 }; /* gains 1e-3 .. 1e3 each way, 20 a decade */
-		for (int dir = 1; dir >= -1; dir -= 2) {
-			bool prev = out->stable;
-			for (int i = 1; i <= STEPS; i++) {
-				double g = pow(10.0, dir * 3.0 * i / STEPS);
-				double gp = pow(10.0, dir * 3.0 * (i - 1) / STEPS);
-				bool now = all_rightmost(&l, g, &w) < 0.0;
-				if (now == prev)
-					continue;
-				double gc =
-				    dir > 0 ? all_refine(&l, gp, g, &w) : all_refine(&l, g, gp, &w);
-				if (dir > 0)
-					out->gain_up = gc, out->f_up = w / (2.0 * MG_PI);
-				else
-					out->gain_down = gc, out->f_down = w / (2.0 * MG_PI);
-				break;
-			}
+	struct mg_bode_eval *e;
+	enum mg_status st = mg_bode_eval_create(scene, loop, &e);
+	if (st != MG_OK)
+		return st;
+	*out = (struct mg_margins){.gain_up = INFINITY, .phase = NAN, .f_phase = NAN};
+	double w;
+	bool origin, fail = false;
+	out->stable = all_stable(e, 1.0, &w, &origin, &fail);
+	enum { STEPS = 60 }; /* gains 1e-3 .. 1e3 each way, 20 a decade */
+	for (int dir = 1; dir >= -1 && !fail; dir -= 2) {
+		bool prev = out->stable;
+		for (int i = 1; i <= STEPS; i++) {
+			double g = pow(10.0, dir * 3.0 * i / STEPS);
+			double gp = pow(10.0, dir * 3.0 * (i - 1) / STEPS);
+			bool now = all_stable(e, g, &w, &origin, &fail);
+			if (now == prev)
+				continue;
+			double gc = dir > 0 ? all_refine(e, gp, g, &w, &fail)
+			                    : all_refine(e, g, gp, &w, &fail);
+			if (dir > 0)
+				out->gain_up = gc, out->f_up = w / (2.0 * MG_PI);
+			else
+				out->gain_down = gc, out->f_down = w / (2.0 * MG_PI);
+			break;
 		}
 	}
-	all_loops_free(&l);
-	plant_free(&p);
-	return st;
+	mg_bode_eval_destroy(e);
+	return fail ? MG_ERR_LAPACK : MG_OK;
 }
+
+/* Every loop's gain scaled by g: A_open + g sum_m b_m c_m^T (the explorer's root locus). */
+struct all_loops {
+	int n;
+	double *open, *bc, *work, *wr, *wi;
+};
 
 /* The all-loops matrices of scene: l.open and l.bc (sum b_m c_m^T); false out of memory. */
 static enum mg_status all_loops_make(const struct mg_scene *scene, const struct mg_loop *loop,
@@ -454,7 +487,7 @@ static enum mg_status all_loops_make(const struct mg_scene *scene, const struct 
 	double *b = malloc(sizeof(double) * (size_t)n), *c = malloc(sizeof(double) * (size_t)n);
 	st = MG_ERR_NOMEM;
 	if (l->open && l->bc && l->work && l->wr && l->wi && b && c) {
-		closed_loop(scene, &p->d, p->g, p->car, p->phi, p->lin, l->open);
+		closed_loop(scene, p, l->open);
 		for (int m = 0; m < mg_train_cars(scene) * K; m++) {
 			break_at(scene, &p->d, p->phi, p->nm, m / K, m % K, n, b, c);
 			for (int i = 0; i < n; i++)
@@ -507,8 +540,8 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 {
 	if (loop->magnet == MG_LOOP_ALL)
 		return all_margins(scene, loop, out);
-	struct loop_sys s;
-	enum mg_status st = sys_make(scene, loop, &s);
+	struct mg_bode_eval *s;
+	enum mg_status st = mg_bode_eval_create(scene, loop, &s);
 	if (st != MG_OK)
 		return st;
 	*out = (struct mg_margins){.gain_up = INFINITY, .gain_down = 0.0, .phase = INFINITY};
@@ -517,7 +550,7 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 	}; /* 143 a decade: finer than any crossing's width; refined by bisection */
 	double w_lo = 2.0 * MG_PI * 1e-3, w_hi = 2.0 * MG_PI * 1e4;
 	double complex l0;
-	if (sys_eval(&s, 0.0, &l0) && creal(l0) < 0.0) { /* a real pole through the origin */
+	if (sys_eval(s, 0.0, &l0) && creal(l0) < 0.0) { /* a real pole through the origin */
 		double g = 1.0 / fabs(creal(l0));
 		if (g > 1.0 && g < out->gain_up)
 			out->gain_up = g, out->f_up = 0.0;
@@ -529,13 +562,13 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 	for (int i = 0; i <= POINTS; i++) {
 		double w = w_lo * pow(w_hi / w_lo, (double)i / POINTS);
 		double complex l;
-		if (!sys_eval(&s, w, &l))
+		if (!sys_eval(s, w, &l))
 			continue;
 		if (i > 0) {
 			if ((cimag(prev) <= 0.0) != (cimag(l) <= 0.0)) {
-				double wc = refine(&s, w_prev, w, false);
+				double wc = refine(s, w_prev, w, false);
 				double complex lc;
-				sys_eval(&s, wc, &lc);
+				sys_eval(s, wc, &lc);
 				if (creal(lc) < 0.0) {
 					double g = 1.0 / cabs(lc);
 					if (g >= 1.0 && g < out->gain_up)
@@ -546,9 +579,9 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 				}
 			}
 			if ((cabs(prev) <= 1.0) != (cabs(l) <= 1.0)) {
-				double wc = refine(&s, w_prev, w, true);
+				double wc = refine(s, w_prev, w, true);
 				double complex lc;
-				sys_eval(&s, wc, &lc);
+				sys_eval(s, wc, &lc);
 				double pm = 180.0 + carg(lc) * 180.0 / MG_PI;
 				pm = pm > 180.0 ? pm - 360.0 : pm;
 				if (fabs(pm) < fabs(out->phase))
@@ -558,25 +591,11 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 		prev = l;
 		w_prev = w;
 	}
-	/* the closed loop at the nominal gain: the eigenvalues of A + B C */
-	int n = s.n;
-	double *acl = malloc(sizeof(double) * (size_t)n * (size_t)n);
-	double *wr = malloc(sizeof(double) * (size_t)n), *wi = malloc(sizeof(double) * (size_t)n);
-	out->stable = false;
-	if (acl && wr && wi) {
-		for (int i = 0; i < n; i++)
-			for (int j = 0; j < n; j++)
-				acl[(size_t)i * n + j] = s.a[(size_t)i * n + j] + s.b[i] * s.c[j];
-		if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, acl, n, wr, wi, NULL, n, NULL,
-		                  n) == 0) {
-			out->stable = true;
-			for (int i = 0; i < n; i++)
-				out->stable = out->stable && wr[i] < 0.0;
-		}
-	}
-	free(acl);
-	free(wr);
-	free(wi);
-	sys_free(&s);
-	return MG_OK;
+	/* the closed loop at the nominal gain: its right half-plane poles counted (M-8.3.1) */
+	double w;
+	bool origin;
+	int z = mg_bode_eval_unstable(s, 1.0, &w, &origin);
+	out->stable = z == 0;
+	mg_bode_eval_destroy(s);
+	return z < 0 ? MG_ERR_LAPACK : MG_OK;
 }
