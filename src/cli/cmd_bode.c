@@ -387,42 +387,31 @@ static void bode_report_model(const struct mg_scene *sc, const struct mg_loop *l
 	       flexible && sc->train.cars > 1 ? " (the magnets off it on rigid ground)" : "");
 }
 
-/* Compute and report: the margins of the loop asked for and of every loop together. */
-static int bode_margins(const struct mg_scene *sc, const struct mg_loop *lp, struct mg_margins *out)
+/* Compute: the margins of the loop asked for and of every loop together, and L on f (n). */
+static int bode_compute(const struct mg_scene *sc, const struct mg_loop *lp, const double *f,
+                        int n, double *re, double *im, struct mg_margins *m,
+                        struct mg_margins *all)
 {
-	struct mg_margins m, all;
-	struct mg_loop every = {MG_LOOP_ALL, lp->flexible, lp->car};
-	enum mg_status st = mg_loop_margins(sc, lp, &m);
-	if (st == MG_OK)
-		st = mg_loop_margins(sc, &every, &all);
+	enum mg_status st = mg_loop_bode(sc, lp, f, n, re, im, m, all);
 	if (st != MG_OK) {
 		fprintf(stderr, "maglev bode: %s\n", mg_status_str(st));
 		return MG_EXIT_IO;
 	}
-	print_margins(sc, lp, &m);
-	putchar('\n');
-	print_margins(sc, &every, &all);
-	*out = m;
 	return MG_EXIT_OK;
 }
 
-/* Compute and write: the response on the grid into csv, and the figure from it. */
+/* Write: the response on the grid (re, im at f) into csv, and the figure from it. */
 static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, const struct grid *g,
-                         const char *csv, const char *out, const struct mg_margins *m)
+                         const char *csv, const char *out, const struct mg_margins *m,
+                         double *f)
 {
-	double *f = malloc(sizeof(double) * (size_t)g->points * 5);
-	if (!f)
-		return MG_EXIT_IO;
 	double *re = f + g->points, *im = re + g->points, *phase = im + g->points,
 	       *gain_db = phase + g->points;
-	for (int i = 0; i < g->points; i++)
-		f[i] = grid_f(g, i);
-	enum mg_status st = mg_open_loop(sc, lp, f, g->points, re, im);
 	char err[512];
 	struct mg_out o = {0};
 	int rc = MG_EXIT_OK;
-	if (st != MG_OK || (csv && !mg_out_open(&o, csv, err, sizeof err))) {
-		fprintf(stderr, "maglev bode: %s\n", st != MG_OK ? mg_status_str(st) : err);
+	if (csv && !mg_out_open(&o, csv, err, sizeof err)) {
+		fprintf(stderr, "maglev bode: %s\n", err);
 		rc = MG_EXIT_IO;
 	} else if (csv) {
 		write_csv(o.f, g, re, im, phase);
@@ -442,10 +431,11 @@ static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, co
 		rc = draw(&(struct response){f, gain_db, phase, g->points}, out, lp,
 		          sc->train.cars > 1, m);
 #else
+	(void)sc;
+	(void)lp;
 	(void)out;
 	(void)m;
 #endif
-	free(f);
 	return rc;
 }
 
@@ -468,9 +458,23 @@ int mg_cmd_bode(int argc, char **argv)
 	if (rc != MG_EXIT_OK)
 		return rc;
 	bode_report_model(&sc, &lp);
-	struct mg_margins m;
-	rc = bode_margins(&sc, &lp, &m);
-	if (rc != MG_EXIT_OK || (!csv && !out))
-		return rc;
-	return bode_response(&sc, &lp, &g, csv, out, &m);
+	bool response = csv || out;
+	int n = response ? g.points : 0;
+	double *f = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1) * 5);
+	if (!f)
+		return MG_EXIT_IO;
+	for (int i = 0; i < n; i++)
+		f[i] = grid_f(&g, i);
+	struct mg_margins m, all;
+	struct mg_loop every = {MG_LOOP_ALL, lp.flexible, lp.car};
+	rc = bode_compute(&sc, &lp, f, n, f + n, f + 2 * n, &m, &all);
+	if (rc == MG_EXIT_OK) {
+		print_margins(&sc, &lp, &m);
+		putchar('\n');
+		print_margins(&sc, &every, &all);
+		if (response)
+			rc = bode_response(&sc, &lp, &g, csv, out, &m, f);
+	}
+	free(f);
+	return rc;
 }

@@ -407,7 +407,7 @@ static double all_refine(struct mg_bode_eval *e, double lo, double hi, double *w
 	bool o_lo, o_hi, o;
 	bool lo_stable = all_stable(e, lo, &w_lo, &o_lo, fail);
 	all_stable(e, hi, w, &o_hi, fail);
-	for (int it = 0; it < 50; it++) {
+	for (int it = 0; it < 50 && hi / lo > 1.0 + 1e-10; it++) { /* printed to 4 digits */
 		double mid = sqrt(lo * hi);
 		if (all_stable(e, mid, w, &o, fail) == lo_stable)
 			lo = mid;
@@ -429,13 +429,8 @@ static double all_refine(struct mg_bode_eval *e, double lo, double hi, double *w
  * count of right half-plane poles (M-8.3.1) on a logarithmic grid of gains
  * refined by bisection.
  */
-static enum mg_status all_margins(const struct mg_scene *scene, const struct mg_loop *loop,
-                                  struct mg_margins *out)
+static enum mg_status all_margins(struct mg_bode_eval *e, struct mg_margins *out)
 {
-	struct mg_bode_eval *e;
-	enum mg_status st = mg_bode_eval_create(scene, loop, &e);
-	if (st != MG_OK)
-		return st;
 	*out = (struct mg_margins){.gain_up = INFINITY, .phase = NAN, .f_phase = NAN};
 	double w;
 	bool origin, fail = false;
@@ -458,7 +453,6 @@ static enum mg_status all_margins(const struct mg_scene *scene, const struct mg_
 			break;
 		}
 	}
-	mg_bode_eval_destroy(e);
 	return fail ? MG_ERR_LAPACK : MG_OK;
 }
 
@@ -535,15 +529,9 @@ enum mg_status mg_loop_locus(const struct mg_scene *scene, bool flexible, const 
 	return st;
 }
 
-enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loop *loop,
-                               struct mg_margins *out)
+/* The single loop's margins (gain and phase crossings on a grid, refined) and its stability. */
+static enum mg_status one_margins(struct mg_bode_eval *s, struct mg_margins *out)
 {
-	if (loop->magnet == MG_LOOP_ALL)
-		return all_margins(scene, loop, out);
-	struct mg_bode_eval *s;
-	enum mg_status st = mg_bode_eval_create(scene, loop, &s);
-	if (st != MG_OK)
-		return st;
 	*out = (struct mg_margins){.gain_up = INFINITY, .gain_down = 0.0, .phase = INFINITY};
 	enum {
 		POINTS = 1000
@@ -596,6 +584,38 @@ enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loo
 	bool origin;
 	int z = mg_bode_eval_unstable(s, 1.0, &w, &origin);
 	out->stable = z == 0;
-	mg_bode_eval_destroy(s);
 	return z < 0 ? MG_ERR_LAPACK : MG_OK;
+}
+
+enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loop *loop,
+                               struct mg_margins *out)
+{
+	struct mg_bode_eval *e;
+	enum mg_status st = mg_bode_eval_create(scene, loop, &e);
+	if (st == MG_OK)
+		st = loop->magnet == MG_LOOP_ALL ? all_margins(e, out) : one_margins(e, out);
+	mg_bode_eval_destroy(e);
+	return st;
+}
+
+enum mg_status mg_loop_bode(const struct mg_scene *scene, const struct mg_loop *loop,
+                            const double *freq, int count, double *re, double *im,
+                            struct mg_margins *one, struct mg_margins *all)
+{
+	if (loop->magnet == MG_LOOP_ALL)
+		return MG_ERR_INPUT;
+	struct mg_bode_eval *e;
+	enum mg_status st = mg_bode_eval_create(scene, loop, &e);
+	if (st == MG_OK)
+		st = one_margins(e, one);
+	if (st == MG_OK)
+		st = all_margins(e, all);
+	for (int i = 0; st == MG_OK && i < count; i++) {
+		double complex l;
+		sys_eval(e, 2.0 * MG_PI * freq[i], &l);
+		re[i] = creal(l);
+		im[i] = cimag(l);
+	}
+	mg_bode_eval_destroy(e);
+	return st;
 }

@@ -14,12 +14,13 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* The base frequency grid of the counts: log-spaced, per decade, from F_LO Hz. */
-#define PER_DECADE 160
-#define F_LO 1e-6
+#define PER_DECADE 100
+#define F_LO 1e-4
 #define MAX_DEPTH 48 /* halvings of a grid step where the phase turns fast */
 
 struct mg_bode_eval {
@@ -35,7 +36,7 @@ struct mg_bode_eval {
 	double complex *S;    /* nv x nv */
 	double complex *X;    /* nv x kt */
 	double complex *Lm;   /* kt x kt: every loop's L */
-	lapack_int *piv;      /* nv */
+	double complex *U;    /* kt x kt: the girder's u per broken input */
 	int nb;               /* base grid points */
 	double *wb;           /* nb: rad/s */
 	double complex *rho;  /* nb: det S_cl / det(j w I - A_vv) / |.| */
@@ -123,6 +124,68 @@ static double complex output(const struct mg_bode_eval *e, const double *c, doub
 	return acc;
 }
 
+/* |re| + |im|: the pivot's size (no hypot). */
+static double size1(double complex z)
+{
+	return fabs(creal(z)) + fabs(cimag(z));
+}
+
+/*
+ * LU of the n x n row-major m in place with partial pivoting (n is the
+ * vehicle's states: LAPACK's blocked code costs more than the arithmetic),
+ * then nr right-hand sides x (n x nr) solved if x; false if singular.  *ph
+ * the phase of det m as a unit number.
+ */
+static bool lu_solve(double complex *m, int n, double complex *x, int nr, double complex *ph)
+{
+	double complex d = 1.0;
+	for (int k = 0; k < n; k++) {
+		int p = k;
+		for (int i = k + 1; i < n; i++)
+			if (size1(m[(size_t)i * n + k]) > size1(m[(size_t)p * n + k]))
+				p = i;
+		if (m[(size_t)p * n + k] == 0.0)
+			return false;
+		if (p != k) {
+			for (int j = 0; j < n; j++) {
+				double complex t = m[(size_t)k * n + j];
+				m[(size_t)k * n + j] = m[(size_t)p * n + j];
+				m[(size_t)p * n + j] = t;
+			}
+			for (int j = 0; x && j < nr; j++) {
+				double complex t = x[(size_t)k * nr + j];
+				x[(size_t)k * nr + j] = x[(size_t)p * nr + j];
+				x[(size_t)p * nr + j] = t;
+			}
+			d = -d;
+		}
+		double complex piv = m[(size_t)k * n + k], inv = 1.0 / piv;
+		d *= piv / size1(piv);
+		d /= size1(d);
+		for (int i = k + 1; i < n; i++) {
+			double complex f = m[(size_t)i * n + k] * inv;
+			if (f == 0.0)
+				continue;
+			for (int j = k + 1; j < n; j++)
+				m[(size_t)i * n + j] -= f * m[(size_t)k * n + j];
+			for (int j = 0; x && j < nr; j++)
+				x[(size_t)i * nr + j] -= f * x[(size_t)k * nr + j];
+		}
+	}
+	for (int k = n - 1; x && k >= 0; k--) {
+		double complex inv = 1.0 / m[(size_t)k * n + k];
+		for (int j = 0; j < nr; j++) {
+			double complex acc = x[(size_t)k * nr + j];
+			for (int i = k + 1; i < n; i++)
+				acc -= m[(size_t)k * n + i] * x[(size_t)i * nr + j];
+			x[(size_t)k * nr + j] = acc * inv;
+		}
+	}
+	if (ph)
+		*ph = d / cabs(d);
+	return true;
+}
+
 bool mg_bode_eval_loop(struct mg_bode_eval *e, double w, double complex *l)
 {
 	int nv = e->p.nv;
@@ -132,25 +195,17 @@ bool mg_bode_eval_loop(struct mg_bode_eval *e, double w, double complex *l)
 	schur(e, e->a1, w);
 	for (int r = 0; r < nv; r++)
 		e->X[r] = b[r];
-	if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, nv, 1, e->S, nv, e->piv, e->X, 1) != 0)
+	if (!lu_solve(e->S, nv, e->X, 1, NULL))
 		return false;
 	*l = -output(e, c, w, e->X, 1);
 	return isfinite(creal(*l)) && isfinite(cimag(*l));
 }
 
 /* The phase of det m (n x n, destroyed) as a unit number; 0 if singular. */
-static double complex det_phase(double complex *m, int n, lapack_int *piv)
+static double complex det_phase(double complex *m, int n)
 {
-	if (LAPACKE_zgetrf(LAPACK_ROW_MAJOR, n, n, m, n, piv) != 0)
-		return 0.0;
-	double complex ph = 1.0;
-	for (int i = 0; i < n; i++) {
-		double complex u = m[(size_t)i * n + i];
-		ph *= u / cabs(u);
-		if (piv[i] != i + 1)
-			ph = -ph;
-	}
-	return ph / cabs(ph);
+	double complex ph;
+	return lu_solve(m, n, NULL, 0, &ph) ? ph : 0.0;
 }
 
 /* rho(w) = det S_cl(j w) / det(j w I - A_vv) as a unit number: the nominal closed loop. */
@@ -159,11 +214,11 @@ static double complex rho_at(struct mg_bode_eval *e, double w)
 	int nv = e->p.nv, np = e->p.np;
 	receptance(e, w);
 	schur(e, e->p.a, w);
-	double complex top = det_phase(e->S, nv, e->piv);
+	double complex top = det_phase(e->S, nv);
 	for (int r = 0; r < nv; r++)
 		for (int c = 0; c < nv; c++)
 			e->S[(size_t)r * nv + c] = (r == c ? I * w : 0.0) - e->p.a[(size_t)r * np + c];
-	return top * conj(det_phase(e->S, nv, e->piv));
+	return top * conj(det_phase(e->S, nv));
 }
 
 /* The eigenvalues of every loop's L_all(j w) = -C^T (j w I - A_all)^-1 B into lam (kt). */
@@ -175,12 +230,35 @@ static bool loci_at(struct mg_bode_eval *e, double w, double complex *lam)
 	for (int r = 0; r < nv; r++)
 		for (int m = 0; m < kt; m++)
 			e->X[(size_t)r * kt + m] = e->p.b[(size_t)m * np + r];
-	if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, nv, kt, e->S, nv, e->piv, e->X, kt) != 0)
+	if (!lu_solve(e->S, nv, e->X, kt, NULL))
 		return false;
-	for (int k = 0; k < kt; k++)
+	/* U = H X: each on-girder magnet's u per unit of each broken loop's input */
+	double complex *U = e->U;
+	for (int x = 0; x < e->non; x++) {
+		const double complex *h = e->H + (size_t)e->on[x] * nv;
 		for (int m = 0; m < kt; m++)
-			e->Lm[(size_t)k * kt + m] =
-			    -output(e, e->p.c + (size_t)k * np, w, e->X + m, kt);
+			U[(size_t)x * kt + m] = 0.0;
+		for (int r = 0; r < nv; r++)
+			for (int m = 0; m < kt; m++)
+				U[(size_t)x * kt + m] += h[r] * e->X[(size_t)r * kt + m];
+	}
+	for (int k = 0; k < kt; k++) {
+		const double *c = e->p.c + (size_t)k * np;
+		double complex *l = e->Lm + (size_t)k * kt;
+		for (int m = 0; m < kt; m++)
+			l[m] = 0.0;
+		for (int r = 0; r < nv; r++)
+			if (c[r] != 0.0)
+				for (int m = 0; m < kt; m++)
+					l[m] -= c[r] * e->X[(size_t)r * kt + m];
+		for (int x = 0; x < e->non; x++) {
+			int j = e->on[x];
+			double complex cu = c[nv + j] + I * w * c[nv + kt + j];
+			if (cu != 0.0)
+				for (int m = 0; m < kt; m++)
+					l[m] -= cu * U[(size_t)x * kt + m];
+		}
+	}
 	return LAPACKE_zgeev(LAPACK_ROW_MAJOR, 'N', 'N', kt, e->Lm, kt, lam, NULL, kt, NULL,
 	                     kt) == 0;
 }
@@ -190,8 +268,8 @@ static double complex ratio_of(const double complex *lam, int kt, double g)
 {
 	double complex r = 1.0;
 	for (int k = 0; k < kt; k++) {
-		double complex f = (1.0 + g * lam[k]) / (1.0 + lam[k]);
-		r *= f / cabs(f);
+		r *= (1.0 + g * lam[k]) / (1.0 + lam[k]);
+		r /= size1(r);
 	}
 	return r / cabs(r);
 }
@@ -206,8 +284,10 @@ struct track {
 	double complex *lam;
 };
 
+static long n_value; /* DEBUG */
 static double complex value_at(struct track *t, double w)
 {
+	n_value++;
 	if (t->g < 0.0)
 		return rho_at(t->e, w);
 	if (!loci_at(t->e, w, t->lam)) {
@@ -267,23 +347,32 @@ static int vehicle_unstable(const struct mg_bode_eval *e, const double *a)
 	return z;
 }
 
-/* The base grid and what is kept on it (rho, every loop's eigenvalues). */
-static enum mg_status base_grid(struct mg_bode_eval *e)
+/* The base grid; rho on it (loci false) or every loop's eigenvalues (loci true), once each. */
+static enum mg_status base_grid(struct mg_bode_eval *e, bool loci)
 {
-	double f_hi = 1e5;
-	for (int i = 0; i < e->p.nm; i++)
-		f_hi = fmax(f_hi, 10.0 * e->p.omega[i] / (2.0 * MG_PI));
-	e->nb = (int)ceil(PER_DECADE * log10(f_hi / F_LO)) + 1;
-	e->wb = malloc(sizeof(double) * (size_t)e->nb);
-	e->rho = malloc(sizeof *e->rho * (size_t)e->nb);
-	e->lam = malloc(sizeof *e->lam * (size_t)e->nb * (size_t)e->p.kt);
-	if (!e->wb || !e->rho || !e->lam)
-		return MG_ERR_NOMEM;
-	for (int k = 0; k < e->nb; k++) {
-		e->wb[k] = 2.0 * MG_PI * F_LO * pow(f_hi / F_LO, (double)k / (e->nb - 1));
-		e->rho[k] = rho_at(e, e->wb[k]);
-		if (!loci_at(e, e->wb[k], e->lam + (size_t)k * e->p.kt))
-			return MG_ERR_LAPACK;
+	if (!e->wb) {
+		double f_hi = 1e5;
+		for (int i = 0; i < e->p.nm; i++)
+			f_hi = fmax(f_hi, 10.0 * e->p.omega[i] / (2.0 * MG_PI));
+		e->nb = (int)ceil(PER_DECADE * log10(f_hi / F_LO)) + 1;
+		e->wb = malloc(sizeof(double) * (size_t)e->nb);
+		if (!e->wb)
+			return MG_ERR_NOMEM;
+		for (int k = 0; k < e->nb; k++)
+			e->wb[k] = 2.0 * MG_PI * F_LO * pow(f_hi / F_LO, (double)k / (e->nb - 1));
+	}
+	if (!loci && !e->rho) {
+		if (!(e->rho = malloc(sizeof *e->rho * (size_t)e->nb)))
+			return MG_ERR_NOMEM;
+		for (int k = 0; k < e->nb; k++)
+			e->rho[k] = rho_at(e, e->wb[k]);
+	}
+	if (loci && !e->lam) {
+		if (!(e->lam = malloc(sizeof *e->lam * (size_t)e->nb * (size_t)e->p.kt)))
+			return MG_ERR_NOMEM;
+		for (int k = 0; k < e->nb; k++)
+			if (!loci_at(e, e->wb[k], e->lam + (size_t)k * e->p.kt))
+				return MG_ERR_LAPACK;
 	}
 	return MG_OK;
 }
@@ -302,15 +391,15 @@ static int nominal_unstable(struct mg_bode_eval *e)
 
 int mg_bode_eval_unstable(struct mg_bode_eval *e, double g, double *w_cross, bool *origin)
 {
-	if (!e->wb && base_grid(e) != MG_OK)
+	if (base_grid(e, false) != MG_OK)
 		return -1;
 	int z1 = nominal_unstable(e);
-	if (z1 < 0)
-		return -1;
 	*w_cross = 0.0;
 	*origin = false;
-	if (g == 1.0)
+	if (z1 < 0 || g == 1.0)
 		return z1;
+	if (base_grid(e, true) != MG_OK)
+		return -1;
 	int kt = e->p.kt, start;
 	double complex *vals = malloc(sizeof *vals * (size_t)(e->nb + kt));
 	if (!vals)
@@ -320,6 +409,8 @@ int mg_bode_eval_unstable(struct mg_bode_eval *e, double g, double *w_cross, boo
 		vals[k] = ratio_of(e->lam + (size_t)k * kt, kt, g);
 	int turns = half_turns(&t, vals, &start);
 	free(vals);
+	if (getenv("MG_BODE_DEBUG"))
+		fprintf(stderr, "g %.12g deep %d w %g refinements %ld\n", g, t.deep, t.w_deep, n_value);
 	*w_cross = t.w_deep;
 	*origin = start % 2 != 0;
 	return t.ok ? z1 - turns : -1;
@@ -340,11 +431,13 @@ void mg_bode_eval_destroy(struct mg_bode_eval *e)
 	free(e->S);
 	free(e->X);
 	free(e->Lm);
-	free(e->piv);
+	free(e->U);
 	free(e->wb);
 	free(e->rho);
 	free(e->lam);
 	free(e);
+	if (getenv("MG_BODE_DEBUG"))
+		fprintf(stderr, "refinements %ld\n", n_value);
 }
 
 /* The magnets on the girder, their pairs and the pairs' shape products. */
@@ -419,8 +512,8 @@ enum mg_status mg_bode_eval_create(const struct mg_scene *scene, const struct mg
 	e->S = malloc(sizeof *e->S * nv * nv);
 	e->X = malloc(sizeof *e->X * nv * kt);
 	e->Lm = malloc(sizeof *e->Lm * kt * kt);
-	e->piv = malloc(sizeof *e->piv * nv);
-	if (!e->a1 || !e->G || !e->H || !e->S || !e->X || !e->Lm || !e->piv ||
+	e->U = malloc(sizeof *e->U * kt * kt);
+	if (!e->a1 || !e->G || !e->H || !e->S || !e->X || !e->Lm || !e->U ||
 	    pairs_of(e) != MG_OK) {
 		mg_bode_eval_destroy(e);
 		return MG_ERR_NOMEM;

@@ -124,6 +124,16 @@ enum mg_status mg_loop_locus(const struct mg_scene *scene, bool flexible, const 
 /** The gain and phase margins of the broken loop and whether its closed loop is stable. */
 enum mg_status mg_loop_margins(const struct mg_scene *scene, const struct mg_loop *loop,
                                struct mg_margins *out);
+/**
+ * What `maglev bode` reports, from one plant (the girder's modes found
+ * once): the margins of loop (one magnet, not MG_LOOP_ALL) into one, those of
+ * every loop together into all, and L(j 2 pi f) at count frequencies freq
+ * (Hz; count may be 0) into re and im, each as mg_loop_margins() and
+ * mg_open_loop() give it.
+ */
+enum mg_status mg_loop_bode(const struct mg_scene *scene, const struct mg_loop *loop,
+                            const double *freq, int count, double *re, double *im,
+                            struct mg_margins *one, struct mg_margins *all);
 
 /* ---- Ziegler-Nichols tuning (src/core/tune.c, docs/model.md sec. 5.6) ---- */
 
