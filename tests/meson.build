@@ -24,6 +24,7 @@ c_tests = {
   'results' : ['unit', 60],
   'stats' : ['unit', 60],
   'bode' : ['unit', 60],
+  'bode_modal' : ['unit', 120],
   'layout' : ['unit', 60],
   'vbi' : ['unit', 120],
   'moments' : ['unit', 120],

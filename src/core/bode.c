@@ -368,15 +368,16 @@ void mg_unwrap_phase(const double *re, const double *im, int count, double *deg)
 /* Bisection on a sign change of f(w) = Im L (phase crossings) or |L| - 1 (gain crossings). */
 static double refine(struct mg_bode_eval *s, double lo, double hi, bool gain)
 {
+	double complex a;
+	sys_eval(s, lo, &a);
+	double flo = gain ? cabs(a) - 1.0 : cimag(a); /* kept: lo moves only to a mid */
 	for (int it = 0; it < 60; it++) {
-		double mid = 0.5 * (lo + hi), flo, fmid;
-		double complex a, m;
-		sys_eval(s, lo, &a);
+		double mid = 0.5 * (lo + hi);
+		double complex m;
 		sys_eval(s, mid, &m);
-		flo = gain ? cabs(a) - 1.0 : cimag(a);
-		fmid = gain ? cabs(m) - 1.0 : cimag(m);
+		double fmid = gain ? cabs(m) - 1.0 : cimag(m);
 		if ((flo <= 0.0) == (fmid <= 0.0))
-			lo = mid;
+			lo = mid, flo = fmid;
 		else
 			hi = mid;
 	}

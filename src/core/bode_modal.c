@@ -14,13 +14,13 @@
 #include <complex.h>
 #include <lapacke.h>
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 /* The base frequency grid of the counts: log-spaced, per decade, from F_LO Hz. */
 #define PER_DECADE 100
 #define F_LO 1e-4
+#define TURN_MAX (MG_PI / 2.0) /* a step's largest trusted phase change, rad */
 #define MAX_DEPTH 48 /* halvings of a grid step where the phase turns fast */
 
 struct mg_bode_eval {
@@ -42,6 +42,8 @@ struct mg_bode_eval {
 	double complex *rho;  /* nb: det S_cl / det(j w I - A_vv) / |.| */
 	double complex *lam;  /* nb x kt: eigenvalues of every loop's L */
 	int z_nominal;        /* right half-plane poles at the nominal gains; -2 not yet */
+	int z_vv1;            /* the vehicle block's, there */
+	double complex *mu1;  /* 2 nv: the vehicle block's eigenvalues there, room for another g */
 };
 
 /* G(j w) into e->G (the on-girder magnets' entries; the others stay 0). */
@@ -49,10 +51,10 @@ static void receptance(struct mg_bode_eval *e, double w)
 {
 	int nm = e->p.nm, kt = e->p.kt;
 	for (int i = 0; i < nm; i++) {
-		double complex d = 1.0 / (e->p.omega[i] * e->p.omega[i] - w * w +
-		                          I * w * e->p.damp[i]);
-		e->dr[i] = creal(d);
-		e->di[i] = cimag(d);
+		double re = e->p.omega[i] * e->p.omega[i] - w * w, im = w * e->p.damp[i];
+		double r2 = re * re + im * im; /* 1 / (re + j im) without a complex division */
+		e->dr[i] = re / r2;
+		e->di[i] = -im / r2;
 	}
 	for (int p = 0; p < e->npair; p++) {
 		const double *pr = e->prod + (size_t)p * nm;
@@ -282,12 +284,32 @@ struct track {
 	int deep;      /* the deepest halving seen */
 	double w_deep; /* rad/s, there */
 	double complex *lam;
+	const double complex *mu, *mu1; /* nv: the vehicle block's eigenvalues at g and at 1 */
 };
 
-static long n_value; /* DEBUG */
+/*
+ * Whether a pole of the vehicle blocks (mu at g, mu1 at 1: poles and zeros
+ * of the ratios the counts follow) lies within a step of [wa, wb] and
+ * nearer the axis than the step is long: the step is halved there whatever
+ * the phase did, so that poles close together (the cars of a train) cannot
+ * hide each other's half turns.
+ */
+static bool near_pole(const struct track *t, double wa, double wb)
+{
+	double h = wb - wa;
+	for (int s = 0; s < 2; s++) {
+		const double complex *mu = s ? t->mu1 : t->mu;
+		for (int k = 0; mu && k < t->e->p.nv; k++) {
+			double im = fabs(cimag(mu[k]));
+			if (fabs(creal(mu[k])) < h && im > wa - h && im < wb + h)
+				return true;
+		}
+	}
+	return false;
+}
+
 static double complex value_at(struct track *t, double w)
 {
-	n_value++;
 	if (t->g < 0.0)
 		return rho_at(t->e, w);
 	if (!loci_at(t->e, w, t->lam)) {
@@ -302,7 +324,7 @@ static double span_arg(struct track *t, double wa, double complex va, double wb,
                        double complex vb, int depth)
 {
 	double inc = carg(vb * conj(va));
-	if (fabs(inc) <= MG_PI / 3.0 || depth >= MAX_DEPTH) {
+	if ((fabs(inc) <= TURN_MAX && !near_pole(t, wa, wb)) || depth >= MAX_DEPTH) {
 		if (depth > t->deep)
 			t->deep = depth, t->w_deep = 0.5 * (wa + wb);
 		return inc;
@@ -329,8 +351,12 @@ static int half_turns(struct track *t, const double complex *vals, int *start)
 	return (int)lround((end - phi0) / MG_PI);
 }
 
-/* The right half-plane eigenvalues of the nv x nv vehicle block of a (dgeev: nv is small). */
-static int vehicle_unstable(const struct mg_bode_eval *e, const double *a)
+/*
+ * The eigenvalues mu (nv) of the vehicle block of aall + g (a - aall), every
+ * loop's gain scaled by g (dgeev: nv is small), and how many lie in the
+ * right half-plane; -1 on a failure.
+ */
+static int vehicle_unstable(const struct mg_bode_eval *e, double g, double complex *mu)
 {
 	int nv = e->p.nv, np = e->p.np, z = 0;
 	double *m = malloc(sizeof(double) * (size_t)nv * (size_t)(nv + 2));
@@ -338,11 +364,17 @@ static int vehicle_unstable(const struct mg_bode_eval *e, const double *a)
 		return -1;
 	double *wr = m + (size_t)nv * nv, *wi = wr + nv;
 	for (int r = 0; r < nv; r++)
-		memcpy(m + (size_t)r * nv, a + (size_t)r * np, sizeof(double) * (size_t)nv);
+		for (int c = 0; c < nv; c++) {
+			size_t i = (size_t)r * np + c;
+			m[(size_t)r * nv + c] =
+			    g == 1.0 ? e->p.a[i] : e->aall[i] + g * (e->p.a[i] - e->aall[i]);
+		}
 	if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', nv, m, nv, wr, wi, NULL, nv, NULL, nv) != 0)
 		z = -1;
-	for (int i = 0; z >= 0 && i < nv; i++)
+	for (int i = 0; z >= 0 && i < nv; i++) {
 		z += wr[i] > 0.0;
+		mu[i] = wr[i] + I * wi[i];
+	}
 	free(m);
 	return z;
 }
@@ -382,8 +414,8 @@ static int nominal_unstable(struct mg_bode_eval *e)
 {
 	if (e->z_nominal != -2)
 		return e->z_nominal;
-	int z_ref = vehicle_unstable(e, e->p.a), start;
-	struct track t = {.e = e, .g = -1.0, .ok = true};
+	int z_ref = e->z_vv1 = vehicle_unstable(e, 1.0, e->mu1), start;
+	struct track t = {.e = e, .g = -1.0, .ok = true, .mu1 = e->mu1};
 	int turns = half_turns(&t, e->rho, &start);
 	e->z_nominal = z_ref < 0 ? -1 : z_ref - turns;
 	return e->z_nominal;
@@ -400,17 +432,18 @@ int mg_bode_eval_unstable(struct mg_bode_eval *e, double g, double *w_cross, boo
 		return z1;
 	if (base_grid(e, true) != MG_OK)
 		return -1;
-	int kt = e->p.kt, start;
+	int kt = e->p.kt, start, z_vv = vehicle_unstable(e, g, e->mu1 + e->p.nv);
 	double complex *vals = malloc(sizeof *vals * (size_t)(e->nb + kt));
-	if (!vals)
+	if (!vals || z_vv < 0) {
+		free(vals);
 		return -1;
-	struct track t = {.e = e, .g = g, .ok = true, .lam = vals + e->nb};
+	}
+	struct track t = {.e = e, .g = g, .ok = true, .lam = vals + e->nb,
+	                  .mu = e->mu1 + e->p.nv, .mu1 = e->mu1};
 	for (int k = 0; k < e->nb; k++)
 		vals[k] = ratio_of(e->lam + (size_t)k * kt, kt, g);
 	int turns = half_turns(&t, vals, &start);
 	free(vals);
-	if (getenv("MG_BODE_DEBUG"))
-		fprintf(stderr, "g %.12g deep %d w %g refinements %ld\n", g, t.deep, t.w_deep, n_value);
 	*w_cross = t.w_deep;
 	*origin = start % 2 != 0;
 	return t.ok ? z1 - turns : -1;
@@ -431,13 +464,12 @@ void mg_bode_eval_destroy(struct mg_bode_eval *e)
 	free(e->S);
 	free(e->X);
 	free(e->Lm);
+	free(e->mu1);
 	free(e->U);
 	free(e->wb);
 	free(e->rho);
 	free(e->lam);
 	free(e);
-	if (getenv("MG_BODE_DEBUG"))
-		fprintf(stderr, "refinements %ld\n", n_value);
 }
 
 /* The magnets on the girder, their pairs and the pairs' shape products. */
@@ -512,8 +544,9 @@ enum mg_status mg_bode_eval_create(const struct mg_scene *scene, const struct mg
 	e->S = malloc(sizeof *e->S * nv * nv);
 	e->X = malloc(sizeof *e->X * nv * kt);
 	e->Lm = malloc(sizeof *e->Lm * kt * kt);
+	e->mu1 = malloc(sizeof *e->mu1 * 2 * nv);
 	e->U = malloc(sizeof *e->U * kt * kt);
-	if (!e->a1 || !e->G || !e->H || !e->S || !e->X || !e->Lm || !e->U ||
+	if (!e->a1 || !e->G || !e->H || !e->S || !e->X || !e->Lm || !e->U || !e->mu1 ||
 	    pairs_of(e) != MG_OK) {
 		mg_bode_eval_destroy(e);
 		return MG_ERR_NOMEM;
