@@ -119,6 +119,8 @@ benchmark('startup', bash, args : [files('bench_startup.sh'), maglev],
   workdir : meson.project_source_root(), timeout : 300)
 benchmark('sweep_244', bash, args : [files('bench_sweep.sh'), maglev],
   workdir : meson.project_source_root(), timeout : 300)
+benchmark('bode_girders', bash, args : [files('bench_bode.sh'), maglev],
+  workdir : meson.project_source_root(), timeout : 300)
 
 # ---- the offscreen renderer (maglev render, plot), only when it is built ----
 if have_render

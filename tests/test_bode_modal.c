@@ -54,8 +54,7 @@ static void solve(long double complex *m, long double complex *r, int n)
 }
 
 /* The dense L at f Hz from the loop's own matrices. */
-static double complex dense_l(const double *a, const double *b, const double *c, int n,
-                              double f)
+static double complex dense_l(const double *a, const double *b, const double *c, int n, double f)
 {
 	long double complex *m = malloc(sizeof *m * (size_t)(n * n + n)), *x = m + n * n;
 	long double w = 2.0L * (long double)MG_PI * f;
@@ -133,7 +132,8 @@ static struct mg_margins dense_all(const struct mg_scene *sc)
 	out.stable = dense_rightmost(sc, 1.0, n, re, im, &w) < 0.0;
 	for (int dir = 1; dir >= -1; dir -= 2) {
 		for (int i = 1; i <= 60; i++) {
-			double g = pow(10.0, dir * 3.0 * i / 60), gp = pow(10.0, dir * 3.0 * (i - 1) / 60);
+			double g = pow(10.0, dir * 3.0 * i / 60),
+			       gp = pow(10.0, dir * 3.0 * (i - 1) / 60);
 			if ((dense_rightmost(sc, g, n, re, im, &w) < 0.0) == out.stable)
 				continue;
 			double lo = fmin(g, gp), hi = fmax(g, gp);
@@ -180,11 +180,12 @@ static bool check_all(const struct mg_scene *sc, const char *what)
 	worst_f = fmax(worst_f, ef);
 	bool ok = m.stable == d.stable && eg < 1e-7 && ef < 1e-4;
 	if (!ok)
-		mg_check(false,
-		         "%s: every loop: stable %d (dense %d), up x%.8g at %.6g Hz (dense x%.8g at "
-		         "%.6g), down x%.8g at %.6g Hz (dense x%.8g at %.6g)",
-		         what, m.stable, d.stable, m.gain_up, m.f_up, d.gain_up, d.f_up, m.gain_down,
-		         m.f_down, d.gain_down, d.f_down);
+		mg_check(
+		    false,
+		    "%s: every loop: stable %d (dense %d), up x%.8g at %.6g Hz (dense x%.8g at "
+		    "%.6g), down x%.8g at %.6g Hz (dense x%.8g at %.6g)",
+		    what, m.stable, d.stable, m.gain_up, m.f_up, d.gain_up, d.f_up, m.gain_down,
+		    m.f_down, d.gain_down, d.f_down);
 	return ok;
 }
 
@@ -198,12 +199,12 @@ static void check_bode_call(const struct mg_scene *sc, const char *what)
 	mg_loop_margins(sc, &lp, &one2);
 	mg_loop_margins(sc, &every, &all2);
 	mg_open_loop(sc, &lp, f, 5, re2, im2);
-	mg_check(st == MG_OK && memcmp(re, re2, sizeof re) == 0 && memcmp(im, im2, sizeof im) == 0 &&
-	             one.gain_up == one2.gain_up && one.phase == one2.phase &&
-	             one.stable == one2.stable && all.gain_down == all2.gain_down &&
-	             all.gain_up == all2.gain_up && all.stable == all2.stable,
-	         "%s: mg_loop_bode = mg_loop_margins (one loop, every loop) and mg_open_loop",
-	         what);
+	mg_check(
+	    st == MG_OK && memcmp(re, re2, sizeof re) == 0 && memcmp(im, im2, sizeof im) == 0 &&
+	        one.gain_up == one2.gain_up && one.phase == one2.phase &&
+	        one.stable == one2.stable && all.gain_down == all2.gain_down &&
+	        all.gain_up == all2.gain_up && all.stable == all2.stable,
+	    "%s: mg_loop_bode = mg_loop_margins (one loop, every loop) and mg_open_loop", what);
 }
 
 static struct mg_scene girder(struct mg_scene sc, int continuous, int modes)
@@ -230,7 +231,8 @@ int main(void)
 	for (int k = 0; k < 4; k++) {
 		for (int m = 1; m <= base.vehicle.n_magnets; m += base.vehicle.n_magnets - 1) {
 			bool st_ok;
-			double e = l_error(&cases[k].sc, (struct mg_loop){m, true, cases[k].car}, &st_ok);
+			double e =
+			    l_error(&cases[k].sc, (struct mg_loop){m, true, cases[k].car}, &st_ok);
 			mg_check(e < 1e-9 && st_ok,
 			         "%s, magnet %d of car %d: L(jw) = the dense solve to %.1e (41 "
 			         "frequencies 0.01..1000 Hz, 1e-8 above 300 Hz); stable as the "
@@ -258,8 +260,8 @@ int main(void)
 				sc.controller.gap_gain *= gs[k];
 				sc.controller.rate_gain *= gs[k];
 				char what[160];
-				snprintf(what, sizeof what, "k = %.4g N/m, zeta = %g, gains x%g", ks[i],
-				         zs[j], gs[k]);
+				snprintf(what, sizeof what, "k = %.4g N/m, zeta = %g, gains x%g",
+				         ks[i], zs[j], gs[k]);
 				bool st_ok;
 				double e = l_error(&sc, (struct mg_loop){1, true, 1}, &st_ok);
 				bool ok = e < 1e-9 && st_ok;

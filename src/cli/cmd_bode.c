@@ -388,9 +388,8 @@ static void bode_report_model(const struct mg_scene *sc, const struct mg_loop *l
 }
 
 /* Compute: the margins of the loop asked for and of every loop together, and L on f (n). */
-static int bode_compute(const struct mg_scene *sc, const struct mg_loop *lp, const double *f,
-                        int n, double *re, double *im, struct mg_margins *m,
-                        struct mg_margins *all)
+static int bode_compute(const struct mg_scene *sc, const struct mg_loop *lp, const double *f, int n,
+                        double *re, double *im, struct mg_margins *m, struct mg_margins *all)
 {
 	enum mg_status st = mg_loop_bode(sc, lp, f, n, re, im, m, all);
 	if (st != MG_OK) {
@@ -402,8 +401,7 @@ static int bode_compute(const struct mg_scene *sc, const struct mg_loop *lp, con
 
 /* Write: the response on the grid (re, im at f) into csv, and the figure from it. */
 static int bode_response(const struct mg_scene *sc, const struct mg_loop *lp, const struct grid *g,
-                         const char *csv, const char *out, const struct mg_margins *m,
-                         double *f)
+                         const char *csv, const char *out, const struct mg_margins *m, double *f)
 {
 	double *re = f + g->points, *im = re + g->points, *phase = im + g->points,
 	       *gain_db = phase + g->points;

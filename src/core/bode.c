@@ -126,10 +126,10 @@ static void mode_rates(const struct mg_scene *scene, const struct mg_girder *g, 
 
 /* The loop's plant: its girder (NULL: rigid) and the magnets' mode shapes (C K x modes). */
 struct plant {
-	struct mg_girder *g; /* NULL: rigid */
-	int nm, n;           /* the girder's modes, the states */
-	int car;             /* 0-based: the car over the middle span */
-	double *phi, *lin;   /* C K x nm mode shapes at the magnets; room for the rigid model */
+	struct mg_girder *g;  /* NULL: rigid */
+	int nm, n;            /* the girder's modes, the states */
+	int car;              /* 0-based: the car over the middle span */
+	double *phi, *lin;    /* C K x nm mode shapes at the magnets; room for the rigid model */
 	double *omega, *damp; /* nm: each mode's w_i (rad/s) and modal damping c_i (1/s) */
 	struct mg_derived d;
 };
@@ -185,7 +185,8 @@ static void closed_loop(const struct mg_scene *scene, const struct plant *p, dou
 	memset(a, 0, sizeof(double) * (size_t)n * (size_t)n);
 	mg_linear_system(scene, p->lin);
 	for (int i = 0; i < n_lin; i++)
-		memcpy(a + (size_t)i * n, p->lin + (size_t)i * n_lin, sizeof(double) * (size_t)n_lin);
+		memcpy(a + (size_t)i * n, p->lin + (size_t)i * n_lin,
+		       sizeof(double) * (size_t)n_lin);
 	if (p->g)
 		couple(scene, &p->d, p->phi, p->nm, p->omega, p->damp, n, a);
 }
@@ -252,7 +253,8 @@ static void probe_fill(const struct mg_scene *scene, const struct plant *p, cons
 	memset(pr->a, 0, sizeof(double) * (size_t)np * (size_t)np);
 	mg_linear_system(scene, p->lin);
 	for (int i = 0; i < nv; i++)
-		memcpy(pr->a + (size_t)i * np, p->lin + (size_t)i * nv, sizeof(double) * (size_t)nv);
+		memcpy(pr->a + (size_t)i * np, p->lin + (size_t)i * nv,
+		       sizeof(double) * (size_t)nv);
 	if (p->g)
 		couple(scene, &p->d, eye, kt, zero, zero, np, pr->a);
 	for (int m = 0; m < kt; m++)

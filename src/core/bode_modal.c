@@ -21,29 +21,29 @@
 #define PER_DECADE 100
 #define F_LO 1e-4
 #define TURN_MAX (MG_PI / 2.0) /* a step's largest trusted phase change, rad */
-#define MAX_DEPTH 48 /* halvings of a grid step where the phase turns fast */
+#define MAX_DEPTH 48           /* halvings of a grid step where the phase turns fast */
 
 struct mg_bode_eval {
 	struct mg_bode_probe p;
 	int non, npair;
-	int *on;              /* non: the magnets on the girder (train index) */
-	int *pair;            /* npair x 2: their pairs m <= n */
-	double *prod;         /* npair x nm: phi_mi phi_ni */
-	double *dr, *di;      /* nm: 1 / (w_i^2 - w^2 + j w c_i) */
-	double *a1, *aall;    /* np x np: the single loop broken, every loop broken */
-	double complex *G;    /* kt x kt */
-	double complex *H;    /* kt x nv: G F */
-	double complex *S;    /* nv x nv */
-	double complex *X;    /* nv x kt */
-	double complex *Lm;   /* kt x kt: every loop's L */
-	double complex *U;    /* kt x kt: the girder's u per broken input */
-	int nb;               /* base grid points */
-	double *wb;           /* nb: rad/s */
-	double complex *rho;  /* nb: det S_cl / det(j w I - A_vv) / |.| */
-	double complex *lam;  /* nb x kt: eigenvalues of every loop's L */
-	int z_nominal;        /* right half-plane poles at the nominal gains; -2 not yet */
-	int z_vv1;            /* the vehicle block's, there */
-	double complex *mu1;  /* 2 nv: the vehicle block's eigenvalues there, room for another g */
+	int *on;             /* non: the magnets on the girder (train index) */
+	int *pair;           /* npair x 2: their pairs m <= n */
+	double *prod;        /* npair x nm: phi_mi phi_ni */
+	double *dr, *di;     /* nm: 1 / (w_i^2 - w^2 + j w c_i) */
+	double *a1, *aall;   /* np x np: the single loop broken, every loop broken */
+	double complex *G;   /* kt x kt */
+	double complex *H;   /* kt x nv: G F */
+	double complex *S;   /* nv x nv */
+	double complex *X;   /* nv x kt */
+	double complex *Lm;  /* kt x kt: every loop's L */
+	double complex *U;   /* kt x kt: the girder's u per broken input */
+	int nb;              /* base grid points */
+	double *wb;          /* nb: rad/s */
+	double complex *rho; /* nb: det S_cl / det(j w I - A_vv) / |.| */
+	double complex *lam; /* nb x kt: eigenvalues of every loop's L */
+	int z_nominal;       /* right half-plane poles at the nominal gains; -2 not yet */
+	int z_vv1;           /* the vehicle block's, there */
+	double complex *mu1; /* 2 nv: the vehicle block's eigenvalues there, room for another g */
 };
 
 /* G(j w) into e->G (the on-girder magnets' entries; the others stay 0). */
@@ -219,7 +219,8 @@ static double complex rho_at(struct mg_bode_eval *e, double w)
 	double complex top = det_phase(e->S, nv);
 	for (int r = 0; r < nv; r++)
 		for (int c = 0; c < nv; c++)
-			e->S[(size_t)r * nv + c] = (r == c ? I * w : 0.0) - e->p.a[(size_t)r * np + c];
+			e->S[(size_t)r * nv + c] =
+			    (r == c ? I * w : 0.0) - e->p.a[(size_t)r * np + c];
 	return top * conj(det_phase(e->S, nv));
 }
 
@@ -261,8 +262,8 @@ static bool loci_at(struct mg_bode_eval *e, double w, double complex *lam)
 					l[m] -= cu * U[(size_t)x * kt + m];
 		}
 	}
-	return LAPACKE_zgeev(LAPACK_ROW_MAJOR, 'N', 'N', kt, e->Lm, kt, lam, NULL, kt, NULL,
-	                     kt) == 0;
+	return LAPACKE_zgeev(LAPACK_ROW_MAJOR, 'N', 'N', kt, e->Lm, kt, lam, NULL, kt, NULL, kt) ==
+	       0;
 }
 
 /* r_g = det(I + g L_all) / det(I + L_all) = prod_k (1 + g lam_k) / (1 + lam_k), unit. */
@@ -320,8 +321,8 @@ static double complex value_at(struct track *t, double w)
 }
 
 /* The phase's change from wa to wb (values va, vb), steps halved until each turns < 60 deg. */
-static double span_arg(struct track *t, double wa, double complex va, double wb,
-                       double complex vb, int depth)
+static double span_arg(struct track *t, double wa, double complex va, double wb, double complex vb,
+                       int depth)
 {
 	double inc = carg(vb * conj(va));
 	if ((fabs(inc) <= TURN_MAX && !near_pole(t, wa, wb)) || depth >= MAX_DEPTH) {
@@ -438,8 +439,8 @@ int mg_bode_eval_unstable(struct mg_bode_eval *e, double g, double *w_cross, boo
 		free(vals);
 		return -1;
 	}
-	struct track t = {.e = e, .g = g, .ok = true, .lam = vals + e->nb,
-	                  .mu = e->mu1 + e->p.nv, .mu1 = e->mu1};
+	struct track t = {
+	    .e = e, .g = g, .ok = true, .lam = vals + e->nb, .mu = e->mu1 + e->p.nv, .mu1 = e->mu1};
 	for (int k = 0; k < e->nb; k++)
 		vals[k] = ratio_of(e->lam + (size_t)k * kt, kt, g);
 	int turns = half_turns(&t, vals, &start);
@@ -478,8 +479,8 @@ static enum mg_status pairs_of(struct mg_bode_eval *e)
 	int kt = e->p.kt, nm = e->p.nm;
 	e->on = malloc(sizeof(int) * (size_t)kt);
 	e->pair = malloc(sizeof(int) * (size_t)kt * (size_t)(kt + 1));
-	e->prod = malloc(sizeof(double) * (size_t)kt * (size_t)(kt + 1) / 2 *
-	                 (size_t)(nm > 0 ? nm : 1));
+	e->prod =
+	    malloc(sizeof(double) * (size_t)kt * (size_t)(kt + 1) / 2 * (size_t)(nm > 0 ? nm : 1));
 	e->dr = malloc(sizeof(double) * 2 * (size_t)(nm > 0 ? nm : 1));
 	if (!e->on || !e->pair || !e->prod || !e->dr)
 		return MG_ERR_NOMEM;
