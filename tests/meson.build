@@ -24,6 +24,7 @@ c_tests = {
   'results' : ['unit', 60],
   'stats' : ['unit', 60],
   'bode' : ['unit', 60],
+  'bode_modal' : ['unit', 120],
   'layout' : ['unit', 60],
   'vbi' : ['unit', 120],
   'moments' : ['unit', 120],
@@ -122,6 +123,8 @@ benchmark('runs', bench_exe, workdir : meson.project_source_root())
 benchmark('startup', bash, args : [files('bench_startup.sh'), maglev],
   workdir : meson.project_source_root(), timeout : 300)
 benchmark('sweep_244', bash, args : [files('bench_sweep.sh'), maglev],
+  workdir : meson.project_source_root(), timeout : 300)
+benchmark('bode_girders', bash, args : [files('bench_bode.sh'), maglev],
   workdir : meson.project_source_root(), timeout : 300)
 
 # ---- the offscreen renderer (maglev render, plot), only when it is built ----

@@ -34,9 +34,9 @@ static void bind(void)
 		const char *e = dlerror();
 		snprintf(open_error, sizeof open_error, "%s", e ? e : file);
 	}
-	static const char *const names[] = {"LAPACKE_dgeev",  "LAPACKE_zgesv",
-	                                    "LAPACKE_dgesv",  "LAPACKE_dgbtrf",
-	                                    "LAPACKE_dgbtrs", "LAPACKE_dsytrf_rook"};
+	static const char *const names[] = {
+	    "LAPACKE_dgeev",  "LAPACKE_zgesv",       "LAPACKE_dgesv", "LAPACKE_dgbtrf",
+	    "LAPACKE_dgbtrs", "LAPACKE_dsytrf_rook", "LAPACKE_zgeev"};
 	void *f[sizeof names / sizeof names[0]];
 	for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
 		f[i] = lookup(h, names[i]);
@@ -61,6 +61,7 @@ static void bind(void)
 	memcpy(&table.dgbtrf, &f[3], sizeof table.dgbtrf);
 	memcpy(&table.dgbtrs, &f[4], sizeof table.dgbtrs);
 	memcpy(&table.dsytrf_rook, &f[5], sizeof table.dsytrf_rook);
+	memcpy(&table.zgeev, &f[6], sizeof table.zgeev);
 	bound = true;
 }
 

@@ -21,6 +21,7 @@ struct mg_lapack {
 	__typeof__(LAPACKE_dgbtrf) *dgbtrf;
 	__typeof__(LAPACKE_dgbtrs) *dgbtrs;
 	__typeof__(LAPACKE_dsytrf_rook) *dsytrf_rook;
+	__typeof__(LAPACKE_zgeev) *zgeev;
 };
 
 /*
