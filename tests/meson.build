@@ -193,5 +193,7 @@ if valgrind.found()
 endif
 test('seeds', bash, protocol : 'tap', args : [files('test_seeds.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 300)
+test('outputs', bash, protocol : 'tap', args : [files('test_outputs.sh'), maglev],
+  suite : 'unit', workdir : meson.project_source_root(), timeout : 120)
 test('rail_file_cli', bash, protocol : 'tap', args : [files('test_rail_file_cli.sh'), maglev],
   suite : 'unit', workdir : meson.project_source_root(), timeout : 120)

@@ -461,7 +461,8 @@ int mg_cmd_bode(int argc, char **argv)
 	struct mg_scene sc;
 	if (rc == MG_EXIT_OK)
 		rc = mg_load_scene(&args, &sc);
-	if (rc == MG_EXIT_OK && mg_refuse_outputs("bode", args.path, "--csv", csv, "--out", out))
+	if (rc == MG_EXIT_OK &&
+	    mg_refuse_outputs("bode", args.path, &sc, "--csv", csv, "--out", out))
 		rc = MG_EXIT_USAGE;
 	if (rc == MG_EXIT_OK)
 		rc = bode_check_loop(&sc, &lp);

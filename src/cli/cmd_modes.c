@@ -380,7 +380,7 @@ int mg_cmd_modes(int argc, char **argv)
 	int rc = mg_load_scene(&args, &sc);
 	if (rc)
 		return rc;
-	if (mg_refuse_outputs("modes", args.path, "--csv", csv, "--out", out))
+	if (mg_refuse_outputs("modes", args.path, &sc, "--csv", csv, "--out", out))
 		return MG_EXIT_USAGE;
 	if (sc.guideway.n_modes == 0) {
 		printf("guideway.modes = 0: a rigid guideway has no modes\n");

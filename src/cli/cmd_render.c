@@ -325,22 +325,31 @@ static bool check_out(const char *dir, bool *make)
 	return mg_check_out_dir("render", dir);
 }
 
-/* Whether the video, or a frame_N.png that --out DIR writes or --overwrite removes, is the
- * scene being read (said, true). */
-static bool scene_is_output(const struct request *rq)
+/* Whether in (at path) is named as a frame_N.png that --out DIR writes or removes (said). */
+static bool frame_is(const struct request *rq, const char *path, const struct mg_input *in)
 {
-	const struct mg_input in = {rq->args.path, "the scene"};
-	if (mg_refuse_input("render", "--video", rq->video, &in, 1, NULL))
-		return true;
-	const char *slash = strrchr(rq->args.path, '/'), *base = slash ? slash + 1 : rq->args.path;
+	const char *slash = strrchr(path, '/'), *base = slash ? slash + 1 : path;
 	int index;
 	char tail[8], frame[8192];
 	if (!rq->cfg.out_dir || sscanf(base, "frame_%d.%7s", &index, tail) != 2 ||
 	    strcmp(tail, "png") != 0)
 		return false;
 	snprintf(frame, sizeof frame, "%s/%s", rq->cfg.out_dir, base);
-	return mg_refuse_input("render", "--out", frame, &in, 1,
-	                       "render into another folder, or rename the scene");
+	return mg_refuse_input("render", "--out", frame, in, 1,
+	                       "render into another folder, or rename the file read");
+}
+
+/* Whether the video, or a frame_N.png that --out DIR writes or --overwrite removes, is the
+ * scene being read or its rail profile (said, true). */
+static bool scene_is_output(const struct request *rq, const struct mg_scene *sc)
+{
+	struct mg_input in[2];
+	int n = mg_scene_inputs(rq->args.path, sc, in);
+	if (mg_refuse_input("render", "--video", rq->video, in, n, NULL))
+		return true;
+	if (in[1].path && frame_is(rq, in[1].path, &in[1]))
+		return true;
+	return frame_is(rq, rq->args.path, &in[0]);
 }
 
 /* --video FILE: ffmpeg on PATH (into ffmpeg), the file's folder there, the file new
@@ -485,7 +494,7 @@ static int render_check_outputs(struct request *rq, struct render_plan *pl)
 static int render_check_scene(struct request *rq, const struct mg_scene *sc)
 {
 	struct mg_movie_config *cfg = &rq->cfg;
-	if (scene_is_output(rq))
+	if (scene_is_output(rq, sc))
 		return MG_EXIT_USAGE;
 	if (rq->span > sc->guideway.n_spans) {
 		fprintf(stderr, "maglev render: --span %d: the scene has spans 1 to %d\n", rq->span,

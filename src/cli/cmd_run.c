@@ -554,9 +554,12 @@ int mg_cmd_run(int argc, char **argv)
 	struct mg_scene sc;
 	if (rc == MG_EXIT_OK)
 		rc = mg_load_scene(&o.scene, &sc);
-	/* an output that is the scene being read would destroy it: refused before the run */
+	/* an output that is the scene or its rail being read would destroy it, one over a scene
+	 * or a sweep's rows would lose them: refused before the run */
 	if (rc == MG_EXIT_OK &&
-	    mg_refuse_outputs("run", o.scene.path, "--csv", o.csv, "--json", o.json))
+	    (mg_refuse_outputs("run", o.scene.path, &sc, "--csv", o.csv, "--json", o.json) ||
+	     mg_refuse_replacing("run", "--csv", o.csv, false, NULL) ||
+	     mg_refuse_replacing("run", "--json", o.json, false, NULL)))
 		rc = MG_EXIT_USAGE;
 	if (rc == MG_EXIT_OK && o.seeds && !mg_seeds_random("run", &sc))
 		rc = MG_EXIT_USAGE;

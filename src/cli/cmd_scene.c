@@ -195,8 +195,10 @@ int mg_cmd_check(int argc, char **argv)
 	if (rc)
 		return rc;
 	/* --write lists every key anew, without the file's comments and layout */
-	if (mg_refuse_input("check", "--write", write, &(struct mg_input){args.path, "the scene"},
-	                    1,
+	struct mg_input in[2];
+	mg_scene_inputs(args.path, &scene, in);
+	if (mg_refuse_input("check", "--write", write, &in[1], 1, NULL) ||
+	    mg_refuse_input("check", "--write", write, &in[0], 1,
 	                    "writing it would drop its comments; write to another file (or use "
 	                    "maglev tune --write, which keeps them, for gains)"))
 		return MG_EXIT_USAGE;

@@ -504,9 +504,9 @@ static int study_report(struct study *st, struct mg_out *rep, int n, double wall
 	}
 	double figs = mg_now_s() - t_figs;
 	fprintf(rep->f,
-	        "---\n%d runs of 12 spans plus the tuning and TR06 runs in %.2f s on %d threads; "
+	        "---\n%d runs of 12 spans plus the tuning and TR06 runs in %.2f s on %d thread%s; "
 	        "figures in %.2f s.\n",
-	        n, wall, st->threads, figs);
+	        n, wall, st->threads, st->threads == 1 ? "" : "s", figs);
 	if (!mg_out_close(rep, true, err, sizeof err)) {
 		fprintf(stderr, "maglev study: %s\n", err);
 		*kept = true;

@@ -213,15 +213,13 @@ static void write_rows(const struct mg_pool_progress *progress, void *user)
 }
 
 /* A long sweep says up front how long (the cost model of docs/model.md sec. 12). */
-static void say_estimate(double seconds, int n_runs, int jobs)
+static void say_estimate(double seconds, int n_runs, int jobs, bool file)
 {
 	int threads = mg_pool_threads(jobs, n_runs);
 	double wall = seconds / threads;
 	if (wall < 10.0)
 		return;
-	fprintf(stderr,
-	        "maglev sweep: %d runs, about %.0f %s on %d threads (estimated; Ctrl-C "
-	        "keeps the finished rows)\n",
+	fprintf(stderr, "maglev sweep: %d runs, about %.0f %s on %d thread%s (estimated%s)\n",
 	        n_runs,
 	        wall < 120    ? wall
 	        : wall < 7200 ? wall / 60
@@ -229,7 +227,8 @@ static void say_estimate(double seconds, int n_runs, int jobs)
 	        wall < 120    ? "s"
 	        : wall < 7200 ? "min"
 	                      : "h",
-	        threads);
+	        threads, threads == 1 ? "" : "s",
+	        file ? "; Ctrl-C keeps the finished rows" : "; no --csv: Ctrl-C keeps nothing");
 }
 
 static void usage(void)
@@ -238,7 +237,8 @@ static void usage(void)
 	    stderr,
 	    "usage: maglev sweep SCENE [--set k=v ...] (--speed FROM:TO:STEP | --over "
 	    "section.key=FROM:TO:STEP[UNIT]) [--over ...]\n"
-	    "                    [--seeds N] [--jobs N] [--shard K/N] [--csv FILE [--resume]] "
+	    "                    [--seeds N] [--jobs N] [--shard K/N] [--csv FILE [--resume | "
+	    "--overwrite]] "
 	    "[--json FILE] [--hold-gains] [--quiet]\n"
 	    "  --speed 100:700:10    is --over run.speed=100:700:10 km/h\n"
 	    "  a second --over crosses the first (first slow, second fast)\n"
@@ -255,7 +255,7 @@ struct sweep_args {
 	int n_axes, jobs, shard_k, shard_n;
 	int seeds; /* --seeds N: each point on N rails, its row their statistics (M-9.8) */
 	const char *csv_path, *json_path;
-	bool quiet, resume;
+	bool quiet, resume, overwrite; /* --overwrite: replace an earlier sweep's file */
 	bool hold; /* --hold-gains: the base scene's auto gains for every point (M-5.3) */
 	struct mg_scene unheld; /* --hold-gains: the base scene before its gains were held */
 };
@@ -288,6 +288,7 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 	    {.name = "--csv", .what = "a file name", .value = &a->csv_path},
 	    {.name = "--json", .what = "a file name", .value = &a->json_path},
 	    {.name = "--resume", .flag = &a->resume},
+	    {.name = "--overwrite", .flag = &a->overwrite},
 	    {.name = "--hold-gains", .flag = &a->hold},
 	    {.name = "--quiet", .alias = "-q", .flag = &a->quiet},
 	    MG_OPT_END};
@@ -311,6 +312,11 @@ static int parse_args(int argc, char **argv, struct sweep_args *a)
 	}
 	if (a->resume && !a->csv_path) {
 		fprintf(stderr, "maglev sweep: --resume needs --csv FILE: the file to continue\n");
+		return MG_EXIT_USAGE;
+	}
+	if (a->resume && a->overwrite) {
+		fprintf(stderr, "maglev sweep: --resume continues the file, --overwrite replaces "
+		                "it: give one\n");
 		return MG_EXIT_USAGE;
 	}
 	if (a->json_path && shard) {
@@ -668,16 +674,25 @@ static int finish_sweep(const struct sweep_args *a, struct mg_out *out, struct r
 	if (!path)
 		fflush(stdout); /* the rows before the message */
 	if (mg_interrupted) {
-		fprintf(stderr,
-		        "maglev sweep: interrupted: %d of %d runs finished and written%s%s "
-		        "(maglev sweep ... --resume continues it)\n",
-		        rw->written, g->n_todo, path ? " to " : "", path ? path : "");
+		if (path)
+			fprintf(
+			    stderr,
+			    "maglev sweep: interrupted: %d of %d runs finished and written to %s "
+			    "(maglev sweep ... --resume continues it)\n",
+			    rw->written, g->n_todo, path);
+		else /* no file: --resume has nothing to continue */
+			fprintf(
+			    stderr,
+			    "maglev sweep: interrupted: %d of %d runs %s; nothing was kept: give "
+			    "--csv FILE to keep rows, then --resume continues\n",
+			    rw->written, g->n_todo,
+			    rw->table ? "shown" : "written to standard output");
 		return MG_EXIT_INTERRUPTED;
 	}
 	if (!a->quiet) {
 		fprintf(stderr,
-		        "maglev sweep: %d runs (%d ended in contact) in %.2f s on %d threads",
-		        rw->written - kept->kept, rw->contacts, wall, used);
+		        "maglev sweep: %d runs (%d ended in contact) in %.2f s on %d thread%s",
+		        rw->written - kept->kept, rw->contacts, wall, used, used == 1 ? "" : "s");
 		if (a->seeds) /* a row: its point's rails */
 			fprintf(stderr, ", each of %d rails", a->seeds);
 		if (kept->kept)
@@ -732,7 +747,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 		return MG_EXIT_IO;
 	}
 	if (!a->quiet)
-		say_estimate(seconds * per, to_run * per, a->jobs);
+		say_estimate(seconds * per, to_run * per, a->jobs, a->csv_path != NULL);
 	mg_catch_interrupts(); /* before the file exists, so that Ctrl-C never leaves it behind */
 	signal(SIGXFSZ, SIG_IGN); /* a file size limit: a failed write (EFBIG), rows kept */
 	if (a->csv_path) {
@@ -787,6 +802,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 		rw.answer = &answer;
 	free(header);
 	int used = run_batches(a, base, g, &rw, batch, cap);
+	mg_progress_clear(); /* interrupted: what follows on a line of its own, not after the bar */
 	double wall = mg_now_s() - rw.t0;
 	struct mg_note_line notes[2];
 	int n_notes = find_notes(a, base, &rw, notes);
@@ -847,9 +863,15 @@ int mg_cmd_sweep(int argc, char **argv)
 		fprintf(stderr, "maglev sweep: %d of %d points are not valid scenes\n", bad,
 		        g.n_runs);
 		code = MG_EXIT_USAGE;
-	} else if (mg_refuse_outputs("sweep", a.scene.path, "--csv", a.csv_path, "--json",
-	                             a.json_path)) {
+	} else if (mg_refuse_outputs("sweep", a.scene.path, &base, "--csv", a.csv_path, "--json",
+	                             a.json_path) ||
+	           mg_refuse_replacing("sweep", "--csv", a.csv_path, a.resume || a.overwrite,
+	                               "--resume continues it, --overwrite replaces it") ||
+	           mg_refuse_replacing("sweep", "--json", a.json_path, a.overwrite,
+	                               "choose another file (--overwrite replaces it)")) {
 		code = MG_EXIT_USAGE;
+	} else if (!mg_out_probe("sweep", a.json_path)) { /* found now, not after every run */
+		code = MG_EXIT_IO;
 	} else if ((code = read_kept(&a, &base, &g, &kept)) == MG_EXIT_OK) {
 		code = run_and_write(&a, &base, &g, &kept);
 	}

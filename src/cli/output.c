@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 volatile sig_atomic_t mg_interrupted;
@@ -83,12 +84,21 @@ bool mg_refuse_input(const char *cmd, const char *option, const char *out,
 	return false;
 }
 
-bool mg_refuse_outputs(const char *cmd, const char *scene, const char *option_a, const char *a,
-                       const char *option_b, const char *b)
+int mg_scene_inputs(const char *scene_path, const struct mg_scene *sc, struct mg_input in[2])
 {
-	const struct mg_input in = {scene, "the scene"};
-	if (mg_refuse_input(cmd, option_a, a, &in, 1, NULL) ||
-	    mg_refuse_input(cmd, option_b, b, &in, 1, NULL))
+	const struct mg_rail_samples *rail = sc ? sc->irregularity.samples : NULL;
+	in[0] = (struct mg_input){scene_path, "the scene"};
+	in[1] = (struct mg_input){rail ? rail->path : NULL, "the rail profile (irregularity.file)"};
+	return 2;
+}
+
+bool mg_refuse_outputs(const char *cmd, const char *scene_path, const struct mg_scene *sc,
+                       const char *option_a, const char *a, const char *option_b, const char *b)
+{
+	struct mg_input in[2];
+	int n = mg_scene_inputs(scene_path, sc, in);
+	if (mg_refuse_input(cmd, option_a, a, in, n, NULL) ||
+	    mg_refuse_input(cmd, option_b, b, in, n, NULL))
 		return true;
 	if (a && b && (strcmp(a, b) == 0 || mg_file_same(a, b))) {
 		fprintf(stderr, "maglev %s: %s and %s both name %s; give each its own file\n", cmd,
@@ -175,6 +185,30 @@ int mg_decimals(double resolution)
 	return !(d >= 3.0) ? 3 : d > 12.0 ? 12 : (int)d;
 }
 
+static bool bar_open; /* a bar drawn and its line not ended */
+
+void mg_progress_clear(void)
+{
+	if (bar_open)
+		fprintf(stderr, "\r%*s\r", 79, "");
+	bar_open = false;
+}
+
+bool mg_out_probe(const char *cmd, const char *path)
+{
+	struct mg_out probe = {0};
+	char err[512];
+	struct stat st;
+	if (!path || (stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)))
+		return true; /* a device or FIFO is written in place: opening a FIFO would block */
+	if (!mg_out_open(&probe, path, err, sizeof err)) {
+		fprintf(stderr, "maglev %s: %s\n", cmd, err);
+		return false;
+	}
+	mg_out_close(&probe, false, err, sizeof err);
+	return true;
+}
+
 void mg_progress_bar(const struct mg_pool_progress *p)
 {
 	double eta = p->done ? p->elapsed / p->done * (p->total - p->done) : 0.0;
@@ -184,4 +218,5 @@ void mg_progress_bar(const struct mg_pool_progress *p)
 	        eta);
 	if (p->last)
 		fputc('\n', stderr);
+	bar_open = !p->last;
 }

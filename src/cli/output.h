@@ -47,13 +47,39 @@ struct mg_input {
 bool mg_refuse_input(const char *cmd, const char *option, const char *out,
                      const struct mg_input *in, int n, const char *hint);
 /**
- * The two outputs of a command that reads one scene (option_a a, option_b b;
- * either NULL: none) checked as every writer does: neither is the scene
- * (mg_refuse_input), nor are they one file ("maglev CMD: --csv and --json both
- * name F; give each its own file").  True (said) if refused.
+ * The files read for the scene sc loaded from scene_path (NULL or a built-in
+ * name that is no file: not compared): the scene, and with
+ * irregularity.profile = file the rail profile as opened ("the rail profile
+ * (irregularity.file)").  Fills in[0..1]; returns how many (always 2, an
+ * absent one with a NULL path).
  */
-bool mg_refuse_outputs(const char *cmd, const char *scene, const char *option_a, const char *a,
-                       const char *option_b, const char *b);
+int mg_scene_inputs(const char *scene_path, const struct mg_scene *sc, struct mg_input in[2]);
+/**
+ * The two outputs of a command that reads one scene (option_a a, option_b b;
+ * either NULL: none) checked as every writer does: neither is one of the
+ * scene's files (mg_scene_inputs, mg_refuse_input), nor are they one file
+ * ("maglev CMD: --csv and --json both name F; give each its own file").  True
+ * (said) if refused.
+ */
+bool mg_refuse_outputs(const char *cmd, const char *scene_path, const struct mg_scene *sc,
+                       const char *option_a, const char *a, const char *option_b, const char *b);
+/**
+ * What run and sweep check before they run: that out (option, "--csv"; NULL:
+ * none), if it exists as a regular file, holds no scene (its name ends in
+ * ".scene", or its first line that is not blank or a comment is a
+ * "[section]") and, unless sweep_ok, no sweep's rows (its second line is a
+ * "# maglev sweep" identity line).  Refused: "maglev CMD: OPTION OUT holds a
+ * scene; choose another file" or "... holds N rows of a sweep: HINT" (HINT
+ * NULL: "choose another file"), true.  output_held.c.
+ */
+bool mg_refuse_replacing(const char *cmd, const char *option, const char *out, bool sweep_ok,
+                         const char *sweep_hint);
+/**
+ * Whether path (NULL: nothing to check) can be written, found before a long
+ * command runs rather than after: opens it as mg_out_open does and removes
+ * the new file.  False with "maglev CMD: PATH: cannot write: REASON" said.
+ */
+bool mg_out_probe(const char *cmd, const char *path);
 
 /* Set (to the signal) by SIGINT, SIGTERM or SIGHUP once mg_catch_interrupts() ran. */
 extern volatile sig_atomic_t mg_interrupted;
@@ -86,6 +112,9 @@ int mg_decimals(double resolution);
 /** Draws a pool's progress on stderr as a bar, "\r[####   ] 12/61 runs, 1.2 s, 3.4 s left";
  * a newline after the last call. */
 void mg_progress_bar(const struct mg_pool_progress *p);
+/** A bar left unfinished (an interrupted pool) blanked, the cursor at its line's start, so
+ * that the next message is not written over it; nothing if no bar is open. */
+void mg_progress_clear(void);
 
 /** "completed", "contact", "lost", "diverged", "interrupted". */
 const char *mg_outcome_name(enum mg_status status);

@@ -820,9 +820,9 @@ static int vbi_run(struct vbi *w, int jobs, bool *kept)
 	}
 	fprintf(rep.f,
 	        "---\n%d runs (%d of the ladder, %d of Fryba's force, %d of the accelerating "
-	        "train) and the series in %.2f s on %d threads; the figures in %.2f s.\n",
+	        "train) and the series in %.2f s on %d thread%s; the figures in %.2f s.\n",
 	        N_JOBS + w->acc.n_jobs, N_LADDER, N_ALPHA + 1, w->acc.n_jobs, wall, w->threads,
-	        mg_now_s() - t_figs);
+	        w->threads == 1 ? "" : "s", mg_now_s() - t_figs);
 	if (!mg_out_close(&rep, true, err, sizeof err)) {
 		fprintf(stderr, "maglev study: %s\n", err);
 		return MG_EXIT_IO;
