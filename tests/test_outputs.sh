@@ -124,7 +124,33 @@ PY
 		bash -c "! grep -E 'runs, .* s left .' '$tmp/tty'"
 fi
 
-# ---- 5. one thread ----
+# ---- 5. small ones ----
+check_refused "--over a misspelt key: did you mean, as --set says" 2 \
+	"vehicle.gpa: unknown key, did you mean 'vehicle.gap'?" "$maglev" sweep default --over vehicle.gpa=1:2:1
+check_refused "--speed with a zero step: the step must be > 0" 2 "run.speed: STEP must be > 0 (got 100:700:0)" \
+	"$maglev" sweep default --speed 100:700:0
+check "a descending range is still taken" exit_code 0 "$maglev" sweep default --speed 300:200:-100 --csv "$tmp/down.csv" -q
+check_refused "criteria.gap_min in mm: a share of vehicle.gap" 2 \
+	"criteria.gap_min: is a share of vehicle.gap: a plain number or a percentage, e.g. 0.5 or 50 % (got '7.5mm')" \
+	"$maglev" run default --set criteria.gap_min=7.5mm -q
+check "run --seeds --strict, gap_min failing: exit 6" exit_code 6 \
+	"$maglev" run default --seeds 4 --strict -q --set criteria.gap_min=0.9
+check_showing "run --seeds --strict: no trailing comma (an ensemble has no where)" "$tmp/err" \
+	grep -Eqx "maglev run: --strict: gap_min failed, [0-9]+\.[0-9] % of its limit" "$tmp/err"
+check "run --strict, one rail: exit 6" exit_code 6 "$maglev" run default --strict -q --set criteria.gap_min=0.9
+check_showing "run --strict, one rail: its car" "$tmp/err" \
+	grep -Eqx "maglev run: --strict: gap_min failed, [0-9]+\.[0-9] % of its limit, car 1" "$tmp/err"
+if command -v script >/dev/null 2>&1 && script -qec true /dev/null >/dev/null 2>&1; then
+	script -qec "'$maglev' sweep default --speed 300:400:100 --over guideway.span_length=20:25:5 -q" \
+		/dev/null </dev/null | tr -d '\r' >"$tmp/table"
+	check_showing "a two-key table: a long key cut with a '.', not mid-word" "$tmp/table" \
+		grep -Eq "^ +speed span_len\. outcome" "$tmp/table"
+	check_showing "a two-key table: the first line names the key whole" "$tmp/table" \
+		grep -q "over run.speed x guideway.span_length" "$tmp/table"
+	check_showing "a two-key table: 80 columns" "$tmp/table" bash -c "! tail -n +2 '$tmp/table' | grep -q '.\{81\}'"
+else
+	skip "a two-key table's header (script(1) cannot give a pseudo-terminal here)"
+fi
 check "sweep --jobs 1" exit_code 0 "$maglev" sweep default --speed 100:200:100 --jobs 1 --csv "$tmp/one.csv"
 check_showing "on 1 thread, not 1 threads" "$tmp/err" grep -q "on 1 thread$" "$tmp/err"
 finish

@@ -60,6 +60,12 @@ bad_file "no header" "rail.csv:1: header must be 'x \[m\],r \[mm\]'"
 bad_file "wrong units" "rail.csv:1: r \[s\]: not a length unit"
 : >"$tmp/rail.csv"
 bad_file "empty" "rail.csv: empty: no header"
+# a spreadsheet's UTF-8 byte order mark before the header is no part of it
+{ printf '\xef\xbb\xbf'; profile 0.1 -1 400; } >"$tmp/rail.csv"
+check "a UTF-8 BOM before the header: accepted (exit 0)" exit_code 0 "$maglev" check "$tmp/f.scene"
+check_showing "a UTF-8 BOM: its 4011 samples read" "$tmp/out" grep -q "rail.csv: 4011 samples" "$tmp/out"
+{ printf '\xef\xbb'; profile 0.1 -1 400; } >"$tmp/rail.csv"
+bad_file "a BOM cut short" "rail.csv:1: header must be 'x \\[m\\],r \\[mm\\]'"
 
 # spacing and extent: the core's check, at the scene's line with the file's line
 profile 0.2 -1 400 >"$tmp/rail.csv"

@@ -97,8 +97,10 @@ void mg_run_say_failed(FILE *f, const struct mg_judgement *j)
 		char where[16];
 		where_text(v, where, sizeof where);
 		if (v->present && !v->pass)
-			fprintf(f, "maglev run: --strict: %s failed, %.1f %% of its limit, %s\n",
-			        short_name(v->c), 100.0 * v->use, where);
+			fprintf(
+			    f, "maglev run: --strict: %s failed, %.1f %% of its limit%s%s\n",
+			    short_name(v->c), 100.0 * v->use, where[0] ? ", " : "",
+			    where); /* an ensemble's X_k, or a result of no car or span: no where */
 	}
 }
 

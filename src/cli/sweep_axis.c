@@ -22,7 +22,10 @@ bool mg_axis_parse(const char *cmd, const char *spec, struct mg_axis *ax)
 	snprintf(name, sizeof name, "%.*s", (int)(eq - spec), spec);
 	ax->p = mg_param_find(name);
 	if (!ax->p) {
-		fprintf(stderr, "maglev %s: %s: unknown key (see maglev params)\n", cmd, name);
+		const char *near = mg_param_nearest(name);
+		fprintf(stderr, "maglev %s: %s: unknown key%s%s%s\n", cmd, name,
+		        near ? ", did you mean '" : " (see maglev params)", near ? near : "",
+		        near ? "'?" : "");
 		return false;
 	}
 	if (ax->p->kind != MG_KIND_REAL && ax->p->kind != MG_KIND_INT) {
@@ -65,8 +68,14 @@ bool mg_axis_parse(const char *cmd, const char *spec, struct mg_axis *ax)
 			return false;
 		}
 	}
+	if (ax->step == 0.0) { /* never leaves FROM (a STEP below 0 walks down to TO) */
+		fprintf(stderr, "maglev %s: %s: STEP must be %s (got %g:%g:%g)\n", cmd, name,
+		        ax->to >= ax->from ? "> 0" : "< 0, from FROM down to TO", ax->from, ax->to,
+		        ax->step);
+		return false;
+	}
 	double span = (ax->to - ax->from) / ax->step;
-	if (ax->step == 0.0 || span < -1e-9) {
+	if (span < -1e-9) {
 		fprintf(
 		    stderr,
 		    "maglev %s: %s: the range %g:%g:%g is empty (STEP must lead from FROM to TO)\n",

@@ -114,8 +114,12 @@ void mg_sweep_table_start(struct mg_sweep_table *t, FILE *f, const struct mg_axi
 	else
 		fputs("; the train's peaks\n", f);
 	/* the names, then their units (the governing criterion's use: value / limit, %) */
-	for (int a = 0; a < n_axes; a++)
-		fprintf(f, "%*.*s ", AXIS_WIDTH, AXIS_WIDTH, axis_name(&ax[a]));
+	for (int a = 0; a < n_axes; a++) { /* a longer key cut with a '.': "span_len." (the
+		                            * first line names it whole) */
+		const char *name = axis_name(&ax[a]);
+		bool cut = strlen(name) > AXIS_WIDTH;
+		fprintf(f, "%*.*s%s ", AXIS_WIDTH - cut, AXIS_WIDTH - cut, name, cut ? "." : "");
+	}
 	fprintf(f, "%-*s", OUTCOME_WIDTH, "outcome");
 	for (int k = 0; k < t->n_peaks; k++)
 		fprintf(f, " %*s", t->width[k], mg_results[t->peak[k]].symbol);

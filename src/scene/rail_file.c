@@ -2,7 +2,7 @@
  * irregularity.file: a measured rail profile (docs/model.md M-4.6), read
  * bounded into memory for the core, which does no I/O.
  *
- *     x [m],r [mm]        <- line 1: the header; r in any length unit
+ *     x [m],r [mm]        <- line 1: the header; r in any length unit (after a UTF-8 BOM)
  *     0,0.00
  *     0.0625,0.013
  *
@@ -196,7 +196,9 @@ static void parse_file(struct parse *p)
 		file_error(p, 0, "empty: no header 'x [m],r [mm]'");
 		return;
 	}
-	if (got < 0 || !parse_header(p, line))
+	/* a UTF-8 byte order mark (spreadsheets write one) is no part of the header */
+	const char *header = strncmp(line, "\xEF\xBB\xBF", 3) == 0 ? line + 3 : line;
+	if (got < 0 || !parse_header(p, header))
 		return;
 	while ((got = next_line(p, line)) > 0) {
 		if (!line[0])

@@ -87,6 +87,17 @@ static const char *nearest_key(const char *section, const char *key)
 	return best_d <= near_limit(key) ? best : NULL;
 }
 
+const char *mg_param_nearest(const char *name)
+{
+	char section[2 * NAME_MAX_LEN] = "";
+	const char *key = name, *dot = strchr(name, '.');
+	if (dot) {
+		snprintf(section, sizeof section, "%.*s", (int)(dot - name), name);
+		key = dot + 1;
+	}
+	return nearest_key(section, key);
+}
+
 static bool section_known(const char *name)
 {
 	for (int i = 0; i < mg_param_count; i++)
@@ -580,14 +591,7 @@ static int set_unchecked(struct mg_scene *scene, const char *assignment, const c
 	snprintf(full, sizeof full, "%.*s", n, name);
 	const struct mg_param *p = mg_param_find(full);
 	if (!p) {
-		char section[2 * NAME_MAX_LEN] = "";
-		const char *key = full;
-		const char *dot = strchr(full, '.');
-		if (dot) {
-			snprintf(section, sizeof section, "%.*s", (int)(dot - full), full);
-			key = dot + 1;
-		}
-		const char *near = nearest_key(section, key);
+		const char *near = mg_param_nearest(full);
 		diag(diags, "%s: %s: unknown key%s%s%s", where, full,
 		     near ? ", did you mean '" : "", near ? near : "", near ? "'?" : "");
 		return 1;

@@ -176,6 +176,22 @@ static void bare_hint(const struct mg_param *p, double v, const char *b, int n, 
  * in SI (files and --set); a bare SI number out of range says what it was
  * taken as and how to write what was probably meant.
  */
+/*
+ * A share (SI "1", shown in %) given with a unit of something else, "7.5mm":
+ * what it is a share of, rather than "must be a plain number".  criteria.gap_min
+ * is one of vehicle.gap (criteria.def, M-9.7: its help says "a share of h0").
+ */
+static void share_hint(const struct mg_param *p, const char *b, int n, char *why, size_t whylen)
+{
+	if (strcmp(p->si_unit, "1") != 0 || strcmp(p->show_unit, "%") != 0 ||
+	    strncmp(why, "must be a plain number", 22) != 0)
+		return;
+	mg_say(why, whylen,
+	       "is a share%s: a plain number or a percentage, e.g. 0.5 or 50 %% (got "
+	       "'%.*s')",
+	       strstr(p->help, "share of h0") ? " of vehicle.gap" : "", n, b);
+}
+
 static int parse_real_in(const struct mg_param *p, const char *text, const char *bare_unit,
                          double *out, char *why, size_t whylen)
 {
@@ -215,8 +231,10 @@ static int parse_real_in(const struct mg_param *p, const char *text, const char 
 		       p->name, range);
 		return -1;
 	}
-	if (mg_quantity_parse(text, p->si_unit, p->show_unit, &v, why, whylen))
+	if (mg_quantity_parse(text, p->si_unit, p->show_unit, &v, why, whylen)) {
+		share_hint(p, b, n, why, whylen);
 		return -1;
+	}
 	if (check_range(p, v, b, n, why, whylen)) {
 		if (bare && strcmp(p->show_unit, p->si_unit) != 0)
 			bare_hint(p, v, b, n, why, whylen);

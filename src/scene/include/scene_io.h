@@ -83,6 +83,10 @@ int mg_scene_notes(const struct mg_scene *scene, const char *where, struct mg_di
  */
 int mg_scene_read_rail_file(struct mg_scene *scene, const char *scene_path, struct mg_diags *diags);
 
+/** The parameter's name nearest to name ("section.key" or a bare key, as typed), for "did you
+ * mean": the one `--set` and scene files suggest; NULL if none is near. */
+const char *mg_param_nearest(const char *name);
+
 /** mg_scene_read() from the NUL-terminated text; name stands for PATH in messages. */
 int mg_scene_read_string(const char *text, const char *name, struct mg_scene *scene,
                          struct mg_diags *diags);
