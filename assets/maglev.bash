@@ -10,7 +10,7 @@ _maglev_options()
 	case $1 in
 	run) echo --set --csv --json --every --seeds --jobs --quiet --strict ;;
 	check) echo --set --write ;;
-	sweep) echo --set --speed --over --seeds --jobs --shard --csv --resume --json --hold-gains --quiet ;;
+	sweep) echo --set --speed --over --seeds --jobs --shard --csv --resume --overwrite --json --hold-gains --quiet ;;
 	poles) echo --set ;;
 	modes) echo --set --csv --out ;;
 	bode) echo --set --car --magnet --rigid --from --to --points --csv --out ;;

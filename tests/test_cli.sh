@@ -144,7 +144,8 @@ check "Ctrl-C: exit 130" test $rc -eq 130
 check "Ctrl-C: says how far it got" grep -Eq "interrupted: [0-9]+ of 6001 runs finished and written" "$tmp/err"
 check "Ctrl-C: finished rows kept, whole" bash -c "test \$(grep -vc '^#' '$tmp/int.csv') -gt 2 && tail -c 1 '$tmp/int.csv' | od -c | grep -q '\\n'"
 
-check "sweep of an integer key" exit_code 0 "$maglev" sweep scenes/default.scene --over guideway.spans=1:3:1 --csv "$tmp/int.csv" -q
+# int.csv holds the interrupted sweep's rows: replacing them takes --overwrite (test_outputs.sh)
+check "sweep of an integer key" exit_code 0 "$maglev" sweep scenes/default.scene --over guideway.spans=1:3:1 --csv "$tmp/int.csv" --overwrite -q
 check "sweep of an integer key: 3 rows" test "$(grep -vc '^#' "$tmp/int.csv")" -eq 4
 check "the same key swept twice: exit 2" exit_code 2 "$maglev" sweep scenes/default.scene --speed 300:500:100 --over run.speed=1:2:1
 "$maglev" sweep scenes/default.scene --speed 300:500:50 --shard 2/2 --set vehicle.gap=20mm --csv "$tmp/other2.csv" --quiet >/dev/null 2>&1

@@ -464,6 +464,9 @@ int mg_cmd_bode(int argc, char **argv)
 	if (rc == MG_EXIT_OK &&
 	    mg_refuse_outputs("bode", args.path, &sc, "--csv", csv, "--out", out))
 		rc = MG_EXIT_USAGE;
+	/* the outputs opened now, not after the response is computed and printed */
+	if (rc == MG_EXIT_OK && (!mg_out_probe("bode", csv) || !mg_out_probe("bode", out)))
+		rc = MG_EXIT_IO;
 	if (rc == MG_EXIT_OK)
 		rc = bode_check_loop(&sc, &lp);
 	if (rc != MG_EXIT_OK)

@@ -382,6 +382,8 @@ int mg_cmd_modes(int argc, char **argv)
 		return rc;
 	if (mg_refuse_outputs("modes", args.path, &sc, "--csv", csv, "--out", out))
 		return MG_EXIT_USAGE;
+	if (!mg_out_probe("modes", csv) || !mg_out_probe("modes", out))
+		return MG_EXIT_IO; /* found now, not after the modes are printed */
 	if (sc.guideway.n_modes == 0) {
 		printf("guideway.modes = 0: a rigid guideway has no modes\n");
 		return MG_EXIT_OK;

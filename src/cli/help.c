@@ -111,7 +111,9 @@ static const struct mg_help commands[] = {
      "and reactions are "
      "in the JSON: every span's mid-span moment, every support's moment and reaction. Files are "
      "written to a temporary name and renamed: an interrupted run writes "
-     "nothing.",
+     "nothing. An output that is the scene or its rail profile (irregularity.file), or "
+     "that would replace a scene or a sweep's rows, is refused (exit 2) before the run; an "
+     "earlier run's CSV or JSON is replaced.",
      {ARG_SCENE,
       OPT_SET,
       {"--csv FILE",
@@ -178,7 +180,7 @@ static const struct mg_help commands[] = {
     {"sweep",
      "SCENE [--set ...]\n(--speed FROM:TO:STEP | --over section.key=FROM:TO:STEP[UNIT])\n"
      "[--over ...] [--seeds N] [--jobs N] [--shard K/N]\n"
-     "[--csv FILE [--resume]] [--json FILE] [--hold-gains] [--quiet]",
+     "[--csv FILE [--resume | --overwrite]] [--json FILE] [--hold-gains] [--quiet]",
      "peak responses and ride comfort over a range, one CSV row per run",
      "Runs SCENE at every point of a range of one numeric key, or of two crossed, on all "
      "cores, with a progress bar when stderr is a terminal. It writes one CSV row per run: the "
@@ -203,7 +205,11 @@ static const struct mg_help commands[] = {
      "it, docs/model.md M-5.3). A run that ends in contact "
      "is a row, not a failure. Ctrl-C or SIGTERM writes every finished row (exit 130); a "
      "write that fails (a full disk) stops the sweep and keeps its whole rows (exit 1); "
-     "--resume continues either. Its memory does not grow with the number of runs.",
+     "--resume continues either (without --csv nothing is kept: the rows were only shown). "
+     "An output that is the scene or its rail profile (irregularity.file), or that would "
+     "replace a scene, or a sweep's rows without --resume or --overwrite, is refused "
+     "(exit 2) before any run; --json FILE is opened before the runs too. Its memory does not "
+     "grow with the number of runs.",
      {ARG_SCENE,
       OPT_SET,
       {"--speed FROM:TO:STEP", "speeds in km/h: the same as --over run.speed=FROM:TO:STEPkm/h"},
@@ -234,6 +240,9 @@ static const struct mg_help commands[] = {
                    "verified (header, identity line, field count, check, shard, swept values) "
                    "or the file is refused with the reason; only a regular file is read, "
                    "bounded; FILE.tmp.PID.N left by a killed sweep is read too"},
+      {"--overwrite", "replace --csv FILE (or --json FILE) though it holds an earlier "
+                      "sweep's rows, which is otherwise refused ('FILE holds N rows of a "
+                      "sweep: --resume continues it, --overwrite replaces it'); never a scene"},
       {"--json FILE", "write the sweep's answer as JSON: the axes, the limits, the allowed "
                       "value(s), the governing criterion, the failing bands and each point's "
                       "uses (a whole sweep: not with --shard)"},
