@@ -81,8 +81,9 @@ static long count_rows(FILE *f)
 static enum held what_file_holds(const char *path, long *rows)
 {
 	struct stat st;
-	if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
-		return HELD_OTHER; /* none yet, or a device, FIFO or folder: not looked into */
+	if (strcmp(path, "-") == 0 || stat(path, &st) != 0 || !S_ISREG(st.st_mode))
+		return HELD_OTHER; /* stdout, none yet, or a device, FIFO or folder: not looked into
+		                    */
 	FILE *f = fopen(path, "r");
 	if (!f)
 		return ends_with(path, ".scene") ? HELD_SCENE : HELD_OTHER;
