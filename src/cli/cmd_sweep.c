@@ -476,9 +476,11 @@ static void say_coarse(const struct sweep_args *a, const struct mg_scene *base, 
 	char coarse[1024];
 	bool to_stdout = !tabled && (!a->csv_path || strcmp(a->csv_path, "-") == 0);
 	if (!failed && !mg_interrupted && !to_stdout &&
-	    mg_sweep_coarse_refs(base, a->ax, a->n_axes, coarse, sizeof coarse) > 0)
-		fprintf(stderr, "maglev sweep: note: " MG_COARSE_TEXT "%s; refine the step there\n",
-		        coarse);
+	    mg_sweep_coarse_refs(base, a->ax, a->n_axes, coarse, sizeof coarse) > 0) {
+		char text[1200];
+		snprintf(text, sizeof text, MG_COARSE_TEXT "%s; refine the step there", coarse);
+		mg_note_stderr("maglev sweep: note:", text);
+	}
 }
 
 /* The notes of a whole sweep (every run of one shard-less sweep written): how many. */
@@ -835,7 +837,7 @@ static int run_and_write(const struct sweep_args *a, const struct mg_scene *base
 	for (int k = 0; k < n_notes && rc == MG_EXIT_OK; k++) { /* even with --quiet */
 		char text[512];
 		mg_note_text(&notes[k], text, sizeof text);
-		fprintf(stderr, "maglev sweep: note: %s\n", text);
+		mg_note_stderr("maglev sweep: note:", text);
 	}
 	if (note)
 		mg_sweep_note_free(note);

@@ -220,3 +220,23 @@ void mg_progress_bar(const struct mg_pool_progress *p)
 		fputc('\n', stderr);
 	bar_open = !p->last;
 }
+
+void mg_note_stderr(const char *prefix, const char *text)
+{
+	if (!isatty(STDERR_FILENO)) {
+		fprintf(stderr, "%s %s\n", prefix, text);
+		return;
+	}
+	int at = fprintf(stderr, "%s", prefix);
+	for (const char *p = text; *p;) {
+		p += strspn(p, " ");
+		int n = (int)strcspn(p, " ");
+		if (n == 0)
+			break;
+		if (at + 1 + n > 79 && at > 2)
+			at = fprintf(stderr, "\n ") - 1;
+		at += fprintf(stderr, " %.*s", n, p);
+		p += n;
+	}
+	fputc('\n', stderr);
+}

@@ -115,6 +115,9 @@ void mg_progress_bar(const struct mg_pool_progress *p);
 /** A bar left unfinished (an interrupted pool) blanked, the cursor at its line's start, so
  * that the next message is not written over it; nothing if no bar is open. */
 void mg_progress_clear(void);
+/** "PREFIX TEXT\n" on stderr: broken at blanks into lines of at most 79 columns, the next
+ * ones indented by two, when stderr is a terminal; one line otherwise (a log greps it). */
+void mg_note_stderr(const char *prefix, const char *text);
 
 /** "completed", "contact", "lost", "diverged", "interrupted". */
 const char *mg_outcome_name(enum mg_status status);
