@@ -30,28 +30,15 @@ struct run_opts {
  * magnet and per span, each car's (magnet's, span's) channels together,
  * as 1-based name_k (a train's car channels as car2_name).  Every value SI.
  */
-static const enum mg_per column_groups[] = {MG_PER_RUN, MG_PER_CAR, MG_PER_COUPLER, MG_PER_MAGNET,
-                                            MG_PER_SPAN};
-enum { N_GROUPS = sizeof column_groups / sizeof column_groups[0] };
-
-/* How many of a group's instances a run of sc has. */
-static int group_count(const struct mg_scene *sc, enum mg_per per)
-{
-	for (int c = 0; c < MG_CH_COUNT; c++)
-		if (mg_channels[c].per == per)
-			return mg_channel_count(&mg_channels[c], sc);
-	return 0;
-}
-
 static void csv_header(FILE *f, const struct mg_scene *sc)
 {
 	bool first = true;
-	for (int g = 0; g < N_GROUPS; g++) {
-		int n = group_count(sc, column_groups[g]);
+	for (int g = 0; g < MG_CHANNEL_GROUPS; g++) {
+		int n = mg_channel_group_count(sc, mg_channel_groups[g]);
 		for (int i = 0; i < n; i++)
 			for (int c = 0; c < MG_CH_COUNT; c++) {
 				const struct mg_channel *ch = &mg_channels[c];
-				if (ch->per != column_groups[g] || !(ch->flags & MG_CH_CSV) ||
+				if (ch->per != mg_channel_groups[g] || !(ch->flags & MG_CH_CSV) ||
 				    !mg_channel_present(ch, sc))
 					continue;
 				char name[64];
@@ -67,12 +54,12 @@ static void csv_row(FILE *f, const struct mg_sim *sim, const struct mg_scene *sc
                     int x_digits)
 {
 	bool first = true;
-	for (int g = 0; g < N_GROUPS; g++) {
-		int n = group_count(sc, column_groups[g]);
+	for (int g = 0; g < MG_CHANNEL_GROUPS; g++) {
+		int n = mg_channel_group_count(sc, mg_channel_groups[g]);
 		for (int i = 0; i < n; i++)
 			for (int c = 0; c < MG_CH_COUNT; c++) {
 				const struct mg_channel *ch = &mg_channels[c];
-				if (ch->per != column_groups[g] || !(ch->flags & MG_CH_CSV) ||
+				if (ch->per != mg_channel_groups[g] || !(ch->flags & MG_CH_CSV) ||
 				    !mg_channel_present(ch, sc))
 					continue;
 				double v = mg_channel_value(ch->id, sim, i) + 0.0; /* -0 as 0 */

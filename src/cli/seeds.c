@@ -72,27 +72,15 @@ void mg_seeds_range(const struct mg_scene *sc, int n, char *buf, size_t len)
 
 /* ---- the CSV's columns and each run's rows ---- */
 
-static const enum mg_per column_groups[] = {MG_PER_RUN, MG_PER_CAR, MG_PER_COUPLER, MG_PER_MAGNET,
-                                            MG_PER_SPAN};
-enum { N_GROUPS = sizeof column_groups / sizeof column_groups[0] };
-
-static int group_count(const struct mg_scene *sc, enum mg_per per)
-{
-	for (int c = 0; c < MG_CH_COUNT; c++)
-		if (mg_channels[c].per == per)
-			return mg_channel_count(&mg_channels[c], sc);
-	return 0;
-}
-
 int mg_seeds_columns(const struct mg_scene *sc, struct mg_seeds_column *cols)
 {
 	int n = 0;
-	for (int g = 0; g < N_GROUPS; g++) {
-		int count = group_count(sc, column_groups[g]);
+	for (int g = 0; g < MG_CHANNEL_GROUPS; g++) {
+		int count = mg_channel_group_count(sc, mg_channel_groups[g]);
 		for (int i = 0; i < count; i++)
 			for (int c = 0; c < MG_CH_COUNT; c++) {
 				const struct mg_channel *ch = &mg_channels[c];
-				if (ch->per != column_groups[g] || !(ch->flags & MG_CH_CSV) ||
+				if (ch->per != mg_channel_groups[g] || !(ch->flags & MG_CH_CSV) ||
 				    !mg_channel_present(ch, sc))
 					continue;
 				if (cols)

@@ -11,6 +11,15 @@ const struct mg_channel mg_channels[MG_CH_COUNT] = {
 #undef MG_CHANNEL
 };
 
+const enum mg_per mg_channel_groups[MG_CHANNEL_GROUPS] = {MG_PER_RUN, MG_PER_CAR, MG_PER_COUPLER,
+                                                          MG_PER_MAGNET, MG_PER_SPAN};
+
+int mg_channel_group_count(const struct mg_scene *scene, enum mg_per per)
+{
+	const struct mg_channel c = {.per = per};
+	return mg_channel_count(&c, scene);
+}
+
 int mg_channel_count(const struct mg_channel *c, const struct mg_scene *scene)
 {
 	int cars = mg_train_cars(scene);

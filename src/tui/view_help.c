@@ -128,22 +128,13 @@ static void help_draw(struct tui *t, struct rect r)
 
 static bool help_key(struct tui *t, int key)
 {
-	int *scroll = &state(t)->scroll;
-	switch (key) {
-	case TK_UP:
-	case 'k': --*scroll; return true;
-	case TK_DOWN:
-	case 'j': ++*scroll; return true;
-	case TK_ESC: t->view = VIEW_RUN; return true;
-	}
-	if (key == TK_PGDN || key == TK_PGUP) { /* a page: the body less a line */
-		int rows, cols;
-		term_size(&rows, &cols);
-		int page = rows - 4 - 2 > 1 ? rows - 4 - 2 : 1;
-		*scroll += key == TK_PGUP ? -page : page;
+	if (key == TK_ESC) {
+		t->view = VIEW_RUN;
 		return true;
 	}
-	return false;
+	int rows, cols; /* a page: the body less a line */
+	term_size(&rows, &cols);
+	return tui_scroll_key(&state(t)->scroll, key, rows - 4 - 2 > 1 ? rows - 4 - 2 : 1);
 }
 
 const struct view_ops view_help = {

@@ -224,16 +224,7 @@ static void modes_draw(struct tui *t, struct rect r)
 
 static bool modes_key(struct tui *t, int key)
 {
-	int *scroll = &state(t)->scroll;
-	switch (key) {
-	case TK_UP:
-	case 'k': --*scroll; return true;
-	case TK_DOWN:
-	case 'j': ++*scroll; return true;
-	case TK_PGUP: *scroll -= 10; return true;
-	case TK_PGDN: *scroll += 10; return true;
-	}
-	return false;
+	return tui_scroll_key(&state(t)->scroll, key, 10);
 }
 
 static void modes_finish(struct tui *t)

@@ -170,3 +170,16 @@ void views_finish(struct tui *t)
 		t->view_state[v] = NULL;
 	}
 }
+
+bool tui_scroll_key(int *scroll, int key, int page)
+{
+	switch (key) {
+	case TK_UP:
+	case 'k': --*scroll; return true;
+	case TK_DOWN:
+	case 'j': ++*scroll; return true;
+	case TK_PGUP: *scroll -= page; return true;
+	case TK_PGDN: *scroll += page; return true;
+	}
+	return false;
+}

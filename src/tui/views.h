@@ -50,6 +50,9 @@ enum { LABEL_W = 8 };
 
 /* Formats a number as maglev run does (%.4g) with its unit. */
 void fmt_value(char *buf, size_t len, double v, const char *unit);
+/** The scrolling keys of a view's list (k Up, j Down a line; PgUp, PgDn by page lines) on
+ * *scroll; false for another key. */
+bool tui_scroll_key(int *scroll, int key, int page);
 /** A run's wall time: "54.3 ms", or "3.26 s" from a second on. */
 void fmt_wall(char *buf, size_t len, double seconds);
 /** a against b as "+53.7 %", " 0.0 %" when below the digit shown (never "-0.0 %"). */

@@ -36,6 +36,13 @@ extern const struct mg_channel mg_channels[MG_CH_COUNT];
 
 /** How many values the channel has in a run of scene: 1, C, C - 1, C K or N. */
 int mg_channel_count(const struct mg_channel *c, const struct mg_scene *scene);
+
+/* The order of a run's time-history columns by instance: the run's own first, then per car,
+ * per coupler, per magnet and per span (each instance's channels together). */
+#define MG_CHANNEL_GROUPS 5
+extern const enum mg_per mg_channel_groups[MG_CHANNEL_GROUPS];
+/** How many instances of group per a run of scene has (1, C, C - 1, C K, N). */
+int mg_channel_group_count(const struct mg_scene *scene, enum mg_per per);
 /** Its i-th name in a run of scene ("gap_3" for i = 2, "car2_body_acc" for i = 1 of
  * a train, "body_acc" of one car) into buf. */
 void mg_channel_name(const struct mg_channel *c, const struct mg_scene *scene, int i, char *buf,
