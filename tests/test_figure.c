@@ -10,6 +10,7 @@
 
 #include <math.h>
 #include <png.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -187,9 +188,50 @@ static void check_limits(void)
 	free(px);
 }
 
+/* The legend's width of two curves labelled a and b, b within 0.1 % of a (near) or not. */
+static double legend_width(const char *a, const char *b, bool near)
+{
+	enum { N = 21 };
+	double x[N], y1[N], y2[N];
+	for (int i = 0; i < N; i++) {
+		x[i] = i;
+		y1[i] = 1.0 + 0.1 * i;
+		y2[i] = near ? y1[i] * (1.0 + 2e-4) : 3.0 - 0.1 * i;
+	}
+	struct mg_fig_series s[2] = {{a, x, y1, N, 0, 0}, {b, x, y2, N, 0, 0}};
+	struct mg_fig fig = {.panels = {{"a [m/s^2]"}}, .n_panels = 1, .series = s, .n_series = 2};
+	char err[512];
+	struct mg_fig_layout l;
+	FILE *f = tmpfile();
+	bool ok =
+	    f &&
+	    mg_fig_write(
+	        &fig,
+	        &(struct mg_fig_page){
+	            .format = MG_FIG_PNG, .file = f, .width = 1600, .height = 1000, .dpi = 200},
+	        &l, err, sizeof err);
+	if (f)
+		fclose(f);
+	return ok ? l.legend[0][2] : NAN;
+}
+
+/* A curve within 0.1 % of another is said so by what tells their labels apart ("(within
+ * 0.1 % of MG-1)"), not the other's whole label, which the study's long labels cut. */
+static void check_near_label(void)
+{
+	const char *a = "MG-1, flux-gap, 0.1 m settlement bowl",
+	           *b = "MG-2, flux-gap, 0.1 m settlement bowl";
+	double apart = legend_width(a, b, false), near = legend_width(a, b, true);
+	mg_check(near > apart && near < 1.8 * apart,
+	         "a near curve's legend: its label and the part of the other's that differs "
+	         "(%.0f px against %.0f px without the note; the whole other label doubles it)",
+	         near, apart);
+}
+
 int main(void)
 {
 	check_limits();
+	check_near_label();
 	/* two quantities of two units: a rising acceleration and a gap falling, sharing x */
 	enum { N = 41 };
 	double x[N], acc[N], acc2[N], gap[N];

@@ -9,6 +9,7 @@
 #include <cairo.h>
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -106,14 +107,41 @@ double fig_px_y(const struct frame *fr, int p, double y)
 	       (y - fr->l.y0[p]) / (fr->l.y1[p] - fr->l.y0[p]) * (fr->l.bottom[p] - fr->l.top[p]);
 }
 
+/* The parts of label other (", "-separated) that label mine does not have, into buf: how
+ * a reader tells the two apart ("MG-1" of "MG-1, flux-gap, no settlement" beside
+ * "MG-2, flux-gap, no settlement"); the whole label when they share none or all. */
+static void differing_parts(const char *other, const char *mine, char *buf, size_t n)
+{
+	size_t k = 0;
+	buf[0] = '\0';
+	for (const char *p = other; *p;) {
+		size_t len = strcspn(p, ",");
+		bool shared = false;
+		for (const char *q = mine; *q && !shared;) {
+			size_t l2 = strcspn(q, ",");
+			shared = l2 == len && strncmp(p, q, len) == 0;
+			q += l2;
+			q += strspn(q, ", ");
+		}
+		if (!shared && k + len + 3 < n)
+			k += (size_t)snprintf(buf + k, n - k, "%s%.*s", k ? ", " : "", (int)len, p);
+		p += len;
+		p += strspn(p, ", ");
+	}
+	if (k == 0 || strlen(buf) == strlen(other))
+		snprintf(buf, n, "%s", other);
+}
+
 void fig_legend_label(const struct mg_fig *fg, const struct frame *fr, int s, char *buf, size_t n)
 {
 	int j = fr->same[s] ? fr->same[s] - 1 : fr->near[s] ? fr->near[s] - 1 : -1;
 	const char *other = j >= 0 && fg->series[j].label ? fg->series[j].label : "another";
+	char who[200];
+	differing_parts(other, fg->series[s].label ? fg->series[s].label : "", who, sizeof who);
 	if (fr->same[s])
-		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label, other);
+		snprintf(buf, n, "%s (identical to %s)", fg->series[s].label, who);
 	else if (fr->near[s])
-		snprintf(buf, n, "%s (within 0.1 %% of %s)", fg->series[s].label, other);
+		snprintf(buf, n, "%s (within 0.1 %% of %s)", fg->series[s].label, who);
 	else
 		snprintf(buf, n, "%s", fg->series[s].label);
 }
