@@ -155,9 +155,10 @@ mkdir "$tmp/c"
 array=$(sed -n 's/.*array job \([0-9]*\).*/\1/p' "$tmp/c.out")
 merge=$(sed -n 's/.*the merge as job \([0-9]*\).*/\1/p' "$tmp/c.out")
 task2_running() { timeout 5 squeue -h -o '%i %T' | grep -qx "${array}_2 RUNNING"; }
-rows2() { grep -c '^[0-9]' "$tmp/c/sweep.csv.shard-2-of-4.csv" 2>/dev/null; }
-# cancelled once its first batch of rows is in its file (rows come 32 a batch): on a busy
-# machine a fixed wait could cancel it before any row, or after its last
+# the shard's rows so far: a running sweep keeps them in FILE.tmp.PID.N until it ends
+rows2() { cat "$tmp/c/sweep.csv.shard-2-of-4.csv"* 2>/dev/null | grep -c '^[0-9]'; }
+# cancelled once its first rows are written (rows come 32 a batch): on a busy machine a
+# fixed wait could cancel it before any row, or after its last
 if wait_for task2_running 120 && wait_for '[ "$(rows2)" -ge 1 ]' 120; then
 	scancel "${array}_2"
 	ok "task 2 cancelled while it ran, with $(rows2) rows written"
@@ -176,7 +177,7 @@ merge_says_missing() {
 			"$tmp/c/maglev-merge-$merge.log"
 }
 check "the merge fails, saying which runs are missing" merge_says_missing
-kept=$(rows2)
+kept=$(grep -c '^[0-9]' "$tmp/c/sweep.csv.shard-2-of-4.csv" 2>/dev/null)
 check "the cancelled shard kept its finished rows, fewer than its share ($kept of 150)" \
 	test "${kept:-0}" -ge 1 -a "${kept:-0}" -lt 150
 # the header's second recovery: shard 2 of 4 again by its index, then a merge after it
