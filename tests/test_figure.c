@@ -35,6 +35,26 @@ static unsigned char *read_png(FILE *f, int *w, int *h)
 	return px;
 }
 
+/* fig drawn as a W x H px PNG at dpi, its pixels read back (free them; NULL with err set
+ * when it could not be drawn or read) and its layout in *l. */
+static unsigned char *draw_png(const struct mg_fig *fig, int W, int H, int dpi,
+                               struct mg_fig_layout *l, int *w, int *h, char *err, size_t len)
+{
+	FILE *f = tmpfile();
+	snprintf(err, len, "no temporary file");
+	bool ok =
+	    f &&
+	    mg_fig_write(fig,
+	                 &(struct mg_fig_page){
+	                     .format = MG_FIG_PNG, .file = f, .width = W, .height = H, .dpi = dpi},
+	                 l, err, len);
+	*w = *h = 0;
+	unsigned char *px = ok ? read_png(f, w, h) : NULL;
+	if (f)
+		fclose(f);
+	return px;
+}
+
 static const unsigned char *at(const unsigned char *px, int w, double x, double y)
 {
 	return px + ((size_t)floor(y) * (size_t)w + (size_t)floor(x)) * 3;
@@ -95,17 +115,8 @@ static void band_check(void)
 	                     .n_bands = 1};
 	char err[512];
 	struct mg_fig_layout l;
-	FILE *f = tmpfile();
-	bool ok =
-	    f && mg_fig_write(
-	             &fig,
-	             &(struct mg_fig_page){
-	                 .format = MG_FIG_PNG, .file = f, .width = 800, .height = 500, .dpi = 100},
-	             &l, err, sizeof err);
 	int w = 0, h = 0;
-	unsigned char *px = ok ? read_png(f, &w, &h) : NULL;
-	if (f)
-		fclose(f);
+	unsigned char *px = draw_png(&fig, 800, 500, 100, &l, &w, &h, err, sizeof err);
 	if (!mg_check(px != NULL, "a figure with a band: %s", px ? "written" : err))
 		return;
 	unsigned char c[3], tint[3], white[3] = {255, 255, 255};
@@ -154,17 +165,8 @@ static void check_limits(void)
 	                     .n_xbands = 1};
 	char err[512];
 	struct mg_fig_layout l;
-	FILE *f = tmpfile();
-	bool ok =
-	    f && mg_fig_write(
-	             &fig,
-	             &(struct mg_fig_page){
-	                 .format = MG_FIG_PNG, .file = f, .width = 800, .height = 500, .dpi = 100},
-	             &l, err, sizeof err);
 	int w = 0, h = 0;
-	unsigned char *px = ok ? read_png(f, &w, &h) : NULL;
-	if (f)
-		fclose(f);
+	unsigned char *px = draw_png(&fig, 800, 500, 100, &l, &w, &h, err, sizeof err);
 	if (!mg_check(px != NULL, "a PNG with a limit and a band: %s", px ? "written" : err))
 		return;
 	mg_check(l.y1[0] >= 2.5, "the panel's range holds the limit above the data (to %.3g)",
@@ -202,17 +204,11 @@ static double legend_width(const char *a, const char *b, bool near)
 	struct mg_fig fig = {.panels = {{"a [m/s^2]"}}, .n_panels = 1, .series = s, .n_series = 2};
 	char err[512];
 	struct mg_fig_layout l;
-	FILE *f = tmpfile();
-	bool ok =
-	    f &&
-	    mg_fig_write(
-	        &fig,
-	        &(struct mg_fig_page){
-	            .format = MG_FIG_PNG, .file = f, .width = 1600, .height = 1000, .dpi = 200},
-	        &l, err, sizeof err);
-	if (f)
-		fclose(f);
-	return ok ? l.legend[0][2] : NAN;
+	int w, h;
+	unsigned char *px = draw_png(&fig, 1600, 1000, 200, &l, &w, &h, err, sizeof err);
+	double width = px ? l.legend[0][2] : NAN;
+	free(px);
+	return width;
 }
 
 /* A curve within 0.1 % of another is said so by what tells their labels apart ("(within
