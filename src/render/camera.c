@@ -82,18 +82,27 @@ struct framing {
 	double shift;             /* that part's centre above the frame's, in NDC */
 };
 
+/* The box's centre at, and the view's axes looking along f->dir: fwd into the picture,
+ * right across it and upv up it (the world's y kept up). */
+static void view_basis(const struct framing *f, vec3 at, vec3 fwd, vec3 right, vec3 upv)
+{
+	at[0] = (float)(0.5 * (f->x0 + f->x1));
+	at[1] = (float)(0.5 * (f->y0 + f->y1));
+	at[2] = 0.0f;
+	vec3 d = {(float)f->dir[0], (float)f->dir[1], (float)f->dir[2]}, up = {0, 1, 0};
+	glm_vec3_normalize(d);
+	glm_vec3_negate_to(d, fwd);
+	glm_vec3_crossn(fwd, up, right);
+	glm_vec3_cross(right, fwd, upv);
+}
+
 /* The nearest eye on the line from the box's centre along dir from which every corner
  * is inside the frame's part: per corner, D >= |offset across| / tan - offset along. */
 static void fit(const struct mg_world *w, const struct framing *f, struct camera *cam)
 {
 	double aspect = (double)mg_gfx_width(w->g) / (double)mg_gfx_height(w->g);
-	vec3 at = {(float)(0.5 * (f->x0 + f->x1)), (float)(0.5 * (f->y0 + f->y1)), 0.0f};
-	vec3 d = {(float)f->dir[0], (float)f->dir[1], (float)f->dir[2]}, fwd, right, upv;
-	vec3 up = {0, 1, 0};
-	glm_vec3_normalize(d);
-	glm_vec3_negate_to(d, fwd);
-	glm_vec3_crossn(fwd, up, right);
-	glm_vec3_cross(right, fwd, upv);
+	vec3 at, fwd, right, upv;
+	view_basis(f, at, fwd, right, upv);
 	double tx = tan(f->fovy / 2.0) * aspect * f->kx, ty = tan(f->fovy / 2.0) * f->ky;
 	double D = 1.0, nearest = INFINITY;
 	for (int c = 0; c < 8; c++) {
@@ -104,8 +113,8 @@ static void fit(const struct mg_world *w, const struct framing *f, struct camera
 		D = fmax(D, fmax(fabs(across) / tx, fabs(upward) / ty) - along);
 		nearest = fmin(nearest, along);
 	}
-	vec3 eye;
-	glm_vec3_scale(d, (float)D, eye);
+	vec3 eye, up = {0, 1, 0}; /* the eye at D back along dir: -fwd */
+	glm_vec3_scale(fwd, -(float)D, eye);
 	glm_vec3_add(at, eye, eye);
 	mat4 look, proj, lens;
 	glm_lookat(eye, at, up, look);
@@ -159,13 +168,8 @@ static void span_camera(const struct mg_world *w, const struct mg_view_state *s,
 static void fit_ortho(const struct mg_world *w, const struct framing *f, struct camera *cam)
 {
 	double aspect = (double)mg_gfx_width(w->g) / (double)mg_gfx_height(w->g);
-	vec3 at = {(float)(0.5 * (f->x0 + f->x1)), (float)(0.5 * (f->y0 + f->y1)), 0.0f};
-	vec3 d = {(float)f->dir[0], (float)f->dir[1], (float)f->dir[2]}, fwd, right, upv;
-	vec3 up = {0, 1, 0};
-	glm_vec3_normalize(d);
-	glm_vec3_negate_to(d, fwd);
-	glm_vec3_crossn(fwd, up, right);
-	glm_vec3_cross(right, fwd, upv);
+	vec3 at, fwd, right, upv;
+	view_basis(f, at, fwd, right, upv);
 	double across = 0.0, upward = 0.0, reach = 0.0;
 	for (int c = 0; c < 8; c++) {
 		vec3 q = {(float)((c & 1 ? f->x1 : f->x0) - at[0]),
@@ -175,9 +179,9 @@ static void fit_ortho(const struct mg_world *w, const struct framing *f, struct 
 		reach = fmax(reach, glm_vec3_norm(q));
 	}
 	double hh = fmax(upward / f->ky, across / (f->kx * aspect)), hw = hh * aspect;
-	double D = reach + 50.0; /* the eye outside the box: all of it between near and far */
-	vec3 eye;
-	glm_vec3_scale(d, (float)D, eye);
+	double D = reach + 50.0;  /* the eye outside the box: all of it between near and far */
+	vec3 eye, up = {0, 1, 0}; /* the eye at D back along dir: -fwd */
+	glm_vec3_scale(fwd, -(float)D, eye);
 	glm_vec3_add(at, eye, eye);
 	mat4 look, proj, lens;
 	glm_lookat(eye, at, up, look);
@@ -190,7 +194,7 @@ static void fit_ortho(const struct mg_world *w, const struct framing *f, struct 
 	glm_mat4_mul(proj, look, cam->viewproj);
 	/* the shading's eye (mesh.frag): far along the view, so that every point is seen
 	 * along the same direction, as in the picture (no highlight on the ground) */
-	glm_vec3_scale(d, 1e4f, eye);
+	glm_vec3_scale(fwd, -1e4f, eye);
 	glm_vec3_add(at, eye, cam->eye);
 	cam->ortho = true;
 	cam->elevation = false;
